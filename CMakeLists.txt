@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.22)
+project(mcpl VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Monte-Carlo Perception Library: a KPN dataflow runtime for robot perception")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MCPL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MCPL_TSAN "Build with ThreadSanitizer" OFF)
+option(MCPL_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(MCPL_BUILD_BENCH "Build the benchmarks" ON)
+option(MCPL_BUILD_APPS "Build the mcpl command-line program" ON)
+option(MCPL_RUNTIME_ONLY "Build only the runtime and its tests (the TSan job)" OFF)
+
+if(MCPL_SANITIZE AND MCPL_TSAN)
+  message(FATAL_ERROR "MCPL_SANITIZE and MCPL_TSAN cannot be combined: build them in separate trees")
+endif()
+
+include(cmake/Warnings.cmake)
+include(cmake/Sanitizers.cmake)
+
+find_package(Threads REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+add_subdirectory(runtime)
+if(NOT MCPL_RUNTIME_ONLY)
+  add_subdirectory(graphs)
+  if(MCPL_BUILD_APPS)
+    find_package(CLI11 REQUIRED)
+    add_subdirectory(apps)
+  endif()
+  if(MCPL_BUILD_BENCH)
+    add_subdirectory(bench)
+  endif()
+endif()
+
+if(MCPL_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,239 @@
+#pragma once
+// Channel<T>: a bounded single-producer single-consumer FIFO of depth D >= 1, the software twin
+// of an hls::stream with `#pragma HLS STREAM depth=D`.
+//
+// Positions are monotonic counters (tail = tokens pushed, head = tokens popped); the buffer is a
+// power-of-two ring at least D long, the bound D is checked against tail - head. Each side owns
+// its cache line: the producer writes tail and its statistics, the consumer head and its own.
+// Profiling is always on: one clock read per operation feeds the time-weighted occupancy
+// (integral of pushed(t) minus integral of popped(t), each kept by its own side, so no side
+// writes the other's line).
+//
+// Waking: a process that must wait parks itself by raising reader_waiting / writer_waiting and
+// re-checking the condition; the other side, after changing the state, clears the flag with an
+// exchange and, if it won it, wakes the process through the scheduler. Exactly one party wins,
+// so every suspension is resumed exactly once. In the concurrent (TBB) executor a wake may be
+// deferred until the channel is half full (or half free), until a short time has passed, or
+// until the waking process parks itself, so that producer and consumer hand over in batches
+// instead of spawning a task per token.
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <typeindex>
+#include <vector>
+
+#include "mcpl/runtime/clock.hpp"
+#include "mcpl/runtime/errors.hpp"
+
+namespace mcpl {
+
+class Process;
+class PortBase;
+class ChannelBase;
+
+namespace detail {
+
+class Engine;
+
+class Scheduler {
+ public:
+  virtual ~Scheduler() = default;
+  // Makes a parked process runnable. Called by the party that won the waiting flag.
+  virtual void wake(Process& p) = 0;
+};
+
+// What one run shares with every channel of the graph.
+struct RunContext {
+  Scheduler* scheduler = nullptr;
+  bool concurrent = false;  // channels are used from several threads: fences and deferred wakes
+  std::atomic<bool> cancelled{false};
+  Ticks max_defer_ticks = 0;  // longest a wake may be deferred
+};
+
+// Adds a pending wake of `ch` to the process that is running (the one changing the channel).
+void defer_wake(Process& waker, ChannelBase& ch);
+
+}  // namespace detail
+
+enum class WaitKind : std::uint8_t { none, read, write, yield };
+
+class ChannelBase {
+ public:
+  ChannelBase(const ChannelBase&) = delete;
+  ChannelBase& operator=(const ChannelBase&) = delete;
+  virtual ~ChannelBase() = default;
+
+  const std::string& name() const noexcept { return name_; }
+  PortBase& out_port() const noexcept { return *out_port_; }
+  PortBase& in_port() const noexcept { return *in_port_; }
+  Process& producer() const noexcept { return *producer_; }
+  Process& consumer() const noexcept { return *consumer_; }
+  const std::string& type_name() const noexcept { return type_name_; }
+  std::size_t depth() const noexcept { return depth_; }
+  std::size_t initial_depth() const noexcept { return initial_depth_; }
+  int index() const noexcept { return index_; }
+
+  std::uint64_t pushed() const noexcept { return tail_.load(std::memory_order_acquire); }
+  std::uint64_t popped() const noexcept { return head_.load(std::memory_order_acquire); }
+  std::size_t occupancy() const noexcept {
+    const std::uint64_t h = head_.load(std::memory_order_acquire);
+    const std::uint64_t t = tail_.load(std::memory_order_acquire);
+    return static_cast<std::size_t>(t - h);
+  }
+  bool closed() const noexcept { return closed_.load(std::memory_order_acquire); }
+
+  // --- the producer's side -------------------------------------------------------------------
+  bool has_space() noexcept {
+    const std::uint64_t t = tail_.load(std::memory_order_relaxed);
+    if (t - head_cache_ < depth_) return true;
+    head_cache_ = head_.load(std::memory_order_acquire);
+    return t - head_cache_ < depth_;
+  }
+  // Marks the end of the stream; the consumer drains what is left, then reads end-of-stream.
+  void close();
+
+  // --- the consumer's side -------------------------------------------------------------------
+  bool has_data() noexcept {
+    const std::uint64_t h = head_.load(std::memory_order_relaxed);
+    if (tail_cache_ != h) return true;
+    tail_cache_ = tail_.load(std::memory_order_acquire);
+    return tail_cache_ != h;
+  }
+
+  void check_cancelled() const {
+    if (ctx_->cancelled.load(std::memory_order_relaxed)) throw GraphCancelled{};
+  }
+
+  // --- profile (read after the run) ----------------------------------------------------------
+  struct Counters {
+    std::uint64_t tokens = 0;
+    std::size_t high_water = 0;
+    double occupancy_area = 0;  // token-ticks
+    Ticks full_wait = 0;        // producer parked on full
+    Ticks empty_wait = 0;       // consumer parked on empty
+    std::uint64_t full_waits = 0, empty_waits = 0;
+  };
+  // Closes the occupancy integrals at time `end` and returns the counters.
+  Counters counters(Ticks end) const noexcept;
+
+ protected:
+  ChannelBase(std::string name, PortBase& out, PortBase& in, std::size_t depth);
+  virtual void resize_buffer(std::size_t new_capacity) = 0;
+  static std::size_t capacity_for(std::size_t depth) noexcept {
+    std::size_t c = 1;
+    while (c < depth) c <<= 1;
+    return c;
+  }
+
+  // Producer-side bookkeeping after the token is in the slot at position t.
+  void after_push(std::uint64_t t) noexcept {
+    const Ticks now = now_ticks();
+    area_p_ += static_cast<double>(t) * static_cast<double>(now - last_p_);
+    last_p_ = now;
+    tail_.store(t + 1, std::memory_order_release);
+    std::uint64_t occ = t + 1 - head_cache_;
+    if (occ > high_water_) {
+      head_cache_ = head_.load(std::memory_order_acquire);
+      occ = t + 1 - head_cache_;
+      if (occ > high_water_) high_water_ = static_cast<std::size_t>(occ);
+    }
+    if (ctx_->concurrent) std::atomic_thread_fence(std::memory_order_seq_cst);
+    if (reader_waiting_.load(std::memory_order_relaxed)) notify_reader(occ, now);
+  }
+  void after_pop(std::uint64_t h) noexcept {
+    const Ticks now = now_ticks();
+    area_c_ += static_cast<double>(h) * static_cast<double>(now - last_c_);
+    last_c_ = now;
+    head_.store(h + 1, std::memory_order_release);
+    if (ctx_->concurrent) std::atomic_thread_fence(std::memory_order_seq_cst);
+    if (writer_waiting_.load(std::memory_order_relaxed)) notify_writer(now);
+  }
+  void notify_reader(std::uint64_t occupancy, Ticks now) noexcept;
+  void notify_writer(Ticks now) noexcept;
+
+  std::uint64_t mask_ = 0;
+
+  // Producer's line.
+  alignas(64) std::atomic<std::uint64_t> tail_{0};
+  std::uint64_t head_cache_ = 0;
+  double area_p_ = 0;
+  Ticks last_p_ = 0;
+  std::size_t high_water_ = 0;
+  Ticks full_wait_ = 0;
+  std::uint64_t full_waits_ = 0;
+  Ticks reader_deferred_at_ = 0;
+  bool reader_wake_deferred_ = false;
+
+  // Consumer's line.
+  alignas(64) std::atomic<std::uint64_t> head_{0};
+  std::uint64_t tail_cache_ = 0;
+  double area_c_ = 0;
+  Ticks last_c_ = 0;
+  Ticks empty_wait_ = 0;
+  std::uint64_t empty_waits_ = 0;
+  Ticks writer_deferred_at_ = 0;
+  bool writer_wake_deferred_ = false;
+
+  // Shared flags.
+  alignas(64) std::atomic<bool> reader_waiting_{false};
+  std::atomic<bool> writer_waiting_{false};
+  std::atomic<bool> closed_{false};
+
+  // Set at build time.
+  std::string name_;
+  std::string type_name_;
+  PortBase* out_port_;
+  PortBase* in_port_;
+  Process* producer_;
+  Process* consumer_;
+  std::size_t depth_;
+  std::size_t initial_depth_;
+  int index_ = -1;
+  detail::RunContext* ctx_ = nullptr;
+
+  friend class Graph;
+  friend class GraphBuilder;
+  friend class detail::Engine;
+  friend void detail::defer_wake(Process&, ChannelBase&);
+};
+
+template <class T>
+class Channel final : public ChannelBase {
+ public:
+  Channel(std::string name, PortBase& out, PortBase& in, std::size_t depth)
+      : ChannelBase(std::move(name), out, in, depth) {
+    resize_buffer(capacity_for(depth));
+  }
+
+  // Producer: requires has_space().
+  void push(T&& v) noexcept(std::is_nothrow_move_assignable_v<T>) {
+    const std::uint64_t t = tail_.load(std::memory_order_relaxed);
+    slots_[t & mask_] = std::move(v);
+    after_push(t);
+  }
+  // Consumer: requires has_data().
+  T pop() noexcept(std::is_nothrow_move_constructible_v<T>) {
+    const std::uint64_t h = head_.load(std::memory_order_relaxed);
+    T v = std::move(slots_[h & mask_]);
+    after_pop(h);
+    return v;
+  }
+
+ private:
+  // Only while no process runs (between runs, or at quiescence when growing a full channel).
+  void resize_buffer(std::size_t new_capacity) override {
+    std::unique_ptr<T[]> fresh(new T[new_capacity]);
+    const std::uint64_t h = head_.load(std::memory_order_relaxed);
+    const std::uint64_t t = tail_.load(std::memory_order_relaxed);
+    const std::uint64_t new_mask = new_capacity - 1;
+    for (std::uint64_t i = h; i != t; ++i) fresh[i & new_mask] = std::move(slots_[i & mask_]);
+    slots_ = std::move(fresh);
+    mask_ = new_mask;
+  }
+  std::unique_ptr<T[]> slots_;
+};
+
+}  // namespace mcpl

@@ -1,0 +1,81 @@
+#pragma once
+// Running a graph. Two executors, one semantics (Kahn's): a deterministic single-thread
+// executor and a oneTBB executor that schedules every process as a node of a tbb::flow::graph.
+// For any graph both give the same outputs, bit for bit, at any thread count.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mcpl/runtime/graph.hpp"
+#include "mcpl/runtime/profile.hpp"
+
+namespace mcpl {
+
+enum class ExecutorKind { sequential, tbb };
+std::string to_string(ExecutorKind k);
+ExecutorKind parse_executor(const std::string& s);  // "sequential" | "tbb"; throws otherwise
+
+struct RunOptions {
+  ExecutorKind executor = ExecutorKind::sequential;
+  int threads = 0;  // TBB worker threads; 0 = one per core
+  std::uint64_t seed = 0;
+  // Parks' bounded scheduling: on an artificial deadlock (some write blocked on a full channel)
+  // grow the smallest such channel by one and go on; report the depth each channel needed.
+  bool grow_full_channels = false;
+  std::size_t max_grown_depth = std::size_t{1} << 20;
+  bool trace = false;
+  std::size_t trace_event_cap = 1'000'000;
+  double max_defer_us = 20;  // longest a wake may wait to batch hand-offs (TBB only)
+};
+
+struct WaitingProcess {
+  std::string process;
+  std::string channel;
+  bool reading = false;  // waits on an EMPTY input; else on a FULL output
+  std::size_t depth = 0;
+  std::string other_end;  // the process that would have to act
+  bool other_end_done = false;
+};
+
+struct DeadlockReport {
+  std::vector<WaitingProcess> waiting;
+  // Each cycle of the wait-for graph, as the sequence of waits around it.
+  std::vector<std::vector<WaitingProcess>> cycles;
+  bool artificial = false;  // some process waits on a FULL channel: more depth would help
+  std::string message;
+};
+
+struct GrownChannel {
+  std::string channel;
+  std::size_t initial_depth = 0;
+  std::size_t needed_depth = 0;
+};
+
+enum class RunStatus { completed, deadlocked };
+
+struct [[nodiscard]] RunResult {
+  RunStatus status = RunStatus::completed;
+  std::optional<DeadlockReport> deadlock;
+  std::vector<GrownChannel> grown;  // with grow_full_channels: the channels that had to grow
+  Profile profile;
+  std::optional<Trace> trace;
+  bool ok() const noexcept { return status == RunStatus::completed; }
+};
+
+// Runs the graph to completion (every process returned) or to a deadlock, which is reported
+// within a second. A process that throws stops the whole graph: every other process is unwound
+// and run() throws ProcessFailure naming it. A graph runs once.
+RunResult run(Graph& g, const RunOptions& options = {});
+
+// Thrown by the command-line tools for a deadlocked run.
+class DeadlockError : public std::runtime_error {
+ public:
+  explicit DeadlockError(DeadlockReport r) : std::runtime_error(r.message), report_(std::move(r)) {}
+  const DeadlockReport& report() const noexcept { return report_; }
+
+ private:
+  DeadlockReport report_;
+};
+
+}  // namespace mcpl

@@ -1,0 +1,83 @@
+#pragma once
+// GraphBuilder names and wires processes; build() validates the whole network and freezes it
+// into a Graph. Wiring is checked twice: connect(Out<T>&, In<T>&) does not compile when the
+// token types differ; connect("a.out", "b.in") checks names and types at run time and names
+// both ends in its message.
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "mcpl/runtime/process.hpp"
+
+namespace mcpl {
+
+inline constexpr std::size_t kDefaultDepth = 2;  // hls::stream's default inside a dataflow region
+
+class Graph {
+ public:
+  Graph(Graph&&) noexcept = default;
+  Graph& operator=(Graph&&) noexcept = default;
+  ~Graph();
+
+  const std::string& name() const noexcept { return name_; }
+  const std::vector<std::unique_ptr<Process>>& processes() const noexcept { return processes_; }
+  const std::vector<std::unique_ptr<ChannelBase>>& channels() const noexcept { return channels_; }
+  Process& process(std::string_view name) const;
+  ChannelBase& channel(std::string_view name) const;
+  // Channel by either end, "proc.port".
+  ChannelBase& channel_at(std::string_view port) const;
+  bool has_run() const noexcept { return has_run_; }
+
+ private:
+  Graph() = default;
+  std::string name_;
+  std::vector<std::unique_ptr<Process>> processes_;
+  std::vector<std::unique_ptr<ChannelBase>> channels_;
+  bool has_run_ = false;
+  friend class GraphBuilder;
+  friend class detail::Engine;
+};
+
+class GraphBuilder {
+ public:
+  explicit GraphBuilder(std::string name = "graph");
+
+  // Adds a process of class P constructed from args, under a unique name.
+  template <class P, class... Args>
+  P& add(std::string name, Args&&... args) {
+    auto p = std::make_unique<P>(std::forward<Args>(args)...);
+    P& ref = *p;
+    adopt(std::move(name), std::move(p));
+    return ref;
+  }
+
+  // Typed connection: a token-type mismatch does not compile.
+  template <class T>
+  ChannelBase& connect(Out<T>& from, In<T>& to, std::size_t depth = kDefaultDepth) {
+    return connect_ports(from, to, depth);
+  }
+  // Connection by names "process.port"; types are checked here.
+  ChannelBase& connect(std::string_view from, std::string_view to, std::size_t depth = kDefaultDepth);
+
+  Process& process(std::string_view name) const;
+  PortBase& port(std::string_view full_name, bool want_input) const;
+  // Marks a process as a replica of a stage: it draws from the stage's random streams.
+  void set_stream_name(Process& p, std::string stream_name) { p.stream_name_ = std::move(stream_name); }
+
+  // Validates (every port connected, a body for every FnProcess) and freezes the graph.
+  Graph build() &&;
+
+ private:
+  void adopt(std::string name, std::unique_ptr<Process> p);
+  ChannelBase& connect_ports(PortBase& from, PortBase& to, std::size_t depth);
+
+  std::string name_;
+  std::vector<std::unique_ptr<Process>> processes_;
+  std::vector<std::unique_ptr<ChannelBase>> channels_;
+  std::map<std::string, Process*, std::less<>> by_name_;
+};
+
+}  // namespace mcpl

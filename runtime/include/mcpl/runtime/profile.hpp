@@ -1,0 +1,84 @@
+#pragma once
+// What a run measured. Always collected (the counters cost one clock read per channel
+// operation); the trace (slices and occupancy samples over time) only when asked for.
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace mcpl {
+
+struct ChannelProfile {
+  std::string name;      // "producer.port -> consumer.port"
+  std::string producer;  // process names
+  std::string consumer;
+  std::string type;
+  std::size_t depth = 0;          // at the end of the run
+  std::size_t initial_depth = 0;  // as built (differs when the run grew it)
+  std::uint64_t tokens = 0;
+  std::size_t high_water = 0;
+  double mean_occupancy = 0;  // time-weighted over the run
+  double full_wait_ns = 0;    // producer parked because the channel was full
+  double empty_wait_ns = 0;   // consumer parked because the channel was empty
+  std::uint64_t full_waits = 0, empty_waits = 0;
+  double full_share = 0;   // full_wait_ns / wall
+  double empty_share = 0;  // empty_wait_ns / wall
+};
+
+struct ProcessProfile {
+  std::string name;
+  std::string kind;
+  double work_ns = 0;      // running its body
+  double wait_in_ns = 0;   // parked on an empty input
+  double wait_out_ns = 0;  // parked on a full output
+  double ready_ns = 0;     // woken, waiting for a thread
+  std::uint64_t slices = 0;
+  double work_share = 0, wait_in_share = 0, wait_out_share = 0;  // of wall time
+};
+
+struct Profile {
+  std::string graph;
+  std::string executor;
+  int threads = 1;
+  double wall_ns = 0;
+  std::vector<ChannelProfile> channels;
+  std::vector<ProcessProfile> processes;
+
+  const ChannelProfile& channel(const std::string& name) const;
+  const ProcessProfile& process(const std::string& name) const;
+
+  void write_json(std::ostream& os) const;
+  std::string to_json() const;
+  // Human-readable tables.
+  std::string to_text() const;
+  // Graphviz: processes as boxes, channels as edges coloured by stall (red: producer blocked
+  // on full, i.e. backpressure; blue: consumer starved on empty), labelled with occupancy.
+  std::string to_dot() const;
+};
+
+// Chrome trace event format (Perfetto and chrome://tracing open it): one thread track per
+// process with its working and waiting slices, one counter track per channel with its
+// occupancy at every scheduling event.
+struct Trace {
+  struct Slice {
+    int process;
+    double begin_us, end_us;
+    int kind;  // 0 work, 1 wait on input, 2 wait on output
+    int channel;
+  };
+  struct Counter {
+    int channel;
+    double at_us;
+    std::uint32_t occupancy;
+  };
+  std::vector<std::string> process_names;
+  std::vector<std::string> channel_names;
+  std::vector<Slice> slices;
+  std::vector<Counter> counters;
+  bool truncated = false;
+  std::size_t cap = 0;
+
+  void write_chrome(std::ostream& os) const;
+};
+
+}  // namespace mcpl

@@ -1,0 +1,78 @@
+#include "mcpl/runtime/channel.hpp"
+
+#include "mcpl/runtime/process.hpp"
+
+namespace mcpl {
+
+ChannelBase::ChannelBase(std::string name, PortBase& out, PortBase& in, std::size_t depth)
+    : type_name_(out.type_name()),
+      out_port_(&out),
+      in_port_(&in),
+      producer_(&out.owner()),
+      consumer_(&in.owner()),
+      depth_(depth),
+      initial_depth_(depth) {
+  name_ = std::move(name);
+}
+
+void ChannelBase::close() {
+  if (closed_.exchange(true, std::memory_order_seq_cst)) return;
+  if (ctx_ == nullptr) return;
+  std::atomic_thread_fence(std::memory_order_seq_cst);
+  // End of stream is always delivered at once: the reader has nothing else to wait for.
+  if (reader_waiting_.load(std::memory_order_relaxed) && reader_waiting_.exchange(false, std::memory_order_acq_rel))
+    ctx_->scheduler->wake(*consumer_);
+}
+
+void ChannelBase::notify_reader(std::uint64_t occupancy, Ticks now) noexcept {
+  const bool now_or_never = !ctx_->concurrent || 2 * occupancy >= depth_ ||
+                            (reader_wake_deferred_ && now - reader_deferred_at_ >= ctx_->max_defer_ticks);
+  if (now_or_never) {
+    if (reader_waiting_.exchange(false, std::memory_order_acq_rel)) ctx_->scheduler->wake(*consumer_);
+    return;
+  }
+  if (!reader_wake_deferred_) {
+    reader_wake_deferred_ = true;
+    reader_deferred_at_ = now;
+    detail::defer_wake(*producer_, *this);
+  }
+}
+
+void ChannelBase::notify_writer(Ticks now) noexcept {
+  bool now_or_never = !ctx_->concurrent || (writer_wake_deferred_ && now - writer_deferred_at_ >= ctx_->max_defer_ticks);
+  if (!now_or_never) {
+    const std::uint64_t occ = tail_.load(std::memory_order_acquire) - head_.load(std::memory_order_relaxed);
+    now_or_never = 2 * (depth_ - occ) >= depth_;
+  }
+  if (now_or_never) {
+    if (writer_waiting_.exchange(false, std::memory_order_acq_rel)) ctx_->scheduler->wake(*producer_);
+    return;
+  }
+  if (!writer_wake_deferred_) {
+    writer_wake_deferred_ = true;
+    writer_deferred_at_ = now;
+    detail::defer_wake(*consumer_, *this);
+  }
+}
+
+ChannelBase::Counters ChannelBase::counters(Ticks end) const noexcept {
+  Counters c;
+  const std::uint64_t t = tail_.load(std::memory_order_acquire);
+  const std::uint64_t h = head_.load(std::memory_order_acquire);
+  c.tokens = t;
+  c.high_water = high_water_;
+  const double ap = area_p_ + static_cast<double>(t) * static_cast<double>(end > last_p_ ? end - last_p_ : 0);
+  const double ac = area_c_ + static_cast<double>(h) * static_cast<double>(end > last_c_ ? end - last_c_ : 0);
+  c.occupancy_area = ap > ac ? ap - ac : 0.0;
+  c.full_wait = full_wait_;
+  c.empty_wait = empty_wait_;
+  c.full_waits = full_waits_;
+  c.empty_waits = empty_waits_;
+  return c;
+}
+
+namespace detail {
+void defer_wake(Process& waker, ChannelBase& ch) { waker.deferred_.push_back(&ch); }
+}  // namespace detail
+
+}  // namespace mcpl

@@ -1,0 +1,65 @@
+#pragma once
+// The part of execution both executors share: starting the processes, resuming one until it
+// parks, parking (the flag protocol of channel.hpp), finishing, growing full channels at an
+// artificial deadlock, diagnosing a real one, and collecting the profile. An executor adds
+// only how a runnable process gets a thread: a ready queue, or a tbb::flow node.
+#include <atomic>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "mcpl/runtime/executor.hpp"
+
+namespace mcpl::detail {
+
+class Engine : public Scheduler {
+ public:
+  Engine(Graph& g, const RunOptions& options, bool concurrent, std::string executor_name, int threads);
+  ~Engine() override;
+  RunResult run();
+
+  // Stamps the wake time and hands the process to the executor.
+  void wake(Process& p) final;
+
+ protected:
+  virtual void enqueue(Process& p) = 0;
+  // Runs runnable processes until none is left (quiescence).
+  virtual void drive() = 0;
+  // Runs fn in the executor's context (the TBB arena).
+  virtual void within(const std::function<void()>& fn) { fn(); }
+  // Resumes p until it parks or finishes. Never called for one process on two threads at once.
+  void run_slices(Process& p);
+
+ private:
+  bool park(Process& p, Ticks now);
+  void finish(Process& p, Ticks now);
+  void flush_deferred(Process& p);
+  void account_wait(Process& p, Ticks woke);
+  bool grow_one_full_channel();
+  DeadlockReport diagnose() const;
+  void record_slice(Process& p, Ticks begin, Ticks end, WaitKind kind, const ChannelBase* ch);
+  void record_counters(Process& p, Ticks at);
+  Profile make_profile(Ticks end) const;
+  Trace make_trace() const;
+  double us_since_start(Ticks t) const;
+
+  Graph& graph_;
+  RunOptions options_;
+  RunContext ctx_;
+  std::string executor_name_;
+  int threads_;
+  Ticks start_ = 0;
+  std::atomic<int> live_{0};
+  std::mutex error_mutex_;
+  std::exception_ptr first_error_;
+  std::string first_error_process_;
+  std::vector<std::vector<TraceSlice>> trace_slices_;
+  std::vector<std::vector<TraceCounter>> trace_counters_;
+  std::atomic<std::size_t> trace_events_{0};
+  std::atomic<bool> trace_truncated_{false};
+  std::vector<GrownChannel> grown_;
+};
+
+}  // namespace mcpl::detail

@@ -1,0 +1,18 @@
+#include "mcpl/runtime/process.hpp"
+
+namespace mcpl {
+
+PortBase::PortBase(Process* owner, std::string name, bool is_input, std::type_index type, std::string type_name)
+    : owner_(owner), name_(std::move(name)), is_input_(is_input), type_(type), type_name_(std::move(type_name)) {}
+
+std::string PortBase::full_name() const { return owner_->name() + "." + name_; }
+
+std::string Process::kind() const { return demangle(typeid(*this).name()); }
+
+void Process::check_cancelled() const {
+  if (ctx_ != nullptr && ctx_->cancelled.load(std::memory_order_relaxed)) throw GraphCancelled{};
+}
+
+Task FnProcess::run() { return body_(); }
+
+}  // namespace mcpl
