@@ -18,9 +18,8 @@ ChannelBase::ChannelBase(std::string name, PortBase& out, PortBase& in, std::siz
 void ChannelBase::close() {
   if (closed_.exchange(true, std::memory_order_seq_cst)) return;
   if (ctx_ == nullptr) return;
-  std::atomic_thread_fence(std::memory_order_seq_cst);
   // End of stream is always delivered at once: the reader has nothing else to wait for.
-  if (reader_waiting_.load(std::memory_order_relaxed) && reader_waiting_.exchange(false, std::memory_order_acq_rel))
+  if (reader_waiting_.load(std::memory_order_seq_cst) && reader_waiting_.exchange(false, std::memory_order_acq_rel))
     ctx_->scheduler->wake(*consumer_);
 }
 

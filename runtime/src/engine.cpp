@@ -122,12 +122,32 @@ void Engine::account_wait(Process& p, Ticks woke) {
   if (p.trace_slices_) record_slice(p, p.wait_since_, woke, p.wait_kind_, p.wait_channel_);
 }
 
+void Engine::run_process(Process& p) {
+  auto* e = static_cast<Engine*>(p.ctx_->scheduler);
+  e->run_slices(p);
+  e->slices_done_.fetch_add(1, std::memory_order_release);
+}
+
+bool Engine::can_resume(Process& p) const {
+  if (p.wait_channel_ == nullptr || ctx_.cancelled.load(std::memory_order_relaxed)) return true;
+  ChannelBase& c = *p.wait_channel_;
+  if (p.wait_kind_ == WaitKind::read) return c.has_data() || c.closed();
+  if (p.wait_kind_ == WaitKind::write) return c.has_space();
+  return true;
+}
+
 void Engine::run_slices(Process& p) {
   const Ticks woke = p.woken_at_.load(std::memory_order_acquire);
+  // A wake can be stale: the waker tests the flag, the parked side consumes what the waker saw
+  // and parks again, then the waker's exchange clears the new flag. The woken process checks
+  // its own condition and, if it does not hold, simply parks again.
+  if (p.started_ && !can_resume(p) && !park(p, woke)) return;
   Ticks now = now_ticks();
-  if (p.started_) account_wait(p, woke);
+  // Clocks of two cores may differ by a few ticks: never let a wait end after the resume.
+  const Ticks woke_at = woke < now ? woke : now;
+  if (p.started_) account_wait(p, woke_at);
   p.started_ = true;
-  if (now > woke) p.stats_.ready += now - woke;
+  p.stats_.ready += now - woke_at;
   for (;;) {
     p.wait_channel_ = nullptr;
     p.wait_kind_ = WaitKind::none;
@@ -145,7 +165,8 @@ void Engine::run_slices(Process& p) {
     p.wait_since_ = now;
     if (p.trace_counters_) record_counters(p, now);
     if (p.wait_kind_ == WaitKind::yield) {
-      wake(p);  // to the back of the queue
+      p.woken_at_.store(now, std::memory_order_release);
+      enqueue_yield(p);  // to the back of the queue
       return;
     }
     if (!park(p, now)) return;  // from here on p belongs to whoever wakes it
@@ -156,11 +177,9 @@ bool Engine::park(Process& p, Ticks) {
   ChannelBase& c = *p.wait_channel_;
   if (p.wait_kind_ == WaitKind::read) {
     c.reader_waiting_.store(true, std::memory_order_seq_cst);
-    std::atomic_thread_fence(std::memory_order_seq_cst);
     if (c.has_data() || c.closed()) return c.reader_waiting_.exchange(false, std::memory_order_acq_rel);
   } else {
     c.writer_waiting_.store(true, std::memory_order_seq_cst);
-    std::atomic_thread_fence(std::memory_order_seq_cst);
     if (c.has_space()) return c.writer_waiting_.exchange(false, std::memory_order_acq_rel);
   }
   return false;
@@ -317,8 +336,8 @@ void Engine::record_counters(Process& p, Ticks at) {
   }
 }
 
-double Engine::us_since_start(Ticks t) const {
-  return t > start_ ? ticks_to_ns(static_cast<double>(t - start_)) / 1000.0 : 0.0;
+std::uint64_t Engine::ns_since_start(Ticks t) const {
+  return t > start_ ? static_cast<std::uint64_t>(ticks_to_ns(static_cast<double>(t - start_))) : 0;
 }
 
 Profile Engine::make_profile(Ticks end) const {
@@ -374,12 +393,12 @@ Trace Engine::make_trace() const {
   for (const auto& c : graph_.channels_) t.channel_names.push_back(c->name());
   for (std::size_t i = 0; i < trace_slices_.size(); ++i)
     for (const auto& s : trace_slices_[i])
-      t.slices.push_back({static_cast<int>(i), us_since_start(s.begin), us_since_start(s.end),
+      t.slices.push_back({static_cast<int>(i), ns_since_start(s.begin), ns_since_start(s.end),
                           s.kind == WaitKind::none ? 0 : (s.kind == WaitKind::read ? 1 : 2), s.channel});
   for (const auto& v : trace_counters_)
-    for (const auto& c : v) t.counters.push_back({c.channel, us_since_start(c.at), c.occupancy});
+    for (const auto& c : v) t.counters.push_back({c.channel, ns_since_start(c.at), c.occupancy});
   std::sort(t.counters.begin(), t.counters.end(),
-            [](const Trace::Counter& a, const Trace::Counter& b) { return a.at_us < b.at_us; });
+            [](const Trace::Counter& a, const Trace::Counter& b) { return a.at_ns < b.at_ns; });
   return t;
 }
 

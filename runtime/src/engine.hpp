@@ -25,15 +25,23 @@ class Engine : public Scheduler {
 
  protected:
   virtual void enqueue(Process& p) = 0;
+  // Re-queues a process that gave up the processor; by default like a wake.
+  virtual void enqueue_yield(Process& p) { enqueue(p); }
   // Runs runnable processes until none is left (quiescence).
   virtual void drive() = 0;
   // Runs fn in the executor's context (the TBB arena).
   virtual void within(const std::function<void()>& fn) { fn(); }
   // Resumes p until it parks or finishes. Never called for one process on two threads at once.
   void run_slices(Process& p);
+  // The same, for executor callbacks that hold only the process.
+  static void run_process(Process& p);
+  // Called by the executor once drive() has returned: orders every slice before what follows
+  // (the release in run_process pairs with the acquire here).
+  void quiesced() { (void)slices_done_.load(std::memory_order_acquire); }
 
  private:
   bool park(Process& p, Ticks now);
+  bool can_resume(Process& p) const;
   void finish(Process& p, Ticks now);
   void flush_deferred(Process& p);
   void account_wait(Process& p, Ticks woke);
@@ -43,7 +51,7 @@ class Engine : public Scheduler {
   void record_counters(Process& p, Ticks at);
   Profile make_profile(Ticks end) const;
   Trace make_trace() const;
-  double us_since_start(Ticks t) const;
+  std::uint64_t ns_since_start(Ticks t) const;
 
   Graph& graph_;
   RunOptions options_;
@@ -60,6 +68,7 @@ class Engine : public Scheduler {
   std::atomic<std::size_t> trace_events_{0};
   std::atomic<bool> trace_truncated_{false};
   std::vector<GrownChannel> grown_;
+  std::atomic<std::uint64_t> slices_done_{0};
 };
 
 }  // namespace mcpl::detail

@@ -4,6 +4,8 @@
 #include <tbb/task_arena.h>
 
 #include <deque>
+#include <mutex>
+#include <tuple>
 
 #include "engine.hpp"
 
@@ -32,20 +34,35 @@ class SequentialEngine final : public detail::Engine {
 // message to its node. The flag protocol guarantees at most one message per parked process,
 // and the serial node never runs one process on two threads. The graph's wait_for_all()
 // returning is exactly quiescence: no process runs and none is runnable.
+//
+// The message carries the process through an atomic with release/acquire copies, and the node
+// bodies capture nothing: every hand-over from the waking thread to the running one is then an
+// edge the C++ memory model (and ThreadSanitizer) can see, not only one inside libtbb.
+struct WakeMsg {
+  std::atomic<Process*> process{nullptr};
+  WakeMsg() = default;
+  explicit WakeMsg(Process* p) { process.store(p, std::memory_order_release); }
+  WakeMsg(const WakeMsg& o) { process.store(o.process.load(std::memory_order_acquire), std::memory_order_release); }
+  WakeMsg& operator=(const WakeMsg& o) {
+    process.store(o.process.load(std::memory_order_acquire), std::memory_order_release);
+    return *this;
+  }
+};
+
 class TbbEngine final : public detail::Engine {
  public:
   TbbEngine(Graph& g, const RunOptions& o, int threads)
       : Engine(g, o, true, "tbb", threads), graph_(g), arena_(threads) {}
 
  private:
-  using Node = tbb::flow::function_node<tbb::flow::continue_msg, tbb::flow::continue_msg>;
+  using Node = tbb::flow::function_node<WakeMsg, tbb::flow::continue_msg>;
   void within(const std::function<void()>& fn) override {
     arena_.execute([&] {
       flow_ = std::make_unique<tbb::flow::graph>();
-      for (auto& p : graph_.processes()) {
-        Process* proc = p.get();
-        nodes_.push_back(std::make_unique<Node>(*flow_, tbb::flow::serial, [this, proc](const tbb::flow::continue_msg&) {
-          run_slices(*proc);
+      for (std::size_t i = 0; i < graph_.processes().size(); ++i) {
+        nodes_.push_back(std::make_unique<Node>(*flow_, tbb::flow::serial, [](const WakeMsg& m) {
+          Process* p = m.process.load(std::memory_order_acquire);
+          run_process(*p);
           return tbb::flow::continue_msg{};
         }));
       }
@@ -54,8 +71,40 @@ class TbbEngine final : public detail::Engine {
       flow_.reset();
     });
   }
-  void enqueue(Process& p) override { nodes_[static_cast<std::size_t>(p.index())]->try_put(tbb::flow::continue_msg{}); }
-  void drive() override { flow_->wait_for_all(); }
+  void enqueue(Process& p) override { nodes_[static_cast<std::size_t>(p.index())]->try_put(WakeMsg(&p)); }
+  // A yielding process goes behind everything runnable: through the arena's FIFO queue, which
+  // TBB serves after the spawned tasks (a put to its own node would run it again at once).
+  // The task captures nothing; the hand-over is a mutex-guarded queue, visible to TSan.
+  void enqueue_yield(Process& p) override {
+    {
+      std::lock_guard lock(yield_mutex());
+      yield_queue().emplace_back(this, &p);
+    }
+    flow_->reserve_wait();
+    arena_.enqueue([] {
+      TbbEngine* e;
+      Process* q;
+      {
+        std::lock_guard lock(yield_mutex());
+        std::tie(e, q) = yield_queue().front();
+        yield_queue().pop_front();
+      }
+      e->enqueue(*q);
+      e->flow_->release_wait();
+    });
+  }
+  static std::mutex& yield_mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static std::deque<std::pair<TbbEngine*, Process*>>& yield_queue() {
+    static std::deque<std::pair<TbbEngine*, Process*>> q;
+    return q;
+  }
+  void drive() override {
+    flow_->wait_for_all();
+    quiesced();
+  }
 
   Graph& graph_;
   tbb::task_arena arena_;

@@ -168,7 +168,6 @@ void Trace::write_chrome(std::ostream& os) const {
     }
     return o + "\"";
   };
-  char buf[256];
   os << "{\"displayTimeUnit\":\"ns\",\"otherData\":{\"generator\":\"mcpl\",\"truncated\":" << (truncated ? "true" : "false")
      << ",\"event_cap\":" << cap << "},\n\"traceEvents\":[\n";
   os << "{\"name\":\"process_name\",\"ph\":\"M\",\"pid\":1,\"args\":{\"name\":\"mcpl graph\"}}";
@@ -177,26 +176,29 @@ void Trace::write_chrome(std::ostream& os) const {
        << "}}";
     os << ",\n{\"name\":\"thread_sort_index\",\"ph\":\"M\",\"pid\":1,\"tid\":" << i + 1 << ",\"args\":{\"sort_index\":" << i << "}}";
   }
+  // Microseconds with exactly three decimals, from integer nanoseconds: slices that touch
+  // stay touching (Perfetto rejects overlapping slices on one track).
+  auto us = [](std::uint64_t ns) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%llu.%03llu", static_cast<unsigned long long>(ns / 1000), static_cast<unsigned long long>(ns % 1000));
+    return std::string(b);
+  };
   static const char* const kinds[] = {"work", "wait in", "wait out"};
   for (const auto& s : slices) {
-    const double dur = std::max(0.0, s.end_us - s.begin_us);
+    const std::uint64_t end = std::max(s.end_ns, s.begin_ns);
     os << ",\n{\"name\":\"" << kinds[s.kind] << "\",\"cat\":\"" << (s.kind == 0 ? "work" : "stall") << "\",\"ph\":\"X\",\"pid\":1,\"tid\":"
-       << s.process + 1;
-    std::snprintf(buf, sizeof buf, ",\"ts\":%.3f,\"dur\":%.3f", s.begin_us, dur);
-    os << buf;
+       << s.process + 1 << ",\"ts\":" << us(s.begin_ns) << ",\"dur\":" << us(end - s.begin_ns);
     if (s.channel >= 0) os << ",\"args\":{\"channel\":" << str(channel_names[static_cast<std::size_t>(s.channel)]) << "}";
     os << "}";
   }
-  for (const auto& c : counters) {
-    std::snprintf(buf, sizeof buf, ",\"ts\":%.3f,\"args\":{\"occupancy\":%u}}", c.at_us, c.occupancy);
-    os << ",\n{\"name\":" << str(channel_names[static_cast<std::size_t>(c.channel)]) << ",\"ph\":\"C\",\"pid\":1" << buf;
-  }
+  for (const auto& c : counters)
+    os << ",\n{\"name\":" << str(channel_names[static_cast<std::size_t>(c.channel)]) << ",\"ph\":\"C\",\"pid\":1,\"ts\":" << us(c.at_ns)
+       << ",\"args\":{\"occupancy\":" << c.occupancy << "}}";
   if (truncated) {
-    double last = 0;
-    for (const auto& s : slices) last = std::max(last, s.end_us);
-    std::snprintf(buf, sizeof buf, "%.3f", last);
+    std::uint64_t last = 0;
+    for (const auto& s : slices) last = std::max(last, s.end_ns);
     os << ",\n{\"name\":\"trace truncated: event cap of " << cap << " reached\",\"ph\":\"i\",\"s\":\"g\",\"pid\":1,\"tid\":0,\"ts\":"
-       << buf << "}";
+       << us(last) << "}";
   }
   os << "\n]}\n";
 }

@@ -89,7 +89,7 @@ class ChannelBase {
   bool has_space() noexcept {
     const std::uint64_t t = tail_.load(std::memory_order_relaxed);
     if (t - head_cache_ < depth_) return true;
-    head_cache_ = head_.load(std::memory_order_acquire);
+    head_cache_ = head_.load(std::memory_order_seq_cst);
     return t - head_cache_ < depth_;
   }
   // Marks the end of the stream; the consumer drains what is left, then reads end-of-stream.
@@ -99,7 +99,7 @@ class ChannelBase {
   bool has_data() noexcept {
     const std::uint64_t h = head_.load(std::memory_order_relaxed);
     if (tail_cache_ != h) return true;
-    tail_cache_ = tail_.load(std::memory_order_acquire);
+    tail_cache_ = tail_.load(std::memory_order_seq_cst);
     return tail_cache_ != h;
   }
 
@@ -133,23 +133,23 @@ class ChannelBase {
     const Ticks now = now_ticks();
     area_p_ += static_cast<double>(t) * static_cast<double>(now - last_p_);
     last_p_ = now;
-    tail_.store(t + 1, std::memory_order_release);
+    // The seq_cst store and the seq_cst load of the flag below pair with park()'s seq_cst flag
+    // store and re-check (a Dekker handshake): one side always sees the other.
+    tail_.store(t + 1, ctx_->concurrent ? std::memory_order_seq_cst : std::memory_order_release);
     std::uint64_t occ = t + 1 - head_cache_;
     if (occ > high_water_) {
       head_cache_ = head_.load(std::memory_order_acquire);
       occ = t + 1 - head_cache_;
       if (occ > high_water_) high_water_ = static_cast<std::size_t>(occ);
     }
-    if (ctx_->concurrent) std::atomic_thread_fence(std::memory_order_seq_cst);
-    if (reader_waiting_.load(std::memory_order_relaxed)) notify_reader(occ, now);
+    if (reader_waiting_.load(std::memory_order_seq_cst)) notify_reader(occ, now);
   }
   void after_pop(std::uint64_t h) noexcept {
     const Ticks now = now_ticks();
     area_c_ += static_cast<double>(h) * static_cast<double>(now - last_c_);
     last_c_ = now;
-    head_.store(h + 1, std::memory_order_release);
-    if (ctx_->concurrent) std::atomic_thread_fence(std::memory_order_seq_cst);
-    if (writer_waiting_.load(std::memory_order_relaxed)) notify_writer(now);
+    head_.store(h + 1, ctx_->concurrent ? std::memory_order_seq_cst : std::memory_order_release);
+    if (writer_waiting_.load(std::memory_order_seq_cst)) notify_writer(now);
   }
   void notify_reader(std::uint64_t occupancy, Ticks now) noexcept;
   void notify_writer(Ticks now) noexcept;

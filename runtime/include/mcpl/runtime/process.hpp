@@ -207,6 +207,8 @@ class In final : public PortBase {
         if (c.has_data()) {
           value.emplace(c.pop());
           ++port->count_;
+        } else if (!c.closed()) {
+          throw ChannelError("internal: reader of '" + c.name() + "' resumed on an empty open channel");
         }
       }
       return std::move(value);
@@ -274,6 +276,7 @@ class Out final : public PortBase {
       if (written) return;
       Channel<T>& c = port->chan();
       c.check_cancelled();
+      if (!c.has_space()) throw ChannelError("internal: writer of '" + c.name() + "' resumed on a full channel");
       c.push(std::move(value));  // space is guaranteed: we were woken by the only consumer
     }
   };

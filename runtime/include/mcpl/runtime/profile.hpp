@@ -60,15 +60,16 @@ struct Profile {
 // process with its working and waiting slices, one counter track per channel with its
 // occupancy at every scheduling event.
 struct Trace {
+  // Times in nanoseconds since the start of the run.
   struct Slice {
     int process;
-    double begin_us, end_us;
+    std::uint64_t begin_ns, end_ns;
     int kind;  // 0 work, 1 wait on input, 2 wait on output
     int channel;
   };
   struct Counter {
     int channel;
-    double at_us;
+    std::uint64_t at_ns;
     std::uint32_t occupancy;
   };
   std::vector<std::string> process_names;

@@ -1,0 +1,8 @@
+mcpl_test(runtime_tests
+  channel_test.cpp
+  builder_test.cpp
+  determinism_test.cpp
+  deadlock_test.cpp
+  failure_test.cpp
+  profile_test.cpp)
+target_link_libraries(runtime_tests PRIVATE mcpl::runtime nlohmann_json::nlohmann_json)

@@ -1,0 +1,150 @@
+// Profiling counters on known rate mismatches, and the three export formats.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <map>
+#include <sstream>
+
+#include "test_processes.hpp"
+
+namespace mcpl::test {
+namespace {
+
+using std::chrono::microseconds;
+
+RunResult pair_run(microseconds produce, microseconds consume, int n, std::size_t depth, RunOptions o) {
+  GraphBuilder b("pair");
+  std::vector<std::int64_t> got;
+  auto& src = b.add<Counter<>>("producer", n, produce);
+  auto& dst = b.add<Collector<>>("consumer", &got, consume);
+  b.connect(src.out, dst.in, depth);
+  Graph g = std::move(b).build();
+  auto r = run(g, o);
+  EXPECT_EQ(got.size(), static_cast<std::size_t>(n));
+  return r;
+}
+
+RunOptions tbb2() {
+  RunOptions o;
+  o.executor = ExecutorKind::tbb;
+  o.threads = 2;
+  return o;
+}
+
+// Consumer three times slower: the producer (the fast side) waits on FULL for about 2/3 of the
+// run, the consumer (the slow side) works all the time and never starves.
+TEST(Profile, FastProducerWaitsOnAFullChannelSlowConsumerDoesNot) {
+  auto r = pair_run(microseconds(20), microseconds(60), 400, 4, tbb2());
+  ASSERT_TRUE(r.ok());
+  const auto& p = r.profile.process("producer");
+  const auto& c = r.profile.process("consumer");
+  const auto& ch = r.profile.channels.at(0);
+  EXPECT_NEAR(p.wait_out_share, 2.0 / 3.0, 0.12);
+  EXPECT_LT(p.wait_in_share, 0.01);
+  EXPECT_GT(c.work_share, 0.85);
+  EXPECT_LT(c.wait_in_share, 0.05);
+  EXPECT_NEAR(ch.full_share, p.wait_out_share, 1e-9);
+  EXPECT_LT(ch.empty_share, 0.05);
+  EXPECT_EQ(ch.high_water, 4u);
+  EXPECT_GT(ch.mean_occupancy, 2.5);
+  EXPECT_EQ(ch.tokens, 400u);
+}
+
+// Producer three times slower: now the consumer waits on EMPTY and the producer never blocks.
+TEST(Profile, FastConsumerWaitsOnAnEmptyChannelSlowProducerDoesNot) {
+  auto r = pair_run(microseconds(60), microseconds(20), 400, 4, tbb2());
+  ASSERT_TRUE(r.ok());
+  const auto& p = r.profile.process("producer");
+  const auto& c = r.profile.process("consumer");
+  const auto& ch = r.profile.channels.at(0);
+  EXPECT_NEAR(c.wait_in_share, 2.0 / 3.0, 0.12);
+  EXPECT_LT(p.wait_out_share, 0.02);
+  EXPECT_GT(p.work_share, 0.85);
+  EXPECT_NEAR(ch.empty_share, c.wait_in_share, 1e-9);
+  EXPECT_LT(ch.full_share, 0.02);
+  EXPECT_LT(ch.mean_occupancy, 1.0);
+}
+
+// On one thread the run time is the sum of both sides' work.
+TEST(Profile, SequentialWorkAddsUpToTheWallTime) {
+  RunOptions o;
+  auto r = pair_run(microseconds(20), microseconds(40), 200, 4, o);
+  double work = 0;
+  for (const auto& p : r.profile.processes) work += p.work_ns;
+  EXPECT_NEAR(work / r.profile.wall_ns, 1.0, 0.05);
+  EXPECT_GT(r.profile.wall_ns, 200 * 60e3 * 0.95);
+}
+
+TEST(Profile, JsonCarriesTheDocumentedKeys) {
+  auto r = pair_run(microseconds(0), microseconds(0), 1000, 8, RunOptions{});
+  const auto j = nlohmann::json::parse(r.profile.to_json());
+  EXPECT_EQ(j.at("schema"), "mcpl.profile/1");
+  EXPECT_EQ(j.at("executor"), "sequential");
+  ASSERT_EQ(j.at("channels").size(), 1u);
+  for (const char* k : {"name", "producer", "consumer", "type", "depth", "initial_depth", "tokens", "high_water", "mean_occupancy",
+                        "full_wait_ns", "empty_wait_ns", "full_share", "empty_share"})
+    EXPECT_TRUE(j["channels"][0].contains(k)) << k;
+  EXPECT_EQ(j["channels"][0]["tokens"], 1000);
+  ASSERT_EQ(j.at("processes").size(), 2u);
+  for (const char* k : {"name", "kind", "work_ns", "wait_in_ns", "wait_out_ns", "ready_ns", "slices", "work_share"})
+    EXPECT_TRUE(j["processes"][0].contains(k)) << k;
+}
+
+TEST(Profile, ChromeTraceHasATrackPerProcessACounterPerChannelAndNoOverlaps) {
+  RunOptions o = tbb2();
+  o.trace = true;
+  auto r = pair_run(microseconds(5), microseconds(15), 200, 4, o);
+  ASSERT_TRUE(r.trace);
+  std::ostringstream os;
+  r.trace->write_chrome(os);
+  const auto j = nlohmann::json::parse(os.str());
+  std::map<int, std::string> tracks;
+  std::map<int, std::vector<std::pair<double, double>>> slices;
+  int counters = 0;
+  for (const auto& e : j.at("traceEvents")) {
+    if (e["ph"] == "M" && e["name"] == "thread_name") tracks[e["tid"]] = e["args"]["name"];
+    if (e["ph"] == "X") slices[e["tid"]].push_back({e["ts"].get<double>(), e["ts"].get<double>() + e["dur"].get<double>()});
+    if (e["ph"] == "C") {
+      EXPECT_EQ(e["name"], "producer.out -> consumer.in");
+      ++counters;
+    }
+  }
+  EXPECT_EQ(tracks.size(), 2u);
+  EXPECT_GT(counters, 10);
+  for (auto& [tid, v] : slices) {
+    EXPECT_TRUE(tracks.count(tid));
+    std::sort(v.begin(), v.end());
+    for (std::size_t i = 1; i < v.size(); ++i) EXPECT_LE(v[i - 1].second, v[i].first + 1e-6) << "overlapping slices on track " << tid;
+  }
+  EXPECT_FALSE(j["otherData"]["truncated"].get<bool>());
+}
+
+TEST(Profile, TraceStopsAtItsCapAndSaysSo) {
+  RunOptions o;
+  o.trace = true;
+  o.trace_event_cap = 50;
+  auto r = pair_run(microseconds(0), microseconds(0), 5000, 2, o);
+  ASSERT_TRUE(r.trace);
+  EXPECT_TRUE(r.trace->truncated);
+  EXPECT_LE(r.trace->slices.size() + r.trace->counters.size(), 50u);
+  std::ostringstream os;
+  r.trace->write_chrome(os);
+  EXPECT_NE(os.str().find("trace truncated: event cap of 50 reached"), std::string::npos);
+  EXPECT_TRUE(nlohmann::json::accept(os.str()));
+}
+
+TEST(Profile, DotColoursABackpressuredChannelRed) {
+  auto r = pair_run(microseconds(5), microseconds(30), 150, 2, tbb2());
+  const std::string dot = r.profile.to_dot();
+  EXPECT_NE(dot.find("\"producer\" -> \"consumer\""), std::string::npos) << dot;
+  // Mostly full: the edge colour is on the red side (high red, low blue component).
+  const auto at = dot.find(", color=\"#");
+  ASSERT_NE(at, std::string::npos);
+  const std::string hex = dot.substr(at + 10, 6);
+  const int red = std::stoi(hex.substr(0, 2), nullptr, 16), blue = std::stoi(hex.substr(4, 2), nullptr, 16);
+  EXPECT_GT(red, blue + 60) << hex;
+}
+
+}  // namespace
+}  // namespace mcpl::test

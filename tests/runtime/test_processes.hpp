@@ -1,0 +1,74 @@
+#pragma once
+// Small processes the runtime tests build graphs from.
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "mcpl/runtime.hpp"
+
+namespace mcpl::test {
+
+// Busy-waits (does not sleep): the process keeps its thread, as real work would.
+inline void spin_for(std::chrono::nanoseconds d) {
+  const auto until = std::chrono::steady_clock::now() + d;
+  while (std::chrono::steady_clock::now() < until) {
+  }
+}
+
+template <class T = std::int64_t>
+struct Counter : Process {
+  Out<T> out{this, "out"};
+  std::int64_t n;
+  std::chrono::nanoseconds per_token{0};
+  explicit Counter(std::int64_t count, std::chrono::nanoseconds cost = {}) : n(count), per_token(cost) {}
+  Task run() override {
+    for (std::int64_t i = 0; i < n; ++i) {
+      if (per_token.count() > 0) spin_for(per_token);
+      co_await out.write(static_cast<T>(i));
+    }
+  }
+};
+
+template <class T = std::int64_t>
+struct Collector : Process {
+  In<T> in{this, "in"};
+  std::vector<T>* sink;
+  std::chrono::nanoseconds per_token{0};
+  explicit Collector(std::vector<T>* s, std::chrono::nanoseconds cost = {}) : sink(s), per_token(cost) {}
+  Task run() override {
+    while (auto v = co_await in.read()) {
+      if (per_token.count() > 0) spin_for(per_token);
+      sink->push_back(*v);
+    }
+  }
+};
+
+template <class T = std::int64_t>
+struct PassThrough : Process {
+  In<T> in{this, "in"};
+  Out<T> out{this, "out"};
+  Task run() override {
+    while (auto v = co_await in.read()) co_await out.write(std::move(*v));
+  }
+};
+
+// The executors every behaviour is checked on.
+struct ExecCase {
+  ExecutorKind kind;
+  int threads;
+  std::string label() const { return kind == ExecutorKind::sequential ? "sequential" : "tbb" + std::to_string(threads); }
+  RunOptions options() const {
+    RunOptions o;
+    o.executor = kind;
+    o.threads = threads;
+    return o;
+  }
+};
+inline std::vector<ExecCase> all_executors() {
+  return {{ExecutorKind::sequential, 1}, {ExecutorKind::tbb, 1}, {ExecutorKind::tbb, 2}, {ExecutorKind::tbb, 4}};
+}
+inline std::string exec_name(const testing::TestParamInfo<ExecCase>& i) { return i.param.label(); }
+
+}  // namespace mcpl::test
