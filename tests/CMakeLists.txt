@@ -1,10 +1,13 @@
 # One GoogleTest executable per folder of the project.
+# mcpl_test(name [SERIAL] sources...): SERIAL for tests that measure time and need the cores
+# to themselves (ctest then runs them alone).
 function(mcpl_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(T "SERIAL" "" "" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main)
   mcpl_warnings(${name})
   # Tests are discovered at build time so ctest lists every case by name.
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RUN_SERIAL ${T_SERIAL})
 endfunction()
 
 add_subdirectory(runtime)

@@ -3,6 +3,9 @@ mcpl_test(runtime_tests
   builder_test.cpp
   determinism_test.cpp
   deadlock_test.cpp
-  failure_test.cpp
-  profile_test.cpp)
-target_link_libraries(runtime_tests PRIVATE mcpl::runtime nlohmann_json::nlohmann_json)
+  failure_test.cpp)
+target_link_libraries(runtime_tests PRIVATE mcpl::runtime)
+
+# The profile tests check stall shares against a known rate mismatch: they run alone.
+mcpl_test(runtime_profile_tests SERIAL profile_test.cpp)
+target_link_libraries(runtime_profile_tests PRIVATE mcpl::runtime nlohmann_json::nlohmann_json)

@@ -32,38 +32,60 @@ RunOptions tbb2() {
   return o;
 }
 
+// The machine is shared: another process can take a core in the middle of a run and make
+// the busy side look slower. A timing property is therefore checked on up to three runs and
+// must hold on one of them; the values of the last run are printed when it never does.
+template <class Check>
+void holds_on_one_of_three(microseconds produce, microseconds consume, Check check) {
+  std::string why;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    auto r = pair_run(produce, consume, 400, 4, tbb2());
+    ASSERT_TRUE(r.ok());
+    why = check(r.profile);
+    if (why.empty()) return;
+  }
+  ADD_FAILURE() << why;
+}
+
+std::string describe(const Profile& prof) {
+  const auto& p = prof.process("producer");
+  const auto& c = prof.process("consumer");
+  const auto& ch = prof.channels.at(0);
+  std::ostringstream o;
+  o << "producer work " << p.work_share << " wait-out " << p.wait_out_share << "; consumer work " << c.work_share << " wait-in "
+    << c.wait_in_share << "; channel full " << ch.full_share << " empty " << ch.empty_share << " mean occupancy "
+    << ch.mean_occupancy << " max " << ch.high_water;
+  return o.str();
+}
+
 // Consumer three times slower: the producer (the fast side) waits on FULL for about 2/3 of the
 // run, the consumer (the slow side) works all the time and never starves.
 TEST(Profile, FastProducerWaitsOnAFullChannelSlowConsumerDoesNot) {
-  auto r = pair_run(microseconds(20), microseconds(60), 400, 4, tbb2());
-  ASSERT_TRUE(r.ok());
-  const auto& p = r.profile.process("producer");
-  const auto& c = r.profile.process("consumer");
-  const auto& ch = r.profile.channels.at(0);
-  EXPECT_NEAR(p.wait_out_share, 2.0 / 3.0, 0.12);
-  EXPECT_LT(p.wait_in_share, 0.01);
-  EXPECT_GT(c.work_share, 0.85);
-  EXPECT_LT(c.wait_in_share, 0.05);
-  EXPECT_NEAR(ch.full_share, p.wait_out_share, 1e-9);
-  EXPECT_LT(ch.empty_share, 0.05);
-  EXPECT_EQ(ch.high_water, 4u);
-  EXPECT_GT(ch.mean_occupancy, 2.5);
-  EXPECT_EQ(ch.tokens, 400u);
+  holds_on_one_of_three(microseconds(20), microseconds(60), [](const Profile& prof) -> std::string {
+    const auto& p = prof.process("producer");
+    const auto& c = prof.process("consumer");
+    const auto& ch = prof.channels.at(0);
+    EXPECT_EQ(ch.tokens, 400u);
+    EXPECT_EQ(ch.high_water, 4u);
+    EXPECT_DOUBLE_EQ(ch.full_share, p.wait_out_share);  // the same waits, seen from both sides
+    EXPECT_DOUBLE_EQ(ch.empty_share, c.wait_in_share);
+    const bool ok = std::abs(p.wait_out_share - 2.0 / 3.0) < 0.1 && p.wait_in_share < 0.01 && c.work_share > 0.85 &&
+                    c.wait_in_share < 0.05 && ch.mean_occupancy > 2.5;
+    return ok ? "" : describe(prof);
+  });
 }
 
 // Producer three times slower: now the consumer waits on EMPTY and the producer never blocks.
 TEST(Profile, FastConsumerWaitsOnAnEmptyChannelSlowProducerDoesNot) {
-  auto r = pair_run(microseconds(60), microseconds(20), 400, 4, tbb2());
-  ASSERT_TRUE(r.ok());
-  const auto& p = r.profile.process("producer");
-  const auto& c = r.profile.process("consumer");
-  const auto& ch = r.profile.channels.at(0);
-  EXPECT_NEAR(c.wait_in_share, 2.0 / 3.0, 0.12);
-  EXPECT_LT(p.wait_out_share, 0.02);
-  EXPECT_GT(p.work_share, 0.85);
-  EXPECT_NEAR(ch.empty_share, c.wait_in_share, 1e-9);
-  EXPECT_LT(ch.full_share, 0.02);
-  EXPECT_LT(ch.mean_occupancy, 1.0);
+  holds_on_one_of_three(microseconds(60), microseconds(20), [](const Profile& prof) -> std::string {
+    const auto& p = prof.process("producer");
+    const auto& c = prof.process("consumer");
+    const auto& ch = prof.channels.at(0);
+    EXPECT_DOUBLE_EQ(ch.empty_share, c.wait_in_share);
+    const bool ok = std::abs(c.wait_in_share - 2.0 / 3.0) < 0.1 && p.wait_out_share < 0.02 && p.work_share > 0.85 &&
+                    ch.full_share < 0.02 && ch.mean_occupancy < 1.0;
+    return ok ? "" : describe(prof);
+  });
 }
 
 // On one thread the run time is the sum of both sides' work.

@@ -1,0 +1,19 @@
+#pragma once
+// Each subcommand registers its options on the CLI11 app and returns the function that runs it.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace mcpl::cli {
+
+using Command = std::function<int()>;
+
+void add_example(CLI::App& app, Command& selected);
+
+// Exit codes shared by every subcommand.
+inline constexpr int kOk = 0;
+inline constexpr int kError = 1;     // bad input, failed run
+inline constexpr int kUsage = 2;     // command line not understood
+inline constexpr int kDeadlock = 3;  // the graph deadlocked
+
+}  // namespace mcpl::cli

@@ -1,0 +1,43 @@
+// mcpl: the command-line front end of the Monte-Carlo Perception Library.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "mcpl/commands.hpp"
+#include "mcpl/runtime.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"mcpl: Monte-Carlo Perception Library, a Kahn-process-network dataflow runtime for robot perception\n"
+               "that runs on oneTBB, profiles every channel, and mirrors the FPGA's streams."};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "Print help for every subcommand");
+  mcpl::cli::Command selected;
+
+  app.add_subcommand("version", "Print the version")->callback([&] {
+    selected = [] {
+      std::cout << "mcpl " << MCPL_VERSION << "\n";
+      return mcpl::cli::kOk;
+    };
+  });
+  mcpl::cli::add_example(app, selected);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "mcpl: error: " << e.what() << "\n(run 'mcpl --help' for the commands and their options)\n";
+    return mcpl::cli::kUsage;
+  }
+  try {
+    return selected ? selected() : mcpl::cli::kOk;
+  } catch (const mcpl::DeadlockError& e) {
+    std::cerr << "mcpl: error: " << e.what() << "\n";
+    return mcpl::cli::kDeadlock;
+  } catch (const std::exception& e) {
+    std::cerr << "mcpl: error: " << e.what() << "\n";
+    return mcpl::cli::kError;
+  }
+}

@@ -1,0 +1,66 @@
+#include "mcpl/output.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+namespace mcpl::cli {
+
+namespace fs = std::filesystem;
+
+void write_file(const std::string& path, const std::string& text) {
+  const fs::path p(path);
+  std::error_code ec;
+  if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
+  std::ofstream f(p, std::ios::binary);
+  if (!f) throw std::runtime_error("cannot write '" + path + "'");
+  f << text;
+  if (!f.flush()) throw std::runtime_error("error while writing '" + path + "'");
+}
+
+namespace {
+std::string shell_quote(const std::string& s) {
+  std::string o = "'";
+  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return o + "'";
+}
+}  // namespace
+
+bool render_svg(const std::string& dot_path, const std::string& svg_path) {
+  if (std::system("command -v dot >/dev/null 2>&1") != 0) {
+    std::cerr << "mcpl: note: Graphviz 'dot' is not installed; wrote " << dot_path << " but no SVG\n";
+    return false;
+  }
+  const std::string cmd = "dot -Tsvg " + shell_quote(dot_path) + " -o " + shell_quote(svg_path);
+  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("Graphviz failed to render '" + dot_path + "'");
+  return true;
+}
+
+void write_artefacts(const RunResult& r, const std::string& profile_json, const std::string& trace_json, const std::string& dot,
+                     const std::string& svg) {
+  if (!profile_json.empty()) {
+    write_file(profile_json, r.profile.to_json());
+    std::cerr << "mcpl: profile written to " << profile_json << "\n";
+  }
+  if (!trace_json.empty() && r.trace) {
+    std::ostringstream os;
+    r.trace->write_chrome(os);
+    write_file(trace_json, os.str());
+    std::cerr << "mcpl: trace written to " << trace_json << " (open it in https://ui.perfetto.dev or chrome://tracing)\n";
+    if (r.trace->truncated)
+      std::cerr << "mcpl: note: the trace reached its cap of " << r.trace->cap
+                << " events and stops there; raise it with --trace-cap\n";
+  }
+  std::string dot_path = dot;
+  if (dot_path.empty() && !svg.empty()) dot_path = svg + ".dot";
+  if (!dot_path.empty()) {
+    write_file(dot_path, r.profile.to_dot());
+    if (!dot.empty()) std::cerr << "mcpl: graph written to " << dot_path << "\n";
+  }
+  if (!svg.empty() && render_svg(dot_path, svg)) std::cerr << "mcpl: graph picture written to " << svg << "\n";
+}
+
+}  // namespace mcpl::cli

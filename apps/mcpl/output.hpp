@@ -1,0 +1,18 @@
+#pragma once
+// Writing run artefacts: the profile (JSON), the Chrome trace, the Graphviz file and its SVG.
+#include <string>
+
+#include "mcpl/runtime.hpp"
+
+namespace mcpl::cli {
+
+// Writes text to a file, creating parent folders; throws with the path on failure.
+void write_file(const std::string& path, const std::string& text);
+// Renders a .dot file to SVG with Graphviz's dot; returns false (and says why on stderr) if
+// Graphviz is not installed.
+bool render_svg(const std::string& dot_path, const std::string& svg_path);
+// Writes what was asked for; the paths may be empty.
+void write_artefacts(const RunResult& r, const std::string& profile_json, const std::string& trace_json, const std::string& dot,
+                     const std::string& svg);
+
+}  // namespace mcpl::cli

@@ -1,0 +1,5 @@
+add_library(mcpl_graph_example tracking.cpp)
+add_library(mcpl::graph_example ALIAS mcpl_graph_example)
+target_include_directories(mcpl_graph_example PUBLIC ${CMAKE_SOURCE_DIR}/graphs)
+target_link_libraries(mcpl_graph_example PUBLIC mcpl::runtime)
+mcpl_warnings(mcpl_graph_example)
