@@ -22,6 +22,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -65,6 +66,23 @@ inline void do_not_optimize(const T& v) {
 
 double ns_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::nano>(b - a).count();
+}
+
+// CPU time of the calling thread: compared with the wall time of a run it tells whether the
+// thread was descheduled (a shared machine), which the wall time alone cannot.
+double thread_cpu_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e9 + static_cast<double>(ts.tv_nsec);
+}
+
+double loadavg_1m() {
+  double l = -1;
+  if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &l) != 1) l = -1;
+    std::fclose(f);
+  }
+  return l;
 }
 
 class BenchError : public std::runtime_error {
@@ -140,20 +158,30 @@ const Exec kTbb1{"tbb_1t", mcpl::ExecutorKind::tbb, 1};
 const Exec kTbb2{"tbb_2t", mcpl::ExecutorKind::tbb, 2};
 
 struct Sample {
-  double ns = 0;
+  double ns = 0;      // wall time of the run
+  double cpu_ns = 0;  // CPU time of the calling thread meanwhile
   mcpl::Profile profile;
 };
 
 // The repetitions of one measurement.
 struct Series {
   std::vector<double> ns;
-  std::vector<mcpl::Profile> profiles;  // empty for the plain loops
+  std::vector<double> cpu_ns;
+  std::vector<mcpl::Profile> profiles;  // one per run; empty for the plain loops
 
-  void add(Sample s) {
+  void add(Sample s, bool with_profile = true) {
     ns.push_back(s.ns);
-    profiles.push_back(std::move(s.profile));
+    cpu_ns.push_back(s.cpu_ns);
+    if (with_profile) profiles.push_back(std::move(s.profile));
   }
-  void add(double t) { ns.push_back(t); }
+  // Median share of the wall time the calling thread was on a CPU (about 1 when undisturbed,
+  // for runs the calling thread does alone: the plain loops, sequential, tbb with 1 thread).
+  double cpu_share() const {
+    std::vector<double> v;
+    for (std::size_t i = 0; i < ns.size(); ++i) v.push_back(ns[i] > 0 ? cpu_ns[i] / ns[i] : 0.0);
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[(v.size() - 1) / 2];
+  }
   // Index of the median run (the lower middle one for an even count).
   std::size_t median_index() const {
     std::vector<std::size_t> idx(ns.size());
@@ -175,11 +203,13 @@ struct Series {
 // Runs a built graph; only the run() call is timed.
 Sample timed_run(mcpl::Graph& g, const Exec& e, const std::string& what) {
   const mcpl::RunOptions o = e.options();
+  const double c0 = thread_cpu_ns();
   const auto t0 = Clock::now();
   mcpl::RunResult r = mcpl::run(g, o);
   const auto t1 = Clock::now();
+  const double c1 = thread_cpu_ns();
   require(r.ok(), what + " on " + e.key + " deadlocked: " + (r.deadlock ? r.deadlock->message : std::string()));
-  return {ns_between(t0, t1), std::move(r.profile)};
+  return {ns_between(t0, t1), c1 - c0, std::move(r.profile)};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -220,7 +250,8 @@ Sample chain_once(const Exec& e, u64 n, u64 stage_iters, std::size_t depth, u64 
 }
 
 // The plain loop: the same per-token work as a chain of `stages` stages, without the runtime.
-double loop_once(u64 n, u64 stage_iters, int stages, u64& sum_out) {
+Sample loop_once(u64 n, u64 stage_iters, int stages, u64& sum_out) {
+  const double c0 = thread_cpu_ns();
   const auto t0 = Clock::now();
   u64 sum = 0;
   for (u64 i = 0; i < n; ++i) {
@@ -230,8 +261,9 @@ double loop_once(u64 n, u64 stage_iters, int stages, u64& sum_out) {
   }
   do_not_optimize(sum);
   const auto t1 = Clock::now();
+  const double c1 = thread_cpu_ns();
   sum_out = sum;
-  return ns_between(t0, t1);
+  return {ns_between(t0, t1), c1 - c0, {}};
 }
 
 Sample replicated_once(const Exec& e, u64 n, std::size_t k, u64 iters, std::size_t depth, u64 expected_sum) {
@@ -341,6 +373,13 @@ u64 total_slices(const mcpl::Profile& p) {
   for (const auto& q : p.processes) s += q.slices;
   return s;
 }
+// Achieved parallelism: the processes' summed working time over the wall time (at most the
+// thread count; about 1 when a second thread never joined).
+double parallelism(const mcpl::Profile& p) {
+  double w = 0;
+  for (const auto& q : p.processes) w += q.work_ns;
+  return p.wall_ns > 0 ? w / p.wall_ns : 0.0;
+}
 double total_ready_ns(const mcpl::Profile& p) {
   double r = 0;
   for (const auto& q : p.processes) r += q.ready_ns;
@@ -355,7 +394,11 @@ json series_json(const Series& s, u64 tokens) {
   j["max_ns"] = std::llround(s.max());
   j["runs_ns"] = json::array();
   for (double t : s.ns) j["runs_ns"].push_back(std::llround(t));
-  if (!s.profiles.empty()) j["profile_of_median_run"] = summarize(s.median_profile());
+  j["caller_cpu_share"] = std::round(s.cpu_share() * 1000) / 1000;
+  if (!s.profiles.empty()) {
+    j["parallelism_of_median_run"] = std::round(parallelism(s.median_profile()) * 1000) / 1000;
+    j["profile_of_median_run"] = summarize(s.median_profile());
+  }
   return j;
 }
 
@@ -376,6 +419,11 @@ int bench(const Options& opt) {
   std::vector<std::pair<std::string, const mcpl::Profile*>> profiles_to_print;
   std::vector<Series> keep;  // owns the series whose profiles are printed
   keep.reserve(64);
+  // Single-thread measurements (the calling thread does all the work) and the share of their
+  // wall time that thread was on a CPU: well below 1 means the machine was busy elsewhere.
+  std::vector<std::pair<std::string, double>> solo_cpu;
+  const double load_start = loadavg_1m();
+  double work_inflation_2t = 1.0;
 
   // One-time costs out of the way: the TSC calibration (20 ms) and the TBB worker threads.
   (void)mcpl::ns_per_tick();
@@ -407,7 +455,7 @@ int bench(const Options& opt) {
   // ---- 1. hand-off ------------------------------------------------------------------------
   table.push_back("");
   table.push_back("1. hand-off: producer -> consumer, std::uint64_t tokens, consumer sums (checked)");
-  table.push_back("  executor     depth      tokens   ns/token    min..max ns   tokens/s   slices  tok/slice  ready ns/slice");
+  table.push_back("  executor     depth      tokens   ns/token    min..max ns   tokens/s   slices  tok/slice  ready ns/slice  cpu%   par");
   const std::size_t depths[] = {64, 2, 1024};
   for (const Exec& e : {kSequential, kTbb1, kTbb2}) {
     for (std::size_t depth : depths) {
@@ -424,12 +472,13 @@ int bench(const Options& opt) {
       const mcpl::Profile& p = s.median_profile();
       const u64 consumer_slices = p.process("consumer").slices;
       const u64 slices = total_slices(p);
-      std::snprintf(line, sizeof line, "  %-11s %6zu %11llu %10.1f %7.1f..%-7.1f %9.2fM %8llu %10.1f %15.0f", e.key.c_str(),
+      std::snprintf(line, sizeof line, "  %-11s %6zu %11llu %10.1f %7.1f..%-7.1f %9.2fM %8llu %10.1f %15.0f %5.0f %5.2f", e.key.c_str(),
                     depth, static_cast<unsigned long long>(n), per, s.min() / static_cast<double>(n),
                     s.max() / static_cast<double>(n), 1e3 / per, static_cast<unsigned long long>(slices),
                     consumer_slices ? static_cast<double>(n) / static_cast<double>(consumer_slices) : 0.0,
-                    slices ? total_ready_ns(p) / static_cast<double>(slices) : 0.0);
+                    slices ? total_ready_ns(p) / static_cast<double>(slices) : 0.0, s.cpu_share() * 100, parallelism(p));
       table.push_back(line);
+      if (e.threads == 1) solo_cpu.emplace_back("hand-off " + e.key + " depth " + std::to_string(depth), s.cpu_share());
       keep.push_back(std::move(s));
       profiles_to_print.emplace_back("hand-off " + e.key + " depth " + std::to_string(depth), &keep.back().median_profile());
     }
@@ -451,7 +500,7 @@ int bench(const Options& opt) {
     Series loop, seq, tbb1;
     for (int r = 0; r < R; ++r) {  // interleaved, so that drift on a shared machine hits all three
       u64 sum = 0;
-      loop.add(loop_once(n, stage_iters, kChainStages, sum));
+      loop.add(loop_once(n, stage_iters, kChainStages, sum), false);
       require(sum == expected, "plain loop: non-deterministic sum");
       seq.add(chain_once(kSequential, n, stage_iters, 64, expected));
       tbb1.add(chain_once(kTbb1, n, stage_iters, 64, expected));
@@ -465,15 +514,17 @@ int bench(const Options& opt) {
     details["chain8_loop"] = series_json(loop, n);
     details["chain8_sequential"] = series_json(seq, n);
     details["chain8_tbb_1t"] = series_json(tbb1, n);
-    table.push_back("  run                tokens   us/token   spread  overhead vs loop   slices  ready ns/slice");
+    table.push_back("  run                tokens   us/token   spread  overhead vs loop   slices  ready ns/slice  cpu%");
     auto row = [&](const char* name, const Series& s, bool has_profile) {
       const double tok = s.median() / static_cast<double>(n);
       const u64 slices = has_profile ? total_slices(s.median_profile()) : 0;
       const double ready = has_profile && slices ? total_ready_ns(s.median_profile()) / static_cast<double>(slices) : 0.0;
-      std::snprintf(line, sizeof line, "  %-15s %9llu %10.3f %7.1f%% %16s %8s %15s", name, static_cast<unsigned long long>(n),
+      std::snprintf(line, sizeof line, "  %-15s %9llu %10.3f %7.1f%% %16s %8s %15s %5.0f", name, static_cast<unsigned long long>(n),
                     tok / 1e3, spread_pct(s), has_profile ? fmt("%+.2f %%", (s.median() / loop.median() - 1.0) * 100.0).c_str() : "-",
-                    has_profile ? std::to_string(slices).c_str() : "-", has_profile ? fmt("%.0f", ready).c_str() : "-");
+                    has_profile ? std::to_string(slices).c_str() : "-", has_profile ? fmt("%.0f", ready).c_str() : "-",
+                    s.cpu_share() * 100);
       table.push_back(line);
+      solo_cpu.emplace_back(std::string("chain8 10us ") + name, s.cpu_share());
     };
     row("plain loop", loop, false);
     row("sequential", seq, true);
@@ -484,7 +535,7 @@ int bench(const Options& opt) {
     profiles_to_print.emplace_back("chain8 10us tbb_1t", &keep.back().median_profile());
   }
   {
-    table.push_back("  zero-work chain     tokens   ns/token/stage   min..max     slices  tok/slice(sink)");
+    table.push_back("  zero-work chain     tokens   ns/token/stage   min..max     slices  tok/slice(sink)  cpu%   par");
     for (const Exec& e : {kSequential, kTbb1, kTbb2}) {
       const u64 pilot_n = sz.handoff_pilot / 5;
       const Sample pilot = chain_once(e, pilot_n, 0, 64, triangular(pilot_n));
@@ -497,11 +548,13 @@ int bench(const Options& opt) {
       details["chain8_zero_work_" + e.key] = series_json(s, n);
       const mcpl::Profile& p = s.median_profile();
       const u64 sink_slices = p.process("sink").slices;
-      std::snprintf(line, sizeof line, "  %-15s %11llu %16.1f %6.1f..%-7.1f %8llu %16.1f", e.key.c_str(),
+      std::snprintf(line, sizeof line, "  %-15s %11llu %16.1f %6.1f..%-7.1f %8llu %16.1f %5.0f %5.2f", e.key.c_str(),
                     static_cast<unsigned long long>(n), per, s.min() / div, s.max() / div,
                     static_cast<unsigned long long>(total_slices(p)),
-                    sink_slices ? static_cast<double>(n) / static_cast<double>(sink_slices) : 0.0);
+                    sink_slices ? static_cast<double>(n) / static_cast<double>(sink_slices) : 0.0, s.cpu_share() * 100,
+                    parallelism(p));
       table.push_back(line);
+      if (e.threads == 1) solo_cpu.emplace_back("chain8 zero-work " + e.key, s.cpu_share());
       keep.push_back(std::move(s));
       profiles_to_print.emplace_back("chain8 zero-work " + e.key, &keep.back().median_profile());
     }
@@ -522,7 +575,7 @@ int bench(const Options& opt) {
     Series loop, k2_1t, k2_2t, k1_2t, k1_1t;
     for (int r = 0; r < R; ++r) {
       u64 sum = 0;
-      loop.add(loop_once(n, iters_50us, 1, sum));
+      loop.add(loop_once(n, iters_50us, 1, sum), false);
       require(sum == expected, "plain loop: non-deterministic sum");
       k2_1t.add(replicated_once(kTbb1, n, 2, iters_50us, 64, expected));
       k2_2t.add(replicated_once(kTbb2, n, 2, iters_50us, 64, expected));
@@ -542,17 +595,35 @@ int bench(const Options& opt) {
     details["replicated_k2_tbb_2t"] = series_json(k2_2t, n);
     details["single_stage_k1_tbb_2t"] = series_json(k1_2t, n);
     details["single_stage_k1_tbb_1t"] = series_json(k1_1t, n);
-    table.push_back("  run                    tokens    time ms   spread   speedup vs k=2 1t   vs loop");
-    auto row = [&](const char* name, const Series& s) {
-      std::snprintf(line, sizeof line, "  %-20s %8llu %10.2f %7.1f%% %19.3f %9.3f", name, static_cast<unsigned long long>(n),
-                    s.median() / 1e6, spread_pct(s), k2_1t.median() / s.median(), loop.median() / s.median());
+    table.push_back("  run                    tokens    time ms   spread   speedup vs k=2 1t   vs loop  cpu%   par");
+    auto row = [&](const char* name, const Series& s, bool solo) {
+      std::snprintf(line, sizeof line, "  %-20s %8llu %10.2f %7.1f%% %19.3f %9.3f %5.0f %5s", name, static_cast<unsigned long long>(n),
+                    s.median() / 1e6, spread_pct(s), k2_1t.median() / s.median(), loop.median() / s.median(),
+                    s.cpu_share() * 100, s.profiles.empty() ? "-" : fmt("%.2f", parallelism(s.median_profile())).c_str());
       table.push_back(line);
+      if (solo) solo_cpu.emplace_back(std::string("replicated ") + name, s.cpu_share());
     };
-    row("plain loop", loop);
-    row("k=1 tbb_1t", k1_1t);
-    row("k=1 tbb_2t", k1_2t);
-    row("k=2 tbb_1t", k2_1t);
-    row("k=2 tbb_2t", k2_2t);
+    row("plain loop", loop, true);
+    row("k=1 tbb_1t", k1_1t, true);
+    row("k=1 tbb_2t", k1_2t, false);
+    row("k=2 tbb_1t", k2_1t, true);
+    row("k=2 tbb_2t", k2_2t, false);
+    // The replicas' summed working time over the plain loop's time: about 1 when the replicas
+    // had their cores to themselves; well above 1 when another program took a share of them
+    // (a slice's time is wall time, so a preempted replica looks like a slow one).
+    auto inflation = [&](const Series& s) {
+      double w = 0;
+      for (const auto& q : s.median_profile().processes)
+        if (q.name == "work" || (q.name.rfind("work/", 0) == 0 && q.name != "work/distribute" && q.name != "work/collect"))
+          w += q.work_ns;
+      return w / loop.median();
+    };
+    work_inflation_2t = inflation(k2_2t);
+    out["replicated_work_inflation_tbb_1t"] = inflation(k2_1t);
+    out["replicated_work_inflation_tbb_2t"] = work_inflation_2t;
+    std::snprintf(line, sizeof line, "  replicas' work / loop time: %.3f on tbb_1t, %.3f on tbb_2t (1.0 = undisturbed)", inflation(k2_1t),
+                  work_inflation_2t);
+    table.push_back(line);
     {
       const mcpl::Profile& p = k2_2t.median_profile();
       table.push_back("  k=2 tbb_2t median run, per process: work ms / ready ms / wait-in ms / wait-out ms / slices");
@@ -568,6 +639,31 @@ int bench(const Options& opt) {
     profiles_to_print.emplace_back("replicated k=2 tbb_2t", &keep.back().median_profile());
     keep.push_back(std::move(k1_2t));
     profiles_to_print.emplace_back("single stage k=1 tbb_2t", &keep.back().median_profile());
+  }
+
+  // ---- noise ------------------------------------------------------------------------------
+  {
+    const double load_end = loadavg_1m();
+    auto worst = std::min_element(solo_cpu.begin(), solo_cpu.end(),
+                                  [](const auto& a, const auto& b) { return a.second < b.second; });
+    json nj;
+    nj["loadavg_1m_start"] = load_start;
+    nj["loadavg_1m_end"] = load_end;
+    nj["min_solo_cpu_share"] = worst != solo_cpu.end() ? worst->second : 1.0;
+    nj["min_solo_cpu_share_at"] = worst != solo_cpu.end() ? worst->first : std::string();
+    nj["replicated_work_inflation_tbb_2t"] = work_inflation_2t;
+    const bool noisy = (worst != solo_cpu.end() && worst->second < 0.9) || work_inflation_2t > 1.15;
+    nj["noisy"] = noisy;
+    out["noise"] = nj;
+    table.push_back("");
+    std::snprintf(line, sizeof line, "noise: load average %.2f at start, %.2f at end; lowest cpu%% of a single-thread run %.0f%% (%s)",
+                  load_start, load_end, worst != solo_cpu.end() ? worst->second * 100 : 100.0,
+                  worst != solo_cpu.end() ? worst->first.c_str() : "-");
+    table.push_back(line);
+    if (noisy)
+      table.push_back("  NOISY: another program took CPU time during the run (cpu% < 90 or replicas' work > 1.15 x loop): timings are inflated");
+    table.push_back("  (cpu% = CPU time of the calling thread / wall time of the run, median over repeats;");
+    table.push_back("   par = summed process working time / wall time of the median run, from RunResult::profile)");
   }
 
   // ---- targets ------------------------------------------------------------------------------

@@ -1,6 +1,7 @@
 // mcpl example: runs the example tracking graph and prints its profile.
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 
@@ -18,7 +19,7 @@ struct ExampleOptions {
   std::uint64_t seed = 1;
   bool json = false;
   bool grow = false;
-  std::size_t trace_cap = 1'000'000;
+  std::size_t trace_cap = RunOptions{}.trace_event_cap;
   std::string profile, trace, dot, svg;
 };
 
@@ -57,7 +58,7 @@ int run_example(const ExampleOptions& o) {
   for (const auto& gch : r.grown)
     std::cout << "grown: " << gch.channel << " from depth " << gch.initial_depth << " to " << gch.needed_depth << "\n";
   std::cout << std::fixed << std::setprecision(4) << "tracking RMSE over " << result.estimate_x.size() << " frames: " << result.rmse
-            << " (measurement noise " << o.cfg.measurement_sigma << ")\n"
+            << " (the raw measurements: " << o.cfg.measurement_sigma * std::sqrt(2.0) << ")\n"
             << "output hash: " << std::hex << result.output_hash << std::dec << "\n";
   return kOk;
 }

@@ -137,9 +137,10 @@ std::string Profile::to_dot() const {
     << "  label=\"" << dot_escape(graph) << " on " << executor << ", wall " << ms(wall_ns)
     << " ms; edge colour: red = producer stalled on FULL, blue = consumer starved on EMPTY\";\n";
   for (const auto& p : processes) {
-    char lab[256];
-    std::snprintf(lab, sizeof lab, "%s\\n%s\\nwork %.0f%%  in %.0f%%  out %.0f%%", dot_escape(p.name).c_str(),
-                  dot_escape(p.kind).c_str(), 100 * p.work_share, 100 * p.wait_in_share, 100 * p.wait_out_share);
+    char lab[320];
+    const std::string title = p.kind == p.name ? dot_escape(p.name) : dot_escape(p.name) + "\\n(" + dot_escape(p.kind) + ")";
+    std::snprintf(lab, sizeof lab, "%s\\nwork %.0f%%  in %.0f%%  out %.0f%%", title.c_str(), 100 * p.work_share,
+                  100 * p.wait_in_share, 100 * p.wait_out_share);
     o << "  \"" << dot_escape(p.name) << "\" [label=\"" << lab << "\", fillcolor=\"" << shade(p.work_share, 255, 200, 80)
       << "\"];\n";
   }

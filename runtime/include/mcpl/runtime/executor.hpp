@@ -25,7 +25,7 @@ struct RunOptions {
   bool grow_full_channels = false;
   std::size_t max_grown_depth = std::size_t{1} << 20;
   bool trace = false;
-  std::size_t trace_event_cap = 1'000'000;
+  std::size_t trace_event_cap = 400'000;  // about 40 MB of JSON
   double max_defer_us = 20;  // longest a wake may wait to batch hand-offs (TBB only)
 };
 
