@@ -11,7 +11,15 @@
 //      on tbb with 1 and with 2 threads; speedup = time(1t) / time(2t).
 //
 // Every graph runs once, so each repetition builds a fresh one; only the run() call is timed
-// (std::chrono::steady_clock). The reported value is the median over --repeat runs.
+// (std::chrono::steady_clock). The reported value is the median over --repeat runs. Every
+// measurement is checked (sums) and comes with the runtime's profile of its median run
+// (slices, ready time, achieved parallelism).
+//
+// The machine may be shared, so the harness also says how disturbed a run was: the CPU time of
+// the calling thread against the wall time of single-thread runs, the CPUs other programs kept
+// busy during each section (/proc/stat minus this process), and the replicas' summed work time
+// against the plain loop's. "noise.noisy" in the JSON (NOISY in the table) flags a run whose
+// timings should not be trusted; the targets are still evaluated.
 //
 // Usage: runtime_bench [--json] [--quick] [--repeat N] [--profile]
 //   --json     print exactly one JSON object on stdout (the table otherwise)
@@ -22,9 +30,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <exception>
 #include <iostream>
 #include <limits>
@@ -33,6 +41,8 @@
 #include <thread>
 #include <utility>
 #include <vector>
+
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -74,6 +84,44 @@ double thread_cpu_ns() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) * 1e9 + static_cast<double>(ts.tv_nsec);
+}
+
+// CPU time used machine-wide (from /proc/stat) and by this process, to tell how much of the
+// machine other programs took while a section ran.
+struct CpuSnapshot {
+  double machine_busy_s = -1;  // negative: /proc/stat unreadable
+  double own_s = 0;
+  Clock::time_point at;
+};
+
+CpuSnapshot cpu_snapshot() {
+  CpuSnapshot c;
+  c.at = Clock::now();
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  c.own_s = static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+  if (std::FILE* f = std::fopen("/proc/stat", "r")) {
+    unsigned long long v[8] = {};
+    if (std::fscanf(f, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6],
+                    &v[7]) == 8) {
+      // user nice system idle iowait irq softirq steal: all but idle and iowait are busy
+      // (steal too: the hypervisor gave the CPU to someone else).
+      const unsigned long long busy = v[0] + v[1] + v[2] + v[5] + v[6] + v[7];
+      const long hz = sysconf(_SC_CLK_TCK);
+      c.machine_busy_s = static_cast<double>(busy) / static_cast<double>(hz > 0 ? hz : 100);
+    }
+    std::fclose(f);
+  }
+  return c;
+}
+
+// Average number of CPUs other programs kept busy between two snapshots (negative: unknown).
+double external_cpus(const CpuSnapshot& a, const CpuSnapshot& b) {
+  if (a.machine_busy_s < 0 || b.machine_busy_s < 0) return -1;
+  const double wall = std::chrono::duration<double>(b.at - a.at).count();
+  if (wall <= 0) return -1;
+  const double other = (b.machine_busy_s - a.machine_busy_s) - (b.own_s - a.own_s);
+  return std::max(0.0, other / wall);
 }
 
 double loadavg_1m() {
@@ -328,7 +376,7 @@ struct Sizes {
 };
 
 Sizes sizes_for(bool quick) {
-  if (quick) return {8e6, 5'000, 2'000'000, 300, 8e6, 200};
+  if (quick) return {15e6, 5'000, 2'000'000, 1'000, 15e6, 400};
   return {120e6, 50'000, 20'000'000, 4'000, 120e6, 2'000};
 }
 
@@ -453,6 +501,13 @@ int bench(const Options& opt) {
   table.push_back(line);
 
   // ---- 1. hand-off ------------------------------------------------------------------------
+  std::vector<std::pair<std::string, double>> external;  // per section: other programs' CPUs
+  CpuSnapshot section_start = cpu_snapshot();
+  auto end_section = [&](const std::string& name) {
+    const CpuSnapshot now = cpu_snapshot();
+    external.emplace_back(name, external_cpus(section_start, now));
+    section_start = now;
+  };
   table.push_back("");
   table.push_back("1. hand-off: producer -> consumer, std::uint64_t tokens, consumer sums (checked)");
   table.push_back("  executor     depth      tokens   ns/token    min..max ns   tokens/s   slices  tok/slice  ready ns/slice  cpu%   par");
@@ -483,6 +538,8 @@ int bench(const Options& opt) {
       profiles_to_print.emplace_back("hand-off " + e.key + " depth " + std::to_string(depth), &keep.back().median_profile());
     }
   }
+
+  end_section("handoff");
 
   // ---- 2. chain of 8 ----------------------------------------------------------------------
   table.push_back("");
@@ -559,6 +616,8 @@ int bench(const Options& opt) {
       profiles_to_print.emplace_back("chain8 zero-work " + e.key, &keep.back().median_profile());
     }
   }
+
+  end_section("chain8");
 
   // ---- 3. replication ---------------------------------------------------------------------
   table.push_back("");
@@ -641,6 +700,8 @@ int bench(const Options& opt) {
     profiles_to_print.emplace_back("single stage k=1 tbb_2t", &keep.back().median_profile());
   }
 
+  end_section("replicated");
+
   // ---- noise ------------------------------------------------------------------------------
   {
     const double load_end = loadavg_1m();
@@ -652,7 +713,14 @@ int bench(const Options& opt) {
     nj["min_solo_cpu_share"] = worst != solo_cpu.end() ? worst->second : 1.0;
     nj["min_solo_cpu_share_at"] = worst != solo_cpu.end() ? worst->first : std::string();
     nj["replicated_work_inflation_tbb_2t"] = work_inflation_2t;
-    const bool noisy = (worst != solo_cpu.end() && worst->second < 0.9) || work_inflation_2t > 1.15;
+    double max_external = 0;
+    std::string ext_text;
+    for (const auto& [name, cpus] : external) {
+      nj["external_cpus_" + name] = cpus;
+      max_external = std::max(max_external, cpus);
+      ext_text += (ext_text.empty() ? "" : ", ") + name + " " + (cpus < 0 ? std::string("?") : fmt("%.2f", cpus));
+    }
+    const bool noisy = (worst != solo_cpu.end() && worst->second < 0.9) || work_inflation_2t > 1.15 || max_external > 0.25;
     nj["noisy"] = noisy;
     out["noise"] = nj;
     table.push_back("");
@@ -660,8 +728,10 @@ int bench(const Options& opt) {
                   load_start, load_end, worst != solo_cpu.end() ? worst->second * 100 : 100.0,
                   worst != solo_cpu.end() ? worst->first.c_str() : "-");
     table.push_back(line);
+    table.push_back("  CPUs kept busy by other programs, per section: " + ext_text);
     if (noisy)
-      table.push_back("  NOISY: another program took CPU time during the run (cpu% < 90 or replicas' work > 1.15 x loop): timings are inflated");
+      table.push_back("  NOISY: other programs took CPU time during the run (more than 0.25 CPU, a single-thread run under 90% cpu, "
+                      "or the replicas' work over 1.15 x the loop): timings are inflated and 2-thread runs may have had one thread");
     table.push_back("  (cpu% = CPU time of the calling thread / wall time of the run, median over repeats;");
     table.push_back("   par = summed process working time / wall time of the median run, from RunResult::profile)");
   }

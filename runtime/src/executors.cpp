@@ -52,7 +52,8 @@ struct WakeMsg {
 class TbbEngine final : public detail::Engine {
  public:
   TbbEngine(Graph& g, const RunOptions& o, int threads)
-      : Engine(g, o, true, "tbb", threads), graph_(g), arena_(threads) {}
+      // With one thread in the arena nothing runs concurrently: plain stores, immediate wakes.
+      : Engine(g, o, /*concurrent=*/threads > 1, "tbb", threads), graph_(g), arena_(threads) {}
 
  private:
   using Node = tbb::flow::function_node<WakeMsg, tbb::flow::continue_msg>;

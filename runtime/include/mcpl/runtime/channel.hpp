@@ -135,7 +135,9 @@ class ChannelBase {
     last_p_ = now;
     // The seq_cst store and the seq_cst load of the flag below pair with park()'s seq_cst flag
     // store and re-check (a Dekker handshake): one side always sees the other.
-    tail_.store(t + 1, ctx_->concurrent ? std::memory_order_seq_cst : std::memory_order_release);
+    // (Two constant-order stores: a memory order chosen at run time compiles to seq_cst.)
+    if (ctx_->concurrent) tail_.store(t + 1, std::memory_order_seq_cst);
+    else tail_.store(t + 1, std::memory_order_release);
     std::uint64_t occ = t + 1 - head_cache_;
     if (occ > high_water_) {
       head_cache_ = head_.load(std::memory_order_acquire);
@@ -148,7 +150,8 @@ class ChannelBase {
     const Ticks now = now_ticks();
     area_c_ += static_cast<double>(h) * static_cast<double>(now - last_c_);
     last_c_ = now;
-    head_.store(h + 1, ctx_->concurrent ? std::memory_order_seq_cst : std::memory_order_release);
+    if (ctx_->concurrent) head_.store(h + 1, std::memory_order_seq_cst);
+    else head_.store(h + 1, std::memory_order_release);
     if (writer_waiting_.load(std::memory_order_seq_cst)) notify_writer(now);
   }
   void notify_reader(std::uint64_t occupancy, Ticks now) noexcept;
