@@ -5,6 +5,7 @@
 
 #include <map>
 #include <sstream>
+#include <tuple>
 
 #include "test_processes.hpp"
 
@@ -156,16 +157,39 @@ TEST(Profile, TraceStopsAtItsCapAndSaysSo) {
   EXPECT_TRUE(nlohmann::json::accept(os.str()));
 }
 
-TEST(Profile, DotColoursABackpressuredChannelRed) {
-  auto r = pair_run(microseconds(5), microseconds(30), 150, 2, tbb2());
-  const std::string dot = r.profile.to_dot();
-  EXPECT_NE(dot.find("\"producer\" -> \"consumer\""), std::string::npos) << dot;
-  // Mostly full: the edge colour is on the red side (high red, low blue component).
+// The exporter's colouring, on a profile with known shares (timing-free).
+std::pair<int, int> red_and_blue_of_edge(const Profile& p) {
+  const std::string dot = p.to_dot();
+  EXPECT_NE(dot.find("\"a\" -> \"b\""), std::string::npos) << dot;
   const auto at = dot.find(", color=\"#");
-  ASSERT_NE(at, std::string::npos);
+  EXPECT_NE(at, std::string::npos) << dot;
   const std::string hex = dot.substr(at + 10, 6);
-  const int red = std::stoi(hex.substr(0, 2), nullptr, 16), blue = std::stoi(hex.substr(4, 2), nullptr, 16);
-  EXPECT_GT(red, blue + 60) << hex;
+  return {std::stoi(hex.substr(0, 2), nullptr, 16), std::stoi(hex.substr(4, 2), nullptr, 16)};
+}
+
+TEST(Profile, DotColoursABackpressuredChannelRedAndAStarvedOneBlue) {
+  Profile p;
+  p.graph = "g";
+  p.wall_ns = 1e6;
+  p.processes = {ProcessProfile{}, ProcessProfile{}};
+  p.processes[0].name = "a";
+  p.processes[1].name = "b";
+  ChannelProfile c;
+  c.name = "a.out -> b.in";
+  c.producer = "a";
+  c.consumer = "b";
+  c.full_share = 0.8;
+  c.empty_share = 0.05;
+  p.channels = {c};
+  auto [red, blue] = red_and_blue_of_edge(p);
+  EXPECT_GT(red, blue + 100);
+  p.channels[0].full_share = 0.05;
+  p.channels[0].empty_share = 0.8;
+  std::tie(red, blue) = red_and_blue_of_edge(p);
+  EXPECT_GT(blue, red + 100);
+  p.channels[0].full_share = p.channels[0].empty_share = 0.0;
+  std::tie(red, blue) = red_and_blue_of_edge(p);
+  EXPECT_NEAR(red, blue, 2);  // no stall: grey
 }
 
 }  // namespace
