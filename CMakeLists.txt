@@ -23,6 +23,7 @@ endif()
 
 include(cmake/Warnings.cmake)
 include(cmake/Sanitizers.cmake)
+include(cmake/Subdirectories.cmake)
 
 find_package(Threads REQUIRED)
 find_package(TBB REQUIRED)

@@ -1,7 +1,2 @@
-# One library per domain folder (geometry/, model/, raster/, ...), each with its own CMakeLists.
-file(GLOB domain_lists RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
-list(SORT domain_lists)
-foreach(f ${domain_lists})
-  get_filename_component(dir ${f} DIRECTORY)
-  add_subdirectory(${dir})
-endforeach()
+# One library per domain folder (geometry/, model/, raster/, ...).
+mcpl_add_subdirectories()

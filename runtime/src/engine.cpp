@@ -69,21 +69,8 @@ RunResult Engine::run() {
   });
 
   // Parked processes (deadlock or failure) close their last wait at the end of the run.
-  for (auto& up : graph_.processes_) {
-    Process& p = *up;
-    if (p.done_ || p.wait_channel_ == nullptr) continue;
-    const Ticks w = end - p.wait_since_;
-    if (p.wait_kind_ == WaitKind::read) {
-      p.stats_.wait_in += w;
-      p.wait_channel_->empty_wait_ += w;
-      ++p.wait_channel_->empty_waits_;
-    } else if (p.wait_kind_ == WaitKind::write) {
-      p.stats_.wait_out += w;
-      p.wait_channel_->full_wait_ += w;
-      ++p.wait_channel_->full_waits_;
-    }
-    if (options_.trace) record_slice(p, p.wait_since_, end, p.wait_kind_, p.wait_channel_);
-  }
+  for (auto& p : graph_.processes_)
+    if (!p->done_) account_wait(*p, end);
   // Unwind every suspended body now: nothing of this run stays alive past run().
   for (auto& p : graph_.processes_) p->task_.reset();
 
