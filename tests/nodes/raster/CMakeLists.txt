@@ -1,0 +1,2 @@
+mcpl_test(raster_tests rasterizer_test.cpp)
+target_link_libraries(raster_tests PRIVATE mcpl::raster)
