@@ -11,6 +11,12 @@ const PartAnnotation* Frame::part(const std::string& name) const {
   return nullptr;
 }
 
+const ObjectInstance* Frame::target() const {
+  for (const auto& o : objects)
+    if (o.target) return &o;
+  return nullptr;
+}
+
 namespace {
 std::string size_of(const cv::Mat& m) { return std::to_string(m.cols) + " x " + std::to_string(m.rows); }
 std::string type_of(const cv::Mat& m) {
@@ -39,6 +45,9 @@ void validate(const Frame& f, const std::string& where) {
     throw SceneError(where + ": the label image is " + size_of(f.labels) + " but the camera is " + expect);
   if (!f.labels.empty() && f.labels.type() != CV_16UC1 && f.labels.type() != CV_8UC1)
     throw SceneError(where + ": the label image is " + type_of(f.labels) + "; expected 8- or 16-bit, 1 channel");
+  if (!f.depth_gt.empty() && (f.depth_gt.type() != CV_16UC1 || f.depth_gt.size() != f.depth.size()))
+    throw SceneError(where + ": the ground-truth depth image is " + type_of(f.depth_gt) + ", " + size_of(f.depth_gt) +
+                     "; expected 16-bit unsigned, 1 channel, " + expect);
   for (const auto& p : f.parts) {
     const auto& m = p.camera_T_part.matrix();
     if (!m.allFinite()) throw SceneError(where + ": the pose of part '" + p.name + "' is not finite");

@@ -24,6 +24,7 @@ struct Paths {
   fs::path depth() const { return root / "images" / split / (id + "_depth.png"); }
   fs::path poses() const { return root / "annotations" / (id + "_poses.yaml"); }
   fs::path labels() const { return root / "annotations" / (id + "_labels.png"); }
+  fs::path depth_gt() const { return root / "annotations" / (id + "_depth_gt.png"); }
 };
 
 bool ends_with(const std::string& s, const std::string& suf) {
@@ -96,6 +97,7 @@ void write_toolparts(const fs::path& root, const std::string& split, const Frame
   if (!f.rgb.empty()) write_image(p.rgb(), f.rgb);
   write_image(p.depth(), f.depth);
   if (!f.labels.empty()) write_image(p.labels(), f.labels);
+  if (!f.depth_gt.empty()) write_image(p.depth_gt(), f.depth_gt);
 
   YAML::Emitter out;
   out.SetDoublePrecision(9);
@@ -111,14 +113,24 @@ void write_toolparts(const fs::path& root, const std::string& split, const Frame
       << f.camera.width << YAML::Key << "height" << YAML::Value << f.camera.height << YAML::Key << "fx" << YAML::Value
       << f.camera.fx << YAML::Key << "fy" << YAML::Value << f.camera.fy << YAML::Key << "cx" << YAML::Value << f.camera.cx
       << YAML::Key << "cy" << YAML::Value << f.camera.cy << YAML::EndMap;
-  if (!f.object.empty()) out << YAML::Key << "object" << YAML::Value << f.object;
-  if (!f.urdf.empty()) out << YAML::Key << "urdf" << YAML::Value << f.urdf;
-  if (!f.joints.empty()) {
-    out << YAML::Key << "joints" << YAML::Value << YAML::BeginMap;
-    for (const auto& [k, v] : f.joints) out << YAML::Key << k << YAML::Value << v;
-    out << YAML::EndMap;
+  if (f.table) {
+    out << YAML::Key << "table" << YAML::Value << YAML::Flow << YAML::BeginSeq << f.table->normal.x() << f.table->normal.y()
+        << f.table->normal.z() << f.table->offset << YAML::EndSeq;
   }
-  if (!f.clutter.empty()) out << YAML::Key << "clutter" << YAML::Value << YAML::Flow << f.clutter;
+  if (!f.objects.empty()) {
+    out << YAML::Key << "objects" << YAML::Value << YAML::BeginSeq;
+    for (const auto& o : f.objects) {
+      out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << o.name << YAML::Key << "urdf" << YAML::Value << o.urdf
+          << YAML::Key << "target" << YAML::Value << o.target;
+      if (!o.joints.empty()) {
+        out << YAML::Key << "joints" << YAML::Value << YAML::Flow << YAML::BeginMap;
+        for (const auto& [k, v] : o.joints) out << YAML::Key << k << YAML::Value << v;
+        out << YAML::EndMap;
+      }
+      out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+  }
   out << YAML::EndMap << YAML::EndMap;
   fs::create_directories(p.poses().parent_path());
   std::ofstream y(p.poses());
@@ -133,6 +145,7 @@ Frame read_toolparts(const fs::path& path) {
   f.depth = read_image(p.depth(), cv::IMREAD_UNCHANGED, true);
   f.rgb = read_image(p.rgb(), cv::IMREAD_COLOR, false);
   f.labels = read_image(p.labels(), cv::IMREAD_UNCHANGED, false);
+  f.depth_gt = read_image(p.depth_gt(), cv::IMREAD_UNCHANGED, false);
   std::error_code ec;
   if (fs::exists(p.poses(), ec)) {
     const std::string where = p.poses().string();
@@ -156,11 +169,21 @@ Frame read_toolparts(const fs::path& path) {
             f.camera.cx = c["cx"].as<double>();
             f.camera.cy = c["cy"].as<double>();
           }
-          if (m["object"]) f.object = m["object"].as<std::string>();
-          if (m["urdf"]) f.urdf = m["urdf"].as<std::string>();
-          if (const auto j = m["joints"])
-            for (const auto& jv : j) f.joints[jv.first.as<std::string>()] = jv.second.as<double>();
-          if (const auto c = m["clutter"]) f.clutter = c.as<std::vector<std::string>>();
+          if (const auto t = m["table"]) {
+            const auto v = t.as<std::vector<double>>();
+            if (v.size() != 4) throw SceneError(where + ": mcpl.table must be [nx, ny, nz, d]");
+            f.table = Plane{Eigen::Vector3d(v[0], v[1], v[2]), v[3]};
+          }
+          if (const auto objs = m["objects"])
+            for (const auto& o : objs) {
+              ObjectInstance inst;
+              inst.name = o["name"].as<std::string>();
+              inst.urdf = o["urdf"].as<std::string>();
+              inst.target = o["target"] && o["target"].as<bool>();
+              if (const auto j = o["joints"])
+                for (const auto& jv : j) inst.joints[jv.first.as<std::string>()] = jv.second.as<double>();
+              f.objects.push_back(std::move(inst));
+            }
           continue;
         }
         const YAML::Node part = kv.second;

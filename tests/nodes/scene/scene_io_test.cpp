@@ -34,10 +34,10 @@ Frame sample_frame() {
   a.camera_T_part.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, 0.9, -0.3).normalized()).toRotationMatrix();
   a.camera_T_part.translation() = Eigen::Vector3d(0.05, -0.02, 0.81);
   f.parts.push_back(a);
-  f.object = "clamp";
-  f.urdf = "../../objects/clamp/clamp.urdf";
-  f.joints["bottom_clamp_slide"] = 0.123;
-  f.clutter = {"screwdriver"};
+  f.objects.push_back({"clamp", "../../objects/clamp/clamp.urdf", {{"bottom_clamp_slide", 0.123}}, true});
+  f.objects.push_back({"screwdriver", "../../objects/screwdriver/screwdriver.urdf", {}, false});
+  f.table = Plane{Eigen::Vector3d(0, -0.8, -0.6), 0.7};
+  f.depth_gt = f.depth.clone();
   return f;
 }
 
@@ -62,10 +62,15 @@ TEST(ToolParts, AFrameRoundTripsFromAnyOfItsFiles) {
     EXPECT_EQ(g.parts[0].name, "clamp_bar");
     EXPECT_EQ(g.parts[0].label, 3);
     expect_same_pose(g.parts[0].camera_T_part, f.parts[0].camera_T_part);
-    EXPECT_EQ(g.object, "clamp");
-    EXPECT_EQ(g.urdf, f.urdf);
-    EXPECT_DOUBLE_EQ(g.joints.at("bottom_clamp_slide"), 0.123);
-    EXPECT_EQ(g.clutter, f.clutter);
+    ASSERT_EQ(g.objects.size(), 2u);
+    ASSERT_NE(g.target(), nullptr);
+    EXPECT_EQ(g.target()->name, "clamp");
+    EXPECT_EQ(g.target()->urdf, f.objects[0].urdf);
+    EXPECT_DOUBLE_EQ(g.target()->joints.at("bottom_clamp_slide"), 0.123);
+    EXPECT_FALSE(g.objects[1].target);
+    ASSERT_TRUE(g.table);
+    EXPECT_DOUBLE_EQ(g.table->offset, 0.7);
+    EXPECT_EQ(cv::countNonZero(g.depth_gt != f.depth), 0);
     EXPECT_DOUBLE_EQ(g.camera.fx, 536.544);
     EXPECT_DOUBLE_EQ(g.depth_m(120, 120), 0.812);
   }

@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,6 +33,20 @@ struct PartAnnotation {
   Eigen::Isometry3d camera_T_part = Eigen::Isometry3d::Identity();
 };
 
+// An object in the scene, as mcpl's generator records it: enough to render the scene again.
+struct ObjectInstance {
+  std::string name;                      // e.g. "clamp", "box_1"
+  std::string urdf;                      // relative to the annotation file's folder, or absolute
+  std::map<std::string, double> joints;  // its articulation
+  bool target = false;                   // the object to estimate; the others are clutter
+};
+
+// The table: the plane n . x + d = 0 in the camera frame, n pointing up (towards the camera).
+struct Plane {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  double offset = 0;
+};
+
 struct Frame {
   std::string id;  // "<scene>_<10 digits>"
   Camera camera;
@@ -40,10 +55,11 @@ struct Frame {
   cv::Mat labels;  // CV_16UC1, the label of the part seen at each pixel, 0 = none
   std::vector<PartAnnotation> parts;
   // What mcpl's generator also records (empty for foreign data).
-  std::string object;                     // the target object's name
-  std::string urdf;                       // its URDF, relative to the annotation file or absolute
-  std::map<std::string, double> joints;   // its articulation
-  std::vector<std::string> clutter;       // other objects in the scene
+  std::vector<ObjectInstance> objects;  // the target first, then the clutter
+  std::optional<Plane> table;
+  cv::Mat depth_gt;                     // CV_16UC1 mm: the noise-free rendering, when known
+
+  const ObjectInstance* target() const;
 
   // Depth in metres at a pixel (0 for no reading).
   double depth_m(int u, int v) const { return depth.at<std::uint16_t>(v, u) * 1e-3; }
