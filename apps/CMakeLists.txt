@@ -1,8 +1,9 @@
 add_executable(mcpl
   mcpl/main.cpp
   mcpl/cmd_example.cpp
+  mcpl/cmd_objects.cpp
   mcpl/output.cpp)
 target_include_directories(mcpl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mcpl PRIVATE mcpl::runtime mcpl::graph_example CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(mcpl PRIVATE mcpl::runtime mcpl::graph_example mcpl::datagen_tools CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(mcpl PRIVATE MCPL_VERSION="${PROJECT_VERSION}")
 mcpl_warnings(mcpl)

@@ -9,6 +9,7 @@ namespace mcpl::cli {
 using Command = std::function<int()>;
 
 void add_example(CLI::App& app, Command& selected);
+void add_objects(CLI::App& app, Command& selected);
 
 // Exit codes shared by every subcommand.
 inline constexpr int kOk = 0;

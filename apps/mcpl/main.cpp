@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
     };
   });
   mcpl::cli::add_example(app, selected);
+  mcpl::cli::add_objects(app, selected);
 
   try {
     app.parse(argc, argv);

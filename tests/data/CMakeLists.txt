@@ -1,0 +1,12 @@
+# Tests of the data generators (data/tools/) and of the committed data (data/objects/).
+mcpl_test(data_tests builders_test.cpp tools_test.cpp)
+target_link_libraries(data_tests PRIVATE mcpl::datagen_tools urdfdom::urdfdom_model)
+# The committed data is compared with a fresh generation, so the generator and it cannot drift.
+target_compile_definitions(data_tests PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(TARGET mcpl)
+  # End-to-end checks of `mcpl objects`: what a user types, the exit codes, the files.
+  add_test(NAME cli_objects COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_objects_test.sh $<TARGET_FILE:mcpl>
+                                    ${CMAKE_CURRENT_BINARY_DIR}/cli_objects_out ${PROJECT_SOURCE_DIR}/data/objects)
+  set_tests_properties(cli_objects PROPERTIES TIMEOUT 300)
+endif()
