@@ -10,6 +10,7 @@ using Command = std::function<int()>;
 
 void add_example(CLI::App& app, Command& selected);
 void add_objects(CLI::App& app, Command& selected);
+void add_dataset(CLI::App& app, Command& selected);  // dataset and show
 
 // Exit codes shared by every subcommand.
 inline constexpr int kOk = 0;

@@ -10,3 +10,14 @@ if(TARGET mcpl)
                                     ${CMAKE_CURRENT_BINARY_DIR}/cli_objects_out ${PROJECT_SOURCE_DIR}/data/objects)
   set_tests_properties(cli_objects PROPERTIES TIMEOUT 300)
 endif()
+
+# The tools through the model loader, and the scene generator.
+mcpl_test(scene_generator_tests tools_model_test.cpp scenes_test.cpp depth_noise_test.cpp)
+target_link_libraries(scene_generator_tests PRIVATE mcpl::datagen_scenes mcpl::datagen_tools opencv_imgcodecs)
+target_compile_definitions(scene_generator_tests PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(TARGET mcpl)
+  add_test(NAME cli_dataset COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_dataset_test.sh $<TARGET_FILE:mcpl>
+                                    ${CMAKE_CURRENT_BINARY_DIR}/cli_dataset_out ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_dataset PROPERTIES TIMEOUT 300)
+endif()

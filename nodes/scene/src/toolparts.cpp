@@ -142,6 +142,7 @@ Frame read_toolparts(const fs::path& path) {
   const Paths p = locate(path);
   Frame f;
   f.id = p.id;
+  f.annotation_dir = p.poses().parent_path();
   f.depth = read_image(p.depth(), cv::IMREAD_UNCHANGED, true);
   f.rgb = read_image(p.rgb(), cv::IMREAD_COLOR, false);
   f.labels = read_image(p.labels(), cv::IMREAD_UNCHANGED, false);

@@ -20,6 +20,12 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
+std::string bytes_of(const fs::path& p) {
+  std::string s(static_cast<std::size_t>(fs::file_size(p)), '\0');
+  std::ifstream(p, std::ios::binary).read(s.data(), static_cast<std::streamsize>(s.size()));
+  return s;
+}
+
 Frame sample_frame() {
   Frame f;
   f.id = "scene0007_0000000003";
@@ -83,8 +89,7 @@ TEST(ToolParts, WritingTwiceGivesTheSameBytes) {
   write_toolparts(a, "test", sample_frame());
   write_toolparts(b, "test", sample_frame());
   for (const char* rel : {"images/test/scene0007_0000000003_depth.png", "annotations/scene0007_0000000003_poses.yaml"}) {
-    std::ifstream fa(a / rel, std::ios::binary), fb(b / rel, std::ios::binary);
-    const std::string sa((std::istreambuf_iterator<char>(fa)), {}), sb((std::istreambuf_iterator<char>(fb)), {});
+    const std::string sa = bytes_of(a / rel), sb = bytes_of(b / rel);
     EXPECT_FALSE(sa.empty());
     EXPECT_EQ(sa, sb) << rel;
   }

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -58,6 +59,8 @@ struct Frame {
   std::vector<ObjectInstance> objects;  // the target first, then the clutter
   std::optional<Plane> table;
   cv::Mat depth_gt;                     // CV_16UC1 mm: the noise-free rendering, when known
+  std::filesystem::path annotation_dir; // where the annotations were read from; objects' URDF
+                                        // paths are relative to it
 
   const ObjectInstance* target() const;
 

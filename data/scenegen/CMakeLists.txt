@@ -1,0 +1,5 @@
+add_library(mcpl_datagen_scenes src/depth_noise.cpp src/scenes.cpp)
+add_library(mcpl::datagen_scenes ALIAS mcpl_datagen_scenes)
+target_include_directories(mcpl_datagen_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mcpl_datagen_scenes PUBLIC mcpl::model mcpl::scene mcpl::raster mcpl::runtime opencv_core)
+mcpl_warnings(mcpl_datagen_scenes)
