@@ -1,5 +1,6 @@
 // mcpl dataset: table-top scenes of the tools (or any URDF), in the ToolParts layout and in BOP.
 // mcpl show: the ground-truth parts of a frame drawn over its image.
+// mcpl model: a URDF's graph, parts and triangles.
 #include <filesystem>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
@@ -19,13 +20,13 @@ namespace mcpl::cli {
 
 namespace fs = std::filesystem;
 
-namespace {
-
 model::LoadOptions load_options(const std::vector<std::string>& package_paths) {
   model::LoadOptions o;
   for (const auto& p : package_paths) o.packages.package_paths.push_back(p);
   return o;
 }
+
+namespace {
 
 struct DatasetOptions {
   std::string out;
@@ -152,6 +153,35 @@ void add_dataset(CLI::App& app, Command& selected) {
   s->add_option("--urdf", show->urdfs, "URDFs of the annotated objects, for sets that do not name them (repeatable)")->check(CLI::ExistingFile);
   s->add_option("--package-path", show->package_paths, "Where package:// URIs are looked up (repeatable)");
   s->callback([show, &selected] { selected = [show] { return run_show(*show); }; });
+}
+
+}  // namespace mcpl::cli
+
+namespace mcpl::cli {
+
+namespace {
+struct ModelOptions {
+  std::string urdf;
+  std::vector<std::string> package_paths;
+  std::size_t budget = 0;
+};
+int run_model(const ModelOptions& o) {
+  model::LoadOptions lo = load_options(o.package_paths);
+  lo.triangle_budget = o.budget;
+  const model::ArticulatedModel m = model::load_urdf(o.urdf, lo);
+  std::cout << m.summary();
+  for (const auto& w : m.warnings()) std::cerr << "mcpl: warning: " << w << "\n";
+  return kOk;
+}
+}  // namespace
+
+void add_model(CLI::App& app, Command& selected) {
+  auto opts = std::make_shared<ModelOptions>();
+  CLI::App* c = app.add_subcommand("model", "Load a URDF and its meshes and print its graph: parts (triangles) and joints (type, limits)");
+  c->add_option("--urdf", opts->urdf, "The URDF")->required()->check(CLI::ExistingFile);
+  c->add_option("--package-path", opts->package_paths, "Where package:// URIs are looked up (repeatable; ROS_PACKAGE_PATH too)");
+  c->add_option("--triangle-budget", opts->budget, "Simplify every part to at most this many triangles (0: keep them all)");
+  c->callback([opts, &selected] { selected = [opts] { return run_model(*opts); }; });
 }
 
 }  // namespace mcpl::cli

@@ -3,6 +3,10 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <string>
+#include <vector>
+
+#include "mcpl/model/model.hpp"
 
 namespace mcpl::cli {
 
@@ -11,6 +15,10 @@ using Command = std::function<int()>;
 void add_example(CLI::App& app, Command& selected);
 void add_objects(CLI::App& app, Command& selected);
 void add_dataset(CLI::App& app, Command& selected);  // dataset and show
+void add_model(CLI::App& app, Command& selected);
+
+// LoadOptions from --package-path values.
+model::LoadOptions load_options(const std::vector<std::string>& package_paths);
 
 // Exit codes shared by every subcommand.
 inline constexpr int kOk = 0;

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   });
   mcpl::cli::add_example(app, selected);
   mcpl::cli::add_objects(app, selected);
+  mcpl::cli::add_model(app, selected);
   mcpl::cli::add_dataset(app, selected);
 
   try {

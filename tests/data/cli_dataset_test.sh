@@ -55,6 +55,9 @@ exists "$out/own/annotations/hinge_0000000000_poses.yaml"
 printf '<robot name="bad"><link name="a">' >"$out/bad.urdf"
 check dataset_bad_urdf 1 "bad.urdf" -- "$mcpl" dataset --out "$out/x" --urdf "$out/bad.urdf" --objects-dir "$objs"
 
+check model 0 "clamp_slide" -- "$mcpl" model --urdf "$objs/clamp/clamp.urdf"
+check model_bad 1 "bad.urdf" -- "$mcpl" model --urdf "$out/bad.urdf"
+check model_budget 0 "clamp_handle" -- "$mcpl" model --urdf "$objs/clamp/clamp.urdf" --triangle-budget 500
 check show 0 "drew [0-9]+ parts of clamp_0000000000" -- "$mcpl" show --scene "$out/set/images/test/clamp_0000000000_rgb.png" --out "$out/show.png"
 exists "$out/show.png"
 check show_wire 0 "drew" -- "$mcpl" show --scene "$out/set/annotations/screwdriver_0000000000_poses.yaml" --style wireframe --depth --out "$out/wire.png"
