@@ -6,25 +6,7 @@ out=$2
 src=$3
 rm -rf "$out"
 mkdir -p "$out"
-pass=0
-fail=0
-check() {  # check NAME EXPECTED_EXIT PATTERN -- command...
-  local name=$1 want=$2 pattern=$3
-  shift 4
-  local log="$out/$name.log"
-  "$@" >"$log" 2>&1
-  local got=$?
-  if [ "$got" -ne "$want" ]; then
-    echo "FAIL $name: exit $got, expected $want"; sed 's/^/    /' "$log" | head -20; fail=$((fail + 1)); return
-  fi
-  if [ -n "$pattern" ] && ! grep -Eq -- "$pattern" "$log"; then
-    echo "FAIL $name: output lacks /$pattern/"; sed 's/^/    /' "$log" | head -20; fail=$((fail + 1)); return
-  fi
-  echo "ok   $name"; pass=$((pass + 1))
-}
-exists() {
-  if [ -s "$1" ]; then echo "ok   exists $1"; pass=$((pass + 1)); else echo "FAIL missing $1"; fail=$((fail + 1)); fi
-}
+source "$(dirname "$0")/../cli_check.sh"
 
 objs="$src/data/objects"
 check dataset 0 "wrote 2 frames" -- "$mcpl" dataset --out "$out/set" --objects clamp,screwdriver --scenes 1 --seed 4 --objects-dir "$objs"
@@ -33,8 +15,7 @@ for f in images/test/clamp_0000000000_rgb.png images/test/clamp_0000000000_depth
          annotations/clamp_0000000000_labels.png bop/test/000000/scene_gt.json bop/test/000000/scene_camera.json labels.txt; do
   exists "$out/set/$f"
 done
-if diff -r "$out/set" "$out/set2" >/dev/null; then echo "ok   same seed, same bytes"; pass=$((pass + 1)); else
-  echo "FAIL the same seed gave different files"; fail=$((fail + 1)); fi
+if diff -r "$out/set" "$out/set2" >/dev/null; then ok "same seed, same bytes"; else bad "the same seed gave different files"; fi
 check dataset_unknown 1 "unknown object 'hammer'.*clamp" -- "$mcpl" dataset --out "$out/x" --objects hammer --objects-dir "$objs"
 check dataset_zero 2 "scenes" -- "$mcpl" dataset --out "$out/x" --scenes 0 --objects-dir "$objs"
 check dataset_no_urdf 2 "nope.urdf" -- "$mcpl" dataset --out "$out/x" --urdf "$out/nope.urdf" --objects-dir "$objs"
@@ -69,5 +50,4 @@ head -c 100 "$out/keep.png" >"$out/set/images/test/clamp_0000000000_depth.png"
 check show_corrupt 1 "clamp_0000000000_depth.png: not a readable image" -- "$mcpl" show --scene "$out/set/images/test/clamp_0000000000" --out "$out/c.png"
 check show_bad_style 2 "style" -- "$mcpl" show --scene "$out/set/images/test/screwdriver_0000000000" --style sketch --out "$out/s.png"
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

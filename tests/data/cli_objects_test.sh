@@ -6,24 +6,7 @@ out=$2
 committed=$3
 rm -rf "$out"
 mkdir -p "$out"
-pass=0
-fail=0
-ok() { echo "ok   $1"; pass=$((pass + 1)); }
-bad() { echo "FAIL $1"; fail=$((fail + 1)); }
-check() {  # check NAME EXPECTED_EXIT PATTERN -- command...
-  local name=$1 want=$2 pattern=$3
-  shift 4
-  local log="$out/$name.log"
-  "$@" >"$log" 2>&1
-  local got=$?
-  if [ "$got" -ne "$want" ]; then
-    bad "$name: exit $got, expected $want"; sed 's/^/    /' "$log" | head -20; return
-  fi
-  if [ -n "$pattern" ] && ! grep -Eq -- "$pattern" "$log"; then
-    bad "$name: output lacks /$pattern/"; sed 's/^/    /' "$log" | head -20; return
-  fi
-  ok "$name"
-}
+source "$(dirname "$0")/../cli_check.sh"
 
 known="clamp, grey_pliers, red_pliers, longnose_pliers, screwdriver, flashlight"
 check help_lists_objects 0 "objects" -- "$mcpl" --help
@@ -54,5 +37,4 @@ check objects_unknown 1 "mcpl: error: unknown tool 'bogus'; the known tools are:
 if [ ! -e "$out/bogus" ]; then ok "an unknown tool writes nothing"; else bad "an unknown tool still wrote $out/bogus"; fi
 check objects_unwritable 1 "mcpl: error: cannot write '/proc/mcpl_nope/" -- "$mcpl" objects --out /proc/mcpl_nope --objects clamp
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -154,7 +154,7 @@ TYPED_TEST(SclerpTest, SmallAnglesJoinThePureTranslationContinuously) {
       // And against the exact screw where the reference is well enough conditioned (its axis
       // point is about |t| / angle away, so its own error grows as 1 / angle).
       if (angle >= 1e-4) {
-        ASSERT_LT(iso_gap(got, eigen_sclerp(a, b, tau)), 1e2 * tol_metres<S>()) << "case " << i << " angle " << angle;
+        ASSERT_LT(iso_gap(got, eigen_sclerp(a, b, tau)), 10 * tol_metres<S>() + 1e-14 / angle) << "case " << i << " angle " << angle;
       }
     }
   }
