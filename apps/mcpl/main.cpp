@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   mcpl::cli::add_objects(app, selected);
   mcpl::cli::add_model(app, selected);
   mcpl::cli::add_dataset(app, selected);
+  mcpl::cli::add_configure(app, selected);
 
   try {
     app.parse(argc, argv);

@@ -1,2 +1,6 @@
 mcpl_test(graph_tests example_test.cpp)
 target_link_libraries(graph_tests PRIVATE mcpl::graph_example)
+
+mcpl_test(pose_config_tests pose/config_test.cpp)
+target_link_libraries(pose_config_tests PRIVATE mcpl::pose)
+target_compile_definitions(pose_config_tests PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,55 @@
+// mcpl configure: the synthesize-time and the runtime configuration of a pose-estimation design,
+// from a URDF and a few knobs (the first paper's Fig. 6).
+#include <filesystem>
+#include <iostream>
+
+#include "mcpl/commands.hpp"
+#include "mcpl/pose/config.hpp"
+
+namespace mcpl::cli {
+
+namespace {
+struct ConfigureCli {
+  std::string urdf, out, algorithm = "nbp";
+  std::vector<std::string> package_paths;
+  pose::ConfigureOptions o;
+};
+
+int run_configure(const ConfigureCli& c) {
+  pose::ConfigureOptions o = c.o;
+  o.algorithm = pose::parse_algorithm(c.algorithm);
+  const model::ArticulatedModel m = model::load_urdf(c.urdf, load_options(c.package_paths));
+  const pose::Design d = pose::configure(m, c.urdf, o);
+  const std::filesystem::path out(c.out);
+  pose::write_synth(d.synth, out / "synth.yaml");
+  pose::write_runtime(d.runtime, out / "runtime.yaml");
+  std::cout << "object '" << d.synth.object << "': " << m.parts().size() << " parts, " << m.edges().size() << " edges\n"
+            << "synth.yaml:   " << pose::to_string(d.synth.algorithm) << ", " << d.synth.raster_cores << " raster cores per unary unit, "
+            << d.synth.pairwise_cores << " pairwise cores, " << d.synth.raster_memory << " x " << d.synth.raster_memory
+            << " raster memory -> " << (out / "synth.yaml").string() << "\n"
+            << "runtime.yaml: " << d.runtime.particles << " particles, " << d.runtime.iterations << " iterations, seed "
+            << d.runtime.seed << " -> " << (out / "runtime.yaml").string() << "\n";
+  return kOk;
+}
+}  // namespace
+
+void add_configure(CLI::App& app, Command& selected) {
+  auto c = std::make_shared<ConfigureCli>();
+  CLI::App* s = app.add_subcommand("configure", "Write synth.yaml and runtime.yaml for a pose-estimation design of a URDF");
+  s->add_option("--urdf", c->urdf, "The object")->required()->check(CLI::ExistingFile);
+  s->add_option("--algorithm", c->algorithm, "nbp, pf (rigid object) or parts-pf (one filter per part)")
+      ->check(CLI::IsMember({"nbp", "pf", "parts-pf"}));
+  s->add_option("--raster-cores", c->o.raster_cores, "Raster cores per unary unit")->check(CLI::PositiveNumber);
+  s->add_option("--pairwise-cores", c->o.pairwise_cores, "Pairwise-potential cores (default: 1 if a part has two neighbours, else 0)")
+      ->check(CLI::NonNegativeNumber);
+  s->add_option("--raster-mem", c->o.raster_memory, "W: the raster core's window is W x W pixels (default: from the largest part)")
+      ->check(CLI::PositiveNumber);
+  s->add_option("--particles", c->o.particles, "Particles per directed edge (NBP) or per filter")->check(CLI::PositiveNumber);
+  s->add_option("--iterations", c->o.iterations, "Iterations")->check(CLI::PositiveNumber);
+  s->add_option("--seed", c->o.seed, "Random seed");
+  s->add_option("--package-path", c->package_paths, "Where package:// URIs are looked up (repeatable)");
+  s->add_option("--out", c->out, "Folder for synth.yaml and runtime.yaml")->required();
+  s->callback([c, &selected] { selected = [c] { return run_configure(*c); }; });
+}
+
+}  // namespace mcpl::cli

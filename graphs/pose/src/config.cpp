@@ -1,0 +1,243 @@
+#include "mcpl/pose/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <algorithm>
+#include <fstream>
+#include <set>
+
+namespace mcpl::pose {
+
+namespace fs = std::filesystem;
+
+std::string to_string(Algorithm a) {
+  switch (a) {
+    case Algorithm::nbp: return "nbp";
+    case Algorithm::rigid_pf: return "pf";
+    case Algorithm::parts_pf: return "parts-pf";
+  }
+  return "nbp";
+}
+
+Algorithm parse_algorithm(const std::string& s) {
+  if (s == "nbp") return Algorithm::nbp;
+  if (s == "pf") return Algorithm::rigid_pf;
+  if (s == "parts-pf") return Algorithm::parts_pf;
+  throw ConfigError("unknown algorithm '" + s + "' (expected nbp, pf or parts-pf)");
+}
+
+Design configure(const model::ArticulatedModel& m, const fs::path& urdf, const ConfigureOptions& o) {
+  if (o.particles < 1) throw ConfigError("the number of particles must be at least 1 (got " + std::to_string(o.particles) + ")");
+  if (o.iterations < 1) throw ConfigError("the number of iterations must be at least 1 (got " + std::to_string(o.iterations) + ")");
+  if (o.raster_cores < 1) throw ConfigError("a unary unit needs at least 1 raster core (got " + std::to_string(o.raster_cores) + ")");
+  if (!(o.view_distance > 0.05)) throw ConfigError("the view distance must be more than 0.05 m");
+  Design d;
+  SynthConfig& s = d.synth;
+  s.algorithm = o.algorithm;
+  s.object = m.name();
+  s.urdf = fs::absolute(urdf).lexically_normal().string();
+  s.raster_cores = o.raster_cores;
+  bool neighbour_of_neighbour = false;
+  for (std::size_t i = 0; i < m.parts().size(); ++i) neighbour_of_neighbour = neighbour_of_neighbour || m.neighbours(i).size() >= 2;
+  s.pairwise_cores = o.pairwise_cores >= 0 ? o.pairwise_cores : (neighbour_of_neighbour && o.algorithm == Algorithm::nbp ? 1 : 0);
+  if (o.raster_memory > 0) {
+    s.raster_memory = o.raster_memory;
+  } else {
+    // The largest part's largest extent, seen at the view distance by the ToolParts camera.
+    double extent = 0;
+    for (const auto& p : m.parts())
+      if (!p.mesh.empty()) extent = std::max(extent, static_cast<double>(p.mesh.bounds().sizes().maxCoeff()));
+    const int w = static_cast<int>(std::ceil(536.544 * extent / o.view_distance / 10.0)) * 10;
+    s.raster_memory = std::clamp(w, 32, 320);
+  }
+  RuntimeConfig& r = d.runtime;
+  r.particles = o.particles;
+  r.iterations = o.iterations;
+  r.object = s.object;
+  r.urdf = s.urdf;
+  r.seed = o.seed;
+  return d;
+}
+
+namespace {
+
+void write_file(const fs::path& file, const std::string& header, const YAML::Emitter& e) {
+  if (file.has_parent_path()) fs::create_directories(file.parent_path());
+  std::ofstream f(file);
+  f << header << e.c_str() << "\n";
+  if (!f) throw ConfigError("cannot write '" + file.string() + "'");
+}
+
+}  // namespace
+
+void write_synth(const SynthConfig& c, const fs::path& file) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  e << YAML::Key << "algorithm" << YAML::Value << to_string(c.algorithm);
+  e << YAML::Key << "object" << YAML::Value << c.object;
+  e << YAML::Key << "urdf" << YAML::Value << c.urdf;
+  e << YAML::Key << "raster_cores" << YAML::Value << c.raster_cores << YAML::Comment("per unary unit");
+  e << YAML::Key << "pairwise_cores" << YAML::Value << c.pairwise_cores;
+  e << YAML::Key << "raster_memory" << YAML::Value << c.raster_memory << YAML::Comment("W: the window is W x W pixels");
+  e << YAML::Key << "triangle_budget" << YAML::Value << c.triangle_budget << YAML::Comment("per part; 0 = as loaded");
+  e << YAML::Key << "fifo_depths" << YAML::Value << YAML::BeginMap;
+  for (const auto& [k, v] : c.fifo_depths) e << YAML::Key << k << YAML::Value << v;
+  e << YAML::EndMap;
+  e << YAML::Key << "number_formats" << YAML::Value << YAML::BeginMap;
+  for (const auto& [k, v] : c.number_formats) e << YAML::Key << k << YAML::Value << v;
+  e << YAML::EndMap << YAML::EndMap;
+  write_file(file, "# mcpl synthesize-time configuration: what the accelerator is (mcpl configure)\n", e);
+}
+
+void write_runtime(const RuntimeConfig& c, const fs::path& file) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(9);
+  e << YAML::BeginMap;
+  e << YAML::Key << "particles" << YAML::Value << c.particles << YAML::Comment("per directed edge (NBP) or per filter (PF)");
+  e << YAML::Key << "iterations" << YAML::Value << c.iterations;
+  e << YAML::Key << "object" << YAML::Value << c.object;
+  e << YAML::Key << "urdf" << YAML::Value << c.urdf;
+  e << YAML::Key << "seed" << YAML::Value << c.seed;
+  e << YAML::Key << "likelihood" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "depth_threshold" << YAML::Value << c.depth_threshold << YAML::Key << "depth_lambda" << YAML::Value << c.unary.depth_lambda
+    << YAML::Key << "rgb_lambda" << YAML::Value << c.unary.rgb_lambda << YAML::Key << "min_pixels" << YAML::Value << c.unary.min_pixels
+    << YAML::Key << "floor" << YAML::Value << c.unary.floor << YAML::EndMap;
+  e << YAML::Key << "pairwise" << YAML::Value << YAML::BeginMap << YAML::Key << "rotation_weight" << YAML::Value << c.pairwise.rotation_weight
+    << YAML::Key << "beta" << YAML::Value << c.pairwise.beta << YAML::EndMap;
+  e << YAML::Key << "jitter" << YAML::Value << YAML::BeginMap << YAML::Key << "translation0" << YAML::Value << c.jitter.translation0
+    << YAML::Key << "rotation0" << YAML::Value << c.jitter.rotation0 << YAML::Key << "decay" << YAML::Value << c.jitter.decay
+    << YAML::Key << "translation_floor" << YAML::Value << c.jitter.translation_floor << YAML::Key << "rotation_floor" << YAML::Value
+    << c.jitter.rotation_floor << YAML::EndMap;
+  e << YAML::EndMap;
+  write_file(file, "# mcpl runtime configuration: how the accelerator is used (mcpl configure)\n", e);
+}
+
+namespace {
+
+std::string num(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", x);
+  return b;
+}
+
+// Reads one YAML file and hands out checked values, naming the file and the key on error.
+class Reader {
+ public:
+  explicit Reader(const fs::path& file) : file_(file.string()) {
+    std::error_code ec;
+    if (!fs::exists(file, ec)) throw ConfigError(file_ + ": no such file");
+    try {
+      root_ = YAML::LoadFile(file_);
+    } catch (const YAML::Exception& e) {
+      throw ConfigError(file_ + ": not valid YAML: " + e.what());
+    }
+    if (!root_.IsMap()) throw ConfigError(file_ + ": expected a map of keys");
+  }
+  void known(const std::set<std::string>& keys, const YAML::Node& node, const std::string& where) const {
+    for (const auto& kv : node) {
+      const std::string k = kv.first.as<std::string>();
+      if (!keys.count(k)) throw ConfigError(file_ + ": unknown key '" + where + k + "'");
+    }
+  }
+  const YAML::Node& root() const { return root_; }
+  template <class T>
+  T get(const YAML::Node& node, const std::string& key, const std::string& where, T fallback, bool required = false) const {
+    const YAML::Node v = node[key];
+    if (!v) {
+      if (required) throw ConfigError(file_ + ": missing key '" + where + key + "'");
+      return fallback;
+    }
+    try {
+      return v.as<T>();
+    } catch (const YAML::Exception&) {
+      throw ConfigError(file_ + ": '" + where + key + "' is not a valid value: '" + (v.IsScalar() ? v.Scalar() : std::string("...")) + "'");
+    }
+  }
+  double number(const YAML::Node& node, const std::string& key, const std::string& where, double fallback, double lo, double hi) const {
+    const double x = get<double>(node, key, where, fallback);
+    if (!std::isfinite(x)) throw ConfigError(file_ + ": '" + where + key + "' is not a finite number");
+    if (x < lo || x > hi)
+      throw ConfigError(file_ + ": '" + where + key + "' = " + num(x) + " is outside [" + num(lo) + ", " + num(hi) + "]");
+    return x;
+  }
+  int integer(const YAML::Node& node, const std::string& key, const std::string& where, int fallback, int lo, int hi) const {
+    const double x = number(node, key, where, fallback, lo, hi);
+    if (x != std::floor(x)) throw ConfigError(file_ + ": '" + where + key + "' must be a whole number");
+    return static_cast<int>(x);
+  }
+  std::string path(const std::string& p) const {
+    const fs::path q(p);
+    return q.is_absolute() ? p : (fs::path(file_).parent_path() / q).lexically_normal().string();
+  }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+  YAML::Node root_;
+};
+
+}  // namespace
+
+SynthConfig read_synth(const fs::path& file) {
+  Reader r(file);
+  const auto& n = r.root();
+  r.known({"algorithm", "object", "urdf", "raster_cores", "pairwise_cores", "raster_memory", "triangle_budget", "fifo_depths", "number_formats"}, n, "");
+  SynthConfig c;
+  try {
+    c.algorithm = parse_algorithm(r.get<std::string>(n, "algorithm", "", "", true));
+  } catch (const ConfigError& e) {
+    throw ConfigError(r.file() + ": 'algorithm': " + e.what());
+  }
+  c.object = r.get<std::string>(n, "object", "", "");
+  c.urdf = r.path(r.get<std::string>(n, "urdf", "", "", true));
+  c.raster_cores = r.integer(n, "raster_cores", "", c.raster_cores, 1, 1024);
+  c.pairwise_cores = r.integer(n, "pairwise_cores", "", c.pairwise_cores, 0, 1024);
+  c.raster_memory = r.integer(n, "raster_memory", "", c.raster_memory, 8, 1024);
+  c.triangle_budget = static_cast<std::size_t>(r.integer(n, "triangle_budget", "", 0, 0, 1 << 24));
+  if (const auto f = n["fifo_depths"]) {
+    c.fifo_depths.clear();
+    for (const auto& kv : f) c.fifo_depths[kv.first.as<std::string>()] = static_cast<std::size_t>(r.integer(f, kv.first.as<std::string>(), "fifo_depths.", 2, 1, 1 << 20));
+    if (!c.fifo_depths.count("default")) c.fifo_depths["default"] = 16;
+  }
+  if (const auto f = n["number_formats"])
+    for (const auto& kv : f) c.number_formats[kv.first.as<std::string>()] = kv.second.as<std::string>();
+  return c;
+}
+
+RuntimeConfig read_runtime(const fs::path& file) {
+  Reader r(file);
+  const auto& n = r.root();
+  r.known({"particles", "iterations", "object", "urdf", "seed", "likelihood", "pairwise", "jitter"}, n, "");
+  RuntimeConfig c;
+  c.particles = r.integer(n, "particles", "", c.particles, 1, 1 << 20);
+  c.iterations = r.integer(n, "iterations", "", c.iterations, 1, 1 << 20);
+  c.object = r.get<std::string>(n, "object", "", "");
+  c.urdf = r.path(r.get<std::string>(n, "urdf", "", "", true));
+  c.seed = r.get<std::uint64_t>(n, "seed", "", c.seed);
+  if (const auto l = n["likelihood"]) {
+    r.known({"depth_threshold", "depth_lambda", "rgb_lambda", "min_pixels", "floor"}, l, "likelihood.");
+    c.depth_threshold = r.number(l, "depth_threshold", "likelihood.", c.depth_threshold, 1e-5, 1.0);
+    c.unary.depth_lambda = r.number(l, "depth_lambda", "likelihood.", c.unary.depth_lambda, 0, 1e4);
+    c.unary.rgb_lambda = r.number(l, "rgb_lambda", "likelihood.", c.unary.rgb_lambda, 0, 1e4);
+    c.unary.min_pixels = static_cast<std::uint32_t>(r.integer(l, "min_pixels", "likelihood.", static_cast<int>(c.unary.min_pixels), 0, 1 << 20));
+    c.unary.floor = r.number(l, "floor", "likelihood.", c.unary.floor, 0, 1);
+  }
+  if (const auto p = n["pairwise"]) {
+    r.known({"rotation_weight", "beta"}, p, "pairwise.");
+    c.pairwise.rotation_weight = r.number(p, "rotation_weight", "pairwise.", c.pairwise.rotation_weight, 0, 100);
+    c.pairwise.beta = r.number(p, "beta", "pairwise.", c.pairwise.beta, 0, 1e6);
+  }
+  if (const auto j = n["jitter"]) {
+    r.known({"translation0", "rotation0", "decay", "translation_floor", "rotation_floor"}, j, "jitter.");
+    c.jitter.translation0 = r.number(j, "translation0", "jitter.", c.jitter.translation0, 0, 1);
+    c.jitter.rotation0 = r.number(j, "rotation0", "jitter.", c.jitter.rotation0, 0, 3.2);
+    c.jitter.decay = r.number(j, "decay", "jitter.", c.jitter.decay, 0, 1);
+    c.jitter.translation_floor = r.number(j, "translation_floor", "jitter.", c.jitter.translation_floor, 0, 1);
+    c.jitter.rotation_floor = r.number(j, "rotation_floor", "jitter.", c.jitter.rotation_floor, 0, 3.2);
+  }
+  return c;
+}
+
+}  // namespace mcpl::pose

@@ -1,0 +1,104 @@
+// The two configuration files: what configure chooses, the round trip, and every bad value
+// rejected naming the file and the key.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "mcpl/pose/config.hpp"
+
+namespace mcpl::pose {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path urdf_of(const std::string& tool) { return fs::path(MCPL_SOURCE_DIR) / "data/objects" / tool / (tool + ".urdf"); }
+
+fs::path fresh(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("mcpl_config_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(Configure, ChoosesPairwiseCoresAndWindowFromTheObject) {
+  const auto clamp = model::load_urdf(urdf_of("clamp"));
+  const auto sd = model::load_urdf(urdf_of("screwdriver"));
+  const Design dc = configure(clamp, urdf_of("clamp"), {});
+  const Design ds = configure(sd, urdf_of("screwdriver"), {});
+  EXPECT_EQ(dc.synth.pairwise_cores, 1);  // the clamp's graph has neighbours of neighbours
+  EXPECT_EQ(ds.synth.pairwise_cores, 0);  // two parts: unary units only (the paper's Table 3)
+  EXPECT_EQ(dc.synth.raster_cores, 8);
+  EXPECT_GT(dc.synth.raster_memory, ds.synth.raster_memory);  // the clamp's bar is the largest part
+  EXPECT_EQ(dc.runtime.particles, 256);
+  EXPECT_EQ(dc.runtime.iterations, 100);
+  ConfigureOptions o;
+  o.particles = 0;
+  EXPECT_THROW(configure(clamp, urdf_of("clamp"), o), ConfigError);
+}
+
+TEST(ConfigFiles, RoundTrip) {
+  const fs::path d = fresh("rt");
+  const auto m = model::load_urdf(urdf_of("grey_pliers"));
+  ConfigureOptions o;
+  o.algorithm = Algorithm::parts_pf;
+  o.raster_cores = 16;
+  o.raster_memory = 80;
+  o.particles = 64;
+  o.iterations = 7;
+  o.seed = 99;
+  Design design = configure(m, urdf_of("grey_pliers"), o);
+  design.synth.fifo_depths["predict.out -> likelihood.in"] = 33;
+  write_synth(design.synth, d / "synth.yaml");
+  write_runtime(design.runtime, d / "runtime.yaml");
+  const SynthConfig s = read_synth(d / "synth.yaml");
+  const RuntimeConfig r = read_runtime(d / "runtime.yaml");
+  EXPECT_EQ(s.algorithm, Algorithm::parts_pf);
+  EXPECT_EQ(s.raster_cores, 16);
+  EXPECT_EQ(s.raster_memory, 80);
+  EXPECT_EQ(s.fifo_depths.at("predict.out -> likelihood.in"), 33u);
+  EXPECT_EQ(s.urdf, design.synth.urdf);
+  EXPECT_EQ(r.particles, 64);
+  EXPECT_EQ(r.iterations, 7);
+  EXPECT_EQ(r.seed, 99u);
+  EXPECT_DOUBLE_EQ(r.jitter.decay, design.runtime.jitter.decay);
+  fs::remove_all(d);
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+#define EXPECT_HAS(text, part) EXPECT_NE((text).find(part), std::string::npos) << "message: " << (text)
+
+TEST(ConfigFiles, BadValuesAreRejectedNamingTheFileAndTheKey) {
+  const fs::path d = fresh("bad");
+  const fs::path rt = d / "runtime.yaml", sy = d / "synth.yaml";
+  auto runtime_with = [&](const std::string& text) {
+    std::ofstream(rt) << "urdf: x.urdf\n" << text;
+    return error_of([&] { read_runtime(rt); });
+  };
+  EXPECT_HAS(runtime_with("particles: 0\n"), "runtime.yaml: 'particles' = 0 is outside [1, 1.04858e+06]");
+  EXPECT_HAS(runtime_with("iterations: 2.5\n"), "'iterations' must be a whole number");
+  EXPECT_HAS(runtime_with("likelihood:\n  depth_lambda: .nan\n"), "'likelihood.depth_lambda' is not a finite number");
+  EXPECT_HAS(runtime_with("pairwise:\n  beta: lots\n"), "'pairwise.beta' is not a valid value: 'lots'");
+  EXPECT_HAS(runtime_with("particle: 12\n"), "unknown key 'particle'");
+  EXPECT_HAS(runtime_with("jitter: {decay: 1.5}\n"), "'jitter.decay' = 1.5 is outside [0, 1]");
+  std::ofstream(rt) << "particles: 3\n";
+  EXPECT_HAS(error_of([&] { read_runtime(rt); }), "missing key 'urdf'");
+  std::ofstream(rt) << "particles: [1, 2\n";
+  EXPECT_HAS(error_of([&] { read_runtime(rt); }), "not valid YAML");
+  std::ofstream(sy) << "algorithm: gradient-descent\nurdf: x.urdf\n";
+  EXPECT_HAS(error_of([&] { read_synth(sy); }), "synth.yaml: 'algorithm': unknown algorithm 'gradient-descent'");
+  std::ofstream(sy) << "algorithm: nbp\nurdf: x.urdf\nraster_cores: 0\n";
+  EXPECT_HAS(error_of([&] { read_synth(sy); }), "'raster_cores' = 0 is outside [1, 1024]");
+  EXPECT_HAS(error_of([&] { read_synth(d / "none.yaml"); }), "none.yaml: no such file");
+  fs::remove_all(d);
+}
+
+}  // namespace
+}  // namespace mcpl::pose
