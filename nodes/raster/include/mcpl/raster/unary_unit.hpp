@@ -1,0 +1,74 @@
+#pragma once
+// The unary unit as processes: a raster-core process (one core, a stage that replicate() turns
+// into R cores behind an order-preserving distribute/collect, as the FPGA replicates raster cores
+// per unary unit) that turns each particle token into its unary likelihood.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "mcpl/geometry/dual_quat.hpp"
+#include "mcpl/raster/raster_core.hpp"
+#include "mcpl/raster/unary.hpp"
+#include "mcpl/runtime/process.hpp"
+
+namespace mcpl::raster {
+
+// What every core of a unary unit reads: one part's mesh and the observation (shared, read-only).
+struct UnarySetup {
+  Intrinsics<double> camera;
+  std::vector<Vertex3<double>> vertices;  // the part's mesh, part frame
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  Vertex3<double> centre{0, 0, 0};        // the window's centre, part frame
+  ObservationView<double> observation;
+  std::shared_ptr<const LabelIntegral> segmentation;  // of the part's label
+  std::uint16_t label = 0;
+  double depth_threshold = 0.01;
+  double near = 0.05;
+  int window = 150;  // W
+  UnaryParams params;
+};
+
+struct ParticleToken {
+  std::uint32_t index = 0;  // the particle's slot in its message
+  geometry::DualQuat<double> pose;  // camera_T_part
+};
+
+struct UnaryToken {
+  std::uint32_t index = 0;
+  double phi = 0;
+  RasterCounts counts;
+};
+
+// Evaluates one particle: the kernel call the process makes (and the fused baseline calls).
+inline UnaryToken evaluate_unary(const UnarySetup& s, const ParticleToken& p, RasterMemory<double>& mem) {
+  const auto m = geometry::to_matrix(p.pose);
+  double r[3][3], t[3];
+  for (int i = 0; i < 3; ++i) {
+    t[i] = m.m[i][3];
+    for (int j = 0; j < 3; ++j) r[i][j] = m.m[i][j];
+  }
+  UnaryToken out;
+  out.index = p.index;
+  out.counts = raster_core<double>(s.camera, s.vertices, s.triangles, r, t, s.centre, s.observation, s.label, s.depth_threshold, s.near, mem);
+  out.phi = unary_likelihood(out.counts, s.segmentation ? s.segmentation->count(out.counts.window) : 0, s.params);
+  return out;
+}
+
+// One raster core: reads particles, writes their unary likelihoods, in order.
+class RasterCoreProcess final : public Process {
+ public:
+  In<ParticleToken> in{this, "in"};
+  Out<UnaryToken> out{this, "out"};
+  explicit RasterCoreProcess(std::shared_ptr<const UnarySetup> setup) : setup_(std::move(setup)), mem_(setup_->window) {}
+  std::string kind() const override { return "raster_core"; }
+  Task run() override {
+    while (auto p = co_await in.read()) co_await out.write(evaluate_unary(*setup_, *p, mem_));
+  }
+
+ private:
+  std::shared_ptr<const UnarySetup> setup_;
+  RasterMemory<double> mem_;
+};
+
+}  // namespace mcpl::raster
