@@ -6,3 +6,14 @@
 add_executable(runtime_bench runtime_bench.cpp)
 target_link_libraries(runtime_bench PRIVATE mcpl::runtime nlohmann_json::nlohmann_json)
 mcpl_warnings(runtime_bench)
+
+# raster_bench: the raster core's renders and pixels per second on the six tools' parts, one
+# thread, particles scattered around the true pose of the default scenes (measure before
+# optimising the hot kernel).
+#   ./bench/raster_bench [--json] [--particles N]
+if(NOT MCPL_RUNTIME_ONLY)
+  add_executable(raster_bench raster_bench.cpp)
+  target_link_libraries(raster_bench PRIVATE mcpl::raster mcpl::scene mcpl::model opencv_core nlohmann_json::nlohmann_json)
+  target_compile_definitions(raster_bench PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  mcpl_warnings(raster_bench)
+endif()
