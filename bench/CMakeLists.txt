@@ -13,7 +13,7 @@ mcpl_warnings(runtime_bench)
 #   ./bench/raster_bench [--json] [--particles N]
 if(NOT MCPL_RUNTIME_ONLY)
   add_executable(raster_bench raster_bench.cpp)
-  target_link_libraries(raster_bench PRIVATE mcpl::raster mcpl::scene mcpl::model opencv_core nlohmann_json::nlohmann_json)
+  target_link_libraries(raster_bench PRIVATE mcpl::raster mcpl::scene mcpl::model mcpl::pose opencv_core nlohmann_json::nlohmann_json)
   target_compile_definitions(raster_bench PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   mcpl_warnings(raster_bench)
 endif()

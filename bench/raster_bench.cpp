@@ -12,6 +12,7 @@
 #include "mcpl/geometry/eigen.hpp"
 #include "mcpl/geometry/random.hpp"
 #include "mcpl/model/model.hpp"
+#include "mcpl/pose/config.hpp"
 #include "mcpl/raster/unary_unit.hpp"
 #include "mcpl/scene/toolparts.hpp"
 
@@ -50,9 +51,7 @@ int main(int argc, char** argv) {
         depth[static_cast<std::size_t>(v * f.camera.width + u)] = f.depth_m(u, v);
         labels[static_cast<std::size_t>(v * f.camera.width + u)] = f.labels.at<std::uint16_t>(v, u);
       }
-    double extent = 0;
-    for (const auto& p : m.parts()) extent = std::max(extent, static_cast<double>(p.mesh.bounds().sizes().maxCoeff()));
-    const int window = std::clamp(static_cast<int>(std::ceil(536.544 * extent / 0.7 / 10.0)) * 10, 32, 320);
+    const int window = pose::configure(m, f.annotation_dir / target->urdf, {}).synth.raster_memory;  // as mcpl configure chooses
     std::uint64_t renders = 0, pixels = 0, triangles = 0;
     double seconds = 0;
     Rng rng(1);
