@@ -1,0 +1,81 @@
+// mcpl run: one pose-estimation design on one frame — progress per iteration, then each part's
+// estimated pose and, with ground truth, its errors; optionally the profile, the trace and an
+// overlay of the estimate.
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "mcpl/commands.hpp"
+#include "mcpl/output.hpp"
+#include "mcpl/pose/report.hpp"
+
+namespace mcpl::cli {
+
+namespace {
+struct RunCli {
+  std::string synth, runtime, scene, executor = "tbb";
+  int threads = 0;
+  bool json = false, fused = false, quiet = false;
+  std::string profile, trace, overlay, dot, svg;
+  std::vector<std::string> package_paths;
+};
+
+int run_run(const RunCli& c) {
+  pose::Problem p = pose::make_problem(c.synth, c.runtime, c.scene, load_options(c.package_paths));
+  const bool progress_lines = !c.quiet;
+  auto progress = [&](int it, double ms, const std::vector<pose::Particle>&) {
+    if (!progress_lines) return;
+    std::fprintf(stderr, "\rmcpl: %s iteration %d/%d  %.1f ms", pose::to_string(p.design.synth.algorithm).c_str(), it, p.iterations(), ms);
+    if (it == p.iterations()) std::fprintf(stderr, "\n");
+  };
+  if (progress_lines)
+    std::cerr << "mcpl: " << pose::to_string(p.design.synth.algorithm) << " on '" << p.frame.id << "' (" << p.model.name() << ", "
+              << p.nodes.size() << " nodes, " << p.streams.size() << " message streams, " << p.particles() << " particles, "
+              << p.iterations() << " iterations, " << (c.fused ? std::string("fused loop") : c.executor) << ")\n";
+  pose::EstimateResult r;
+  if (c.fused) {
+    r = pose::estimate_fused(p, c.threads, progress);
+  } else {
+    pose::GraphOptions go;
+    go.run.executor = parse_executor(c.executor);
+    go.run.threads = c.threads;
+    go.run.trace = !c.trace.empty();
+    r = pose::estimate_graph(p, go, progress);
+    write_artefacts(*r.run, c.profile, c.trace, c.dot, c.svg);
+  }
+  const pose::Report rep = pose::make_report(p, r);
+  if (!c.overlay.empty()) pose::write_overlay(p, rep, c.overlay);
+  if (c.json) {
+    std::cout << pose::report_json(p, r, rep).dump(2) << "\n";
+    return kOk;
+  }
+  std::cout << pose::report_text(p, r, rep);
+  if (!c.overlay.empty()) std::cout << "overlay: " << c.overlay << "\n";
+  return kOk;
+}
+}  // namespace
+
+void add_run(CLI::App& app, Command& selected) {
+  auto c = std::make_shared<RunCli>();
+  CLI::App* s = app.add_subcommand("run", "Estimate an object's pose in one frame with a design made by 'mcpl configure'");
+  s->add_option("--synth", c->synth, "synth.yaml")->required()->check(CLI::ExistingFile);
+  s->add_option("--runtime", c->runtime, "runtime.yaml")->required()->check(CLI::ExistingFile);
+  s->add_option("--scene", c->scene, "The frame: any of its files (rgb, depth, poses, labels) or its prefix")->required();
+  s->add_option("--executor", c->executor, "tbb or sequential")->check(CLI::IsMember({"tbb", "sequential"}));
+  s->add_option("--threads", c->threads, "Worker threads (0: one per core)")->check(CLI::NonNegativeNumber);
+  s->add_flag("--fused", c->fused, "Run the fused-loop baseline (the same kernels, no runtime) instead of the graph");
+  s->add_flag("--json", c->json, "Print one JSON object");
+  s->add_flag("--quiet", c->quiet, "No progress lines");
+  s->add_option("--profile", c->profile, "Write the graph's profile (JSON) to this file");
+  s->add_option("--trace", c->trace, "Write a Chrome trace (Perfetto) to this file");
+  s->add_option("--dot", c->dot, "Write the graph, coloured by stall, as Graphviz");
+  s->add_option("--svg", c->svg, "Render the coloured graph to SVG (needs Graphviz)");
+  s->add_option("--overlay", c->overlay, "Draw the estimate over the image into this PNG");
+  s->add_option("--package-path", c->package_paths, "Where package:// URIs are looked up (repeatable)");
+  s->callback([c, &selected] { selected = [c] { return run_run(*c); }; });
+}
+
+}  // namespace mcpl::cli

@@ -1,0 +1,47 @@
+#pragma once
+// Running a pose-estimation problem. Two ways, one result:
+//   estimate_graph  the design as a Kahn process network on the runtime — Fig. 2's processes
+//                   and channels, with the synthesize-time numbers of raster and pairwise cores
+//                   — on either executor, profiled per channel;
+//   estimate_fused  the same kernels called from plain loops (parallel over particles), no
+//                   runtime: the baseline the runtime's overhead is measured against.
+// Both give the same beliefs bit for bit (the same output_hash) for any executor, thread count
+// and number of cores: every random draw comes from a keyed stream (problem.hpp), every sum is
+// taken in one fixed order.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "mcpl/pose/problem.hpp"
+#include "mcpl/runtime/executor.hpp"
+
+namespace mcpl::pose {
+
+// Called after every iteration with its number (1-based), its wall time and each node's estimate.
+using Progress = std::function<void(int iteration, double ms, const std::vector<Particle>& estimates)>;
+
+struct EstimateResult {
+  std::vector<Particle> estimates;              // per node, after the last iteration
+  std::vector<std::vector<Particle>> beliefs;   // per node, after the last iteration
+  std::vector<double> iteration_ms;             // wall time of each iteration
+  std::uint64_t output_hash = 0;                // belief_hash(beliefs)
+  std::uint64_t renders = 0;                    // raster-core evaluations
+  std::optional<RunResult> run;                 // the graph's run (profile, trace), graph only
+};
+
+EstimateResult estimate_fused(const Problem& p, int threads, const Progress& progress = {});
+
+struct GraphOptions {
+  RunOptions run;  // executor, threads, trace
+};
+// Throws DeadlockError when the graph deadlocks (a FIFO depth too small for the design).
+EstimateResult estimate_graph(const Problem& p, const GraphOptions& o, const Progress& progress = {});
+
+// Each model part's estimated camera_T_part from the nodes' estimates.
+std::vector<Eigen::Isometry3d> part_poses(const Problem& p, const std::vector<Particle>& estimates);
+
+// Median of a list (0 for none).
+double median(std::vector<double> v);
+
+}  // namespace mcpl::pose

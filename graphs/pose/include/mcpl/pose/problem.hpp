@@ -1,0 +1,138 @@
+#pragma once
+// A pose-estimation problem: a design (synth.yaml + runtime.yaml), the object it names and one
+// observed frame, turned into what every estimator — the streamed graph and the fused loop
+// alike — works on:
+//   nodes    the hidden variables: one per part (NBP, part-based PF) or one for the whole
+//            object at its default articulation (rigid PF); each with its unary unit's setup
+//            and its mask pixels for the initialisation;
+//   streams  the message streams: for NBP one per directed edge t -> s (the message m_ts about
+//            X_s, Fig. 2's three datastreams), for the particle filters one per node, its own
+//            loop (s -> s: no pairwise sampler, no neighbours; the belief unary is the weight).
+// Both estimators draw every random number from keyed streams (particle_rng), so their results
+// agree bit for bit whatever runs them.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "mcpl/geometry/dual_quat.hpp"
+#include "mcpl/model/model.hpp"
+#include "mcpl/nbp/init.hpp"
+#include "mcpl/nbp/pairwise.hpp"
+#include "mcpl/pose/config.hpp"
+#include "mcpl/raster/unary_unit.hpp"
+#include "mcpl/runtime/rng.hpp"
+#include "mcpl/scene/frame.hpp"
+
+namespace mcpl::pose {
+
+using Particle = geometry::DualQuat<double>;  // camera_T_node
+
+struct Node {
+  std::string name;
+  std::shared_ptr<const raster::UnarySetup> unary;
+  std::vector<nbp::MaskPixel> mask;  // the node's segmented pixels with a depth reading
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // bounding-box centre, node frame
+  double depth_offset = 0;           // surface to centre along the ray, for the initialisation
+  std::vector<std::size_t> incoming; // the streams whose messages are about this node
+};
+
+struct Stream {
+  std::string name;          // "t->s" with the parts' names; the node's name for a filter
+  std::size_t to = 0;        // s: the node the message is about (its particles are X_s)
+  std::size_t from = 0;      // t: the node that weighs them (== to for a filter)
+  bool pairwise = false;     // Datastream1: a compatible X_t is drawn and weighed by phi_t
+  nbp::JointModel<double> joint;  // the joint between s and t (pairwise only)
+  bool s_is_parent = false;  // the joint runs from s to t
+  // Datastream2: the streams u -> t (u in rho(t) \ s) whose previous messages weigh mu_ts.
+  std::vector<std::size_t> neighbours;
+};
+
+// How an estimate of the nodes becomes each model part's pose: part = node * node_T_part.
+struct PartMap {
+  std::string name;
+  std::size_t node = 0;
+  Eigen::Isometry3d node_T_part = Eigen::Isometry3d::Identity();
+};
+
+struct Problem {
+  Design design;
+  std::filesystem::path synth_file, runtime_file;
+  model::ArticulatedModel model;
+  scene::Frame frame;
+  std::vector<Node> nodes;
+  std::vector<Stream> streams;
+  std::vector<PartMap> parts;  // one per model part, in the model's order
+
+  int particles() const { return design.runtime.particles; }
+  int iterations() const { return design.runtime.iterations; }
+  std::uint64_t seed() const { return design.runtime.seed; }
+
+  // The observation the unary units read (kept alive here; UnarySetup points into them).
+  std::vector<double> depth_m;
+  std::vector<std::uint16_t> labels;  // remapped for the rigid filter (every part -> its node)
+};
+
+// Loads the object named by the design (its URDF, relative to the runtime file) and the frame at
+// `scene` (any file of a ToolParts frame, or its prefix), checks them against each other and
+// builds the nodes and streams for the design's algorithm. Errors (ConfigError, SceneError,
+// model::ModelError) name the file and what is wrong.
+Problem make_problem(const std::filesystem::path& synth_file, const std::filesystem::path& runtime_file,
+                     const std::filesystem::path& scene, const model::LoadOptions& load = {});
+Problem make_problem(const Design& design, const std::filesystem::path& design_dir, const scene::Frame& frame,
+                     const model::LoadOptions& load = {});
+
+// The random stream of one draw site: (what, node or stream, iteration, particle). Every
+// estimator uses these, so the numbers do not depend on who draws them or in what order.
+enum class Draw : std::uint64_t { init = 1, belief_sampler = 2, pairwise_sampler = 3, resampler = 4 };
+inline Rng particle_rng(std::uint64_t seed, Draw what, std::size_t where, int iteration, std::size_t particle) {
+  std::uint64_t k = mix_keys(seed, static_cast<std::uint64_t>(what));
+  k = mix_keys(k, where);
+  k = mix_keys(k, static_cast<std::uint64_t>(iteration));
+  return Rng(mix_keys(k, particle));
+}
+
+// The initial belief of a node (Section 5.1): M particles whose centres sit at back-projected
+// mask pixels, pushed by depth_offset along the ray, with random orientations.
+std::vector<Particle> initial_belief(const Problem& p, std::size_t node);
+
+// The belief sampler's draw for particle i of stream e at iteration n (1-based): belief
+// particle i with the annealed jitter.
+Particle sample_from_belief(const Problem& p, std::size_t stream, int iteration, std::size_t i, const Particle& belief_particle);
+
+// The pairwise sampler: a compatible pose of t for mu_ts.
+Particle sample_compatible(const Problem& p, std::size_t stream, int iteration, std::size_t i, const Particle& mu);
+
+// Datastream2 for one mu_ts: prod over the neighbour messages of the adder tree of
+// w_ut^(j) psi(mu_ts, mu_ut^(j)), the cores' partitions written into `slots` (scratch of M).
+struct Message;
+double neighbour_weight(const Problem& p, std::size_t stream, const Particle& mu, const std::vector<const Message*>& neighbours,
+                        int cores, std::vector<double>& slots);
+
+// A message as the message memory keeps it: M particles of X_s, their weights w_ts
+// normalised to sum 1 (uniform when none carries weight), and phi_s of each (Datastream0).
+struct Message {
+  std::vector<Particle> particles;
+  std::vector<double> weights;
+  std::vector<double> belief_unary;
+};
+
+// The message before the first iteration: the initial belief of s with uniform weights.
+Message initial_message(const Problem& p, std::size_t stream);
+
+// Normalises w (sum 1); all-zero or unusable weights become uniform.
+void normalise_weights(std::vector<double>& w);
+
+// One node's belief update (Algorithm 2) over its incoming messages; also the estimate: the
+// particle of largest combined weight. Returns false (belief and estimate untouched) when no
+// particle carries weight.
+bool update_belief(const Problem& p, std::size_t node, int iteration, const std::vector<const Message*>& incoming,
+                   std::vector<Particle>& belief, Particle& estimate, double& estimate_weight);
+
+// A hash of the final beliefs (every node's particles, in order, as bytes).
+std::uint64_t belief_hash(const std::vector<std::vector<Particle>>& beliefs);
+
+}  // namespace mcpl::pose

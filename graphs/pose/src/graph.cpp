@@ -1,0 +1,483 @@
+// The streamed estimator: the first paper's Fig. 2 as a Kahn process network. Per message
+// stream t -> s (a directed edge; a filter's own loop for the particle filters):
+//
+//   s/resampler --belief--> S/belief_sampler --ds0--> S/belief_unary (R raster cores) ------------+
+//                                  |  --ds1--> S/pairwise_sampler --> S/message_unary (R cores) ---+--> S/weight_merger
+//                                  |  --ds2--> S/neighbour_fetch --> S/pairwise_core/0..P-1 --> S/adder_tree --+      |
+//                                  +--mu---------------------------------------------------------> S/message_memory <-+
+//   S/message_memory --message--> s/resampler, and --> the neighbour_fetch of every stream s -> v (v != t)
+//   s/resampler --estimate--> estimates (the sink that times iterations and reports progress)
+//
+// Datastream0 is belief_unary, Datastream1 pairwise_sampler + message_unary, Datastream2
+// neighbour_fetch + pairwise cores + adder tree (Section 4.1). The particle filters use the same
+// processes with Datastream0 only (Fig. 5).
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "mcpl/nbp/neighbour.hpp"
+#include "mcpl/pose/estimator.hpp"
+#include "mcpl/runtime.hpp"
+
+namespace mcpl::pose {
+
+namespace {
+
+struct BeliefToken {
+  int iteration = 0;
+  std::shared_ptr<const std::vector<Particle>> particles;
+};
+struct MessageToken {
+  int iteration = 0;
+  std::shared_ptr<const Message> message;
+};
+struct PairJob {
+  std::uint32_t index = 0;
+  Particle mu;
+  std::shared_ptr<const std::vector<std::shared_ptr<const Message>>> neighbours;
+};
+struct PairTerms {
+  std::uint32_t index = 0;
+  std::vector<double> terms;  // per neighbour message, the core's partition of w_ut^(j) psi
+};
+struct NeighbourToken {
+  std::uint32_t index = 0;
+  double w_neigh = 1;
+};
+struct WeightToken {
+  std::uint32_t index = 0;
+  double w = 0;      // w_unary * w_neigh
+  double phi_s = 0;  // Datastream0's belief unary
+};
+struct EstimateToken {
+  int iteration = 0;
+  Particle estimate;
+  std::shared_ptr<const std::vector<Particle>> belief;
+};
+
+std::size_t count(const Problem& p) { return static_cast<std::size_t>(p.particles()); }
+
+// Draws mu_ts from bel_s with the annealed jitter and sends it down the three datastreams.
+class BeliefSampler final : public Process {
+ public:
+  In<BeliefToken> belief{this, "belief"};
+  Out<raster::ParticleToken> ds0{this, "ds0"};
+  Out<raster::ParticleToken> mu{this, "mu"};
+  std::unique_ptr<Out<raster::ParticleToken>> ds1, ds2;
+  BeliefSampler(const Problem& p, std::size_t e) : p_(p), e_(e) {
+    if (p.streams[e].pairwise) ds1 = std::make_unique<Out<raster::ParticleToken>>(this, "ds1");
+    if (!p.streams[e].neighbours.empty()) ds2 = std::make_unique<Out<raster::ParticleToken>>(this, "ds2");
+  }
+  std::string kind() const override { return "belief_sampler"; }
+  Task run() override {
+    const std::size_t m = count(p_);
+    while (auto b = co_await belief.read()) {
+      const int it = b->iteration + 1;
+      for (std::size_t i = 0; i < m; ++i) {
+        const raster::ParticleToken t{static_cast<std::uint32_t>(i), sample_from_belief(p_, e_, it, i, (*b->particles)[i])};
+        co_await ds0.write(t);
+        if (ds1) co_await ds1->write(t);
+        if (ds2) co_await ds2->write(t);
+        co_await mu.write(t);
+      }
+    }
+  }
+
+ private:
+  const Problem& p_;
+  std::size_t e_;
+};
+
+// Datastream1's first stage: a pose of t compatible with mu_ts under the joint.
+class PairwiseSampler final : public Process {
+ public:
+  In<raster::ParticleToken> in{this, "in"};
+  Out<raster::ParticleToken> out{this, "out"};
+  PairwiseSampler(const Problem& p, std::size_t e) : p_(p), e_(e) {}
+  std::string kind() const override { return "pairwise_sampler"; }
+  Task run() override {
+    const std::size_t m = count(p_);
+    std::size_t k = 0;
+    while (auto t = co_await in.read()) {
+      const int it = static_cast<int>(k / m) + 1;
+      co_await out.write(raster::ParticleToken{t->index, sample_compatible(p_, e_, it, t->index, t->pose)});
+      ++k;
+    }
+  }
+
+ private:
+  const Problem& p_;
+  std::size_t e_;
+};
+
+// Datastream2's fetch: the previous messages of the streams u -> t, then every mu_ts to each
+// pairwise-potential core.
+class NeighbourFetch final : public Process {
+ public:
+  In<raster::ParticleToken> mu{this, "mu"};
+  std::vector<std::unique_ptr<In<MessageToken>>> messages;
+  std::vector<std::unique_ptr<Out<PairJob>>> cores;
+  NeighbourFetch(const Problem& p, std::size_t e, int n_cores) : p_(p) {
+    for (std::size_t u = 0; u < p.streams[e].neighbours.size(); ++u)
+      messages.push_back(std::make_unique<In<MessageToken>>(this, "message" + std::to_string(u)));
+    for (int c = 0; c < n_cores; ++c) cores.push_back(std::make_unique<Out<PairJob>>(this, "core" + std::to_string(c)));
+  }
+  std::string kind() const override { return "neighbour_fetch"; }
+  Task run() override {
+    const std::size_t m = count(p_);
+    for (int it = 1; it <= p_.iterations(); ++it) {
+      auto nb = std::make_shared<std::vector<std::shared_ptr<const Message>>>();
+      for (auto& in : messages) {
+        auto t = co_await in->read();
+        if (!t) co_return;
+        nb->push_back(t->message);
+      }
+      for (std::size_t i = 0; i < m; ++i) {
+        auto t = co_await mu.read();
+        if (!t) co_return;
+        for (auto& c : cores) {
+          PairJob job{t->index, t->pose, nb};  // named: GCC 12 mishandles non-trivial temporaries in co_await
+          co_await c->write(std::move(job));
+        }
+      }
+    }
+  }
+
+ private:
+  const Problem& p_;
+};
+
+// One pairwise-potential core: w_ut^(j) psi(mu_ts, mu_ut^(j)) over its partition of j.
+class PairwiseCore final : public Process {
+ public:
+  In<PairJob> in{this, "in"};
+  Out<PairTerms> out{this, "out"};
+  PairwiseCore(const Problem& p, std::size_t e, int core, int cores) : p_(p), e_(e), core_(core), cores_(cores) {}
+  std::string kind() const override { return "pairwise_core"; }
+  Task run() override {
+    const Stream& s = p_.streams[e_];
+    const PairwiseParams& pw = p_.design.runtime.pairwise;
+    std::vector<double> slots;
+    while (auto job = co_await in.read()) {
+      PairTerms t;
+      t.index = job->index;
+      for (const auto& m : *job->neighbours) {
+        const std::size_t n = m->particles.size();
+        const nbp::Partition part = nbp::partition(n, static_cast<std::size_t>(core_), static_cast<std::size_t>(cores_));
+        slots.assign(n, 0.0);
+        nbp::pairwise_core<double>(s.joint, s.s_is_parent, job->mu, m->particles, m->weights, part, pw.rotation_weight, pw.beta, slots);
+        t.terms.insert(t.terms.end(), slots.begin() + static_cast<std::ptrdiff_t>(part.begin), slots.begin() + static_cast<std::ptrdiff_t>(part.end));
+      }
+      co_await out.write(std::move(t));
+    }
+  }
+
+ private:
+  const Problem& p_;
+  std::size_t e_;
+  int core_, cores_;
+};
+
+// The adder tree: the cores' terms back into the M slots, summed in the fixed order, the
+// product over the neighbour messages: w_neigh.
+class AdderTree final : public Process {
+ public:
+  std::vector<std::unique_ptr<In<PairTerms>>> cores;
+  Out<NeighbourToken> out{this, "out"};
+  AdderTree(const Problem& p, std::size_t e, int n_cores) : p_(p), e_(e) {
+    for (int c = 0; c < n_cores; ++c) cores.push_back(std::make_unique<In<PairTerms>>(this, "core" + std::to_string(c)));
+  }
+  std::string kind() const override { return "adder_tree"; }
+  Task run() override {
+    const std::size_t m = count(p_), neighbours = p_.streams[e_].neighbours.size(), k = cores.size();
+    std::vector<PairTerms> parts(k);
+    std::vector<double> slots(m);
+    for (;;) {
+      for (std::size_t c = 0; c < k; ++c) {
+        auto t = co_await cores[c]->read();
+        if (!t) co_return;
+        parts[c] = std::move(*t);
+      }
+      double w = 1.0;
+      for (std::size_t u = 0; u < neighbours; ++u) {
+        for (std::size_t c = 0; c < k; ++c) {
+          const nbp::Partition part = nbp::partition(m, c, k);
+          const std::size_t len = part.end - part.begin;
+          std::copy_n(parts[c].terms.begin() + static_cast<std::ptrdiff_t>(u * len), len, slots.begin() + static_cast<std::ptrdiff_t>(part.begin));
+        }
+        w *= nbp::adder_tree<double>(slots);
+      }
+      co_await out.write(NeighbourToken{parts[0].index, w});
+    }
+  }
+
+ private:
+  const Problem& p_;
+  std::size_t e_;
+};
+
+// w_ts = w_unary * w_neigh, with the belief unary riding along for the belief update.
+class WeightMerger final : public Process {
+ public:
+  In<raster::UnaryToken> belief_unary{this, "belief_unary"};
+  std::unique_ptr<In<raster::UnaryToken>> message_unary;
+  std::unique_ptr<In<NeighbourToken>> neighbour;
+  Out<WeightToken> out{this, "out"};
+  WeightMerger(const Problem& p, std::size_t e) {
+    if (p.streams[e].pairwise) message_unary = std::make_unique<In<raster::UnaryToken>>(this, "message_unary");
+    if (!p.streams[e].neighbours.empty()) neighbour = std::make_unique<In<NeighbourToken>>(this, "w_neigh");
+  }
+  std::string kind() const override { return "weight_merger"; }
+  Task run() override {
+    while (auto b = co_await belief_unary.read()) {
+      double w_unary = 1.0, w_neigh = 1.0;
+      if (message_unary) {
+        auto u = co_await message_unary->read();
+        if (!u) co_return;
+        w_unary = u->phi;
+      }
+      if (neighbour) {
+        auto n = co_await neighbour->read();
+        if (!n) co_return;
+        w_neigh = n->w_neigh;
+      }
+      co_await out.write(WeightToken{b->index, w_unary * w_neigh, b->phi});
+    }
+  }
+};
+
+// The message memory of one stream: assembles m_ts^n, normalises it, and serves it to the
+// belief update of s and (one iteration later) to the neighbour fetches that read it.
+class MessageMemory final : public Process {
+ public:
+  In<raster::ParticleToken> mu{this, "mu"};
+  In<WeightToken> weight{this, "weight"};
+  Out<MessageToken> to_belief{this, "to_belief"};
+  std::vector<std::unique_ptr<Out<MessageToken>>> to_fetch;
+  MessageMemory(const Problem& p, std::size_t e, std::size_t readers) : p_(p), e_(e) {
+    for (std::size_t r = 0; r < readers; ++r) to_fetch.push_back(std::make_unique<Out<MessageToken>>(this, "to_fetch" + std::to_string(r)));
+  }
+  std::string kind() const override { return "message_memory"; }
+  Task run() override {
+    const std::size_t m = count(p_);
+    if (!to_fetch.empty()) {
+      auto m0 = std::make_shared<const Message>(initial_message(p_, e_));
+      for (auto& o : to_fetch) {
+        MessageToken tok{0, m0};
+        co_await o->write(std::move(tok));
+      }
+    }
+    for (int it = 1; it <= p_.iterations(); ++it) {
+      auto msg = std::make_shared<Message>();
+      msg->particles.resize(m);
+      msg->weights.resize(m);
+      msg->belief_unary.resize(m);
+      for (std::size_t i = 0; i < m; ++i) {
+        auto x = co_await mu.read();
+        auto w = co_await weight.read();
+        if (!x || !w) co_return;
+        msg->particles[x->index] = x->pose;
+        msg->weights[w->index] = w->w;
+        msg->belief_unary[w->index] = w->phi_s;
+      }
+      normalise_weights(msg->weights);
+      std::shared_ptr<const Message> done = std::move(msg);
+      {
+        MessageToken tok{it, done};
+        co_await to_belief.write(std::move(tok));
+      }
+      if (it < p_.iterations())
+        for (auto& o : to_fetch) {
+          MessageToken tok{it, done};
+          co_await o->write(std::move(tok));
+        }
+    }
+  }
+
+ private:
+  const Problem& p_;
+  std::size_t e_;
+};
+
+// The belief update of one node (Algorithm 2): its incoming messages combined and resampled to
+// M particles, sent to the belief samplers of the streams about it for the next iteration.
+class Resampler final : public Process {
+ public:
+  std::vector<std::unique_ptr<In<MessageToken>>> messages;
+  std::vector<std::unique_ptr<Out<BeliefToken>>> to_samplers;
+  Out<EstimateToken> estimate{this, "estimate"};
+  Resampler(const Problem& p, std::size_t node) : p_(p), node_(node) {
+    for (std::size_t k = 0; k < p.nodes[node].incoming.size(); ++k) {
+      messages.push_back(std::make_unique<In<MessageToken>>(this, "message" + std::to_string(k)));
+      to_samplers.push_back(std::make_unique<Out<BeliefToken>>(this, "belief" + std::to_string(k)));
+    }
+  }
+  std::string kind() const override { return "resampler"; }
+  Task run() override {
+    auto belief = std::make_shared<std::vector<Particle>>(initial_belief(p_, node_));
+    Particle est = belief->front();
+    double est_w = 0;
+    {
+      std::shared_ptr<const std::vector<Particle>> b0 = belief;
+      for (auto& o : to_samplers) {
+        BeliefToken tok{0, b0};
+        co_await o->write(std::move(tok));
+      }
+    }
+    for (int it = 1; it <= p_.iterations(); ++it) {
+      std::vector<std::shared_ptr<const Message>> held;
+      std::vector<const Message*> in;
+      for (auto& m : messages) {
+        auto t = co_await m->read();
+        if (!t) co_return;
+        held.push_back(t->message);
+        in.push_back(t->message.get());
+      }
+      auto next = std::make_shared<std::vector<Particle>>(*belief);
+      update_belief(p_, node_, it, in, *next, est, est_w);
+      belief = next;
+      std::shared_ptr<const std::vector<Particle>> out = belief;
+      if (it < p_.iterations())
+        for (auto& o : to_samplers) {
+          BeliefToken tok{it, out};
+          co_await o->write(std::move(tok));
+        }
+      EstimateToken tok{it, est, out};
+      co_await estimate.write(std::move(tok));
+    }
+  }
+
+ private:
+  const Problem& p_;
+  std::size_t node_;
+};
+
+// Collects every node's estimate per iteration: the iteration's wall time and the progress.
+class Estimates final : public Process {
+ public:
+  std::vector<std::unique_ptr<In<EstimateToken>>> nodes;
+  Estimates(const Problem& p, EstimateResult& r, const Progress& progress) : p_(p), r_(r), progress_(progress) {
+    for (std::size_t n = 0; n < p.nodes.size(); ++n) nodes.push_back(std::make_unique<In<EstimateToken>>(this, "node" + std::to_string(n)));
+  }
+  std::string kind() const override { return "estimates"; }
+  Task run() override {
+    auto last = std::chrono::steady_clock::now();
+    std::vector<Particle> est(nodes.size());
+    r_.beliefs.assign(nodes.size(), {});
+    for (int it = 1; it <= p_.iterations(); ++it) {
+      for (std::size_t n = 0; n < nodes.size(); ++n) {
+        auto t = co_await nodes[n]->read();
+        if (!t) co_return;
+        est[n] = t->estimate;
+        if (it == p_.iterations()) r_.beliefs[n] = *t->belief;
+      }
+      const auto now = std::chrono::steady_clock::now();
+      const double ms = std::chrono::duration<double, std::milli>(now - last).count();
+      last = now;
+      r_.iteration_ms.push_back(ms);
+      if (progress_) progress_(it, ms, est);
+    }
+    r_.estimates = est;
+  }
+
+ private:
+  const Problem& p_;
+  EstimateResult& r_;
+  const Progress& progress_;
+};
+
+// The depth of the channel leaving `port` ("process.port"): synth.yaml's fifo_depths by that name,
+// else its "default".
+std::size_t depth_of(const Problem& p, const PortBase& from) {
+  const auto& d = p.design.synth.fifo_depths;
+  if (auto it = d.find(from.full_name()); it != d.end()) return it->second;
+  if (auto it = d.find("default"); it != d.end()) return it->second;
+  return 16;
+}
+
+template <class T>
+void link(GraphBuilder& b, const Problem& p, Out<T>& from, In<T>& to) {
+  b.connect(from, to, depth_of(p, from));
+}
+
+}  // namespace
+
+EstimateResult estimate_graph(const Problem& p, const GraphOptions& o, const Progress& progress) {
+  EstimateResult r;
+  GraphBuilder g(to_string(p.design.synth.algorithm) + ":" + p.model.name());
+  const std::size_t streams = p.streams.size();
+  const auto R = static_cast<std::size_t>(p.design.synth.raster_cores);
+  const int P = std::max(1, p.design.synth.pairwise_cores);
+  std::size_t internal_depth = 16;
+  if (auto it = p.design.synth.fifo_depths.find("default"); it != p.design.synth.fifo_depths.end()) internal_depth = it->second;
+
+  std::vector<BeliefSampler*> samplers(streams);
+  std::vector<MessageMemory*> memories(streams);
+  std::vector<NeighbourFetch*> fetches(streams, nullptr);
+  // Who reads each stream's message one iteration later: (fetch of stream f, its input slot).
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> readers(streams);
+  for (std::size_t f = 0; f < streams; ++f)
+    for (std::size_t k = 0; k < p.streams[f].neighbours.size(); ++k) readers[p.streams[f].neighbours[k]].push_back({f, k});
+
+  for (std::size_t e = 0; e < streams; ++e) {
+    const Stream& s = p.streams[e];
+    const std::string S = s.name + "/";
+    BeliefSampler& bs = g.add<BeliefSampler>(S + "belief_sampler", p, e);
+    samplers[e] = &bs;
+    auto bu = replicate<raster::RasterCoreProcess>(g, S + "belief_unary", R, internal_depth, p.nodes[s.to].unary);
+    link(g, p, bs.ds0, bu.in);
+    WeightMerger& wm = g.add<WeightMerger>(S + "weight_merger", p, e);
+    link(g, p, bu.out, wm.belief_unary);
+    if (s.pairwise) {
+      PairwiseSampler& ps = g.add<PairwiseSampler>(S + "pairwise_sampler", p, e);
+      link(g, p, *bs.ds1, ps.in);
+      auto mu = replicate<raster::RasterCoreProcess>(g, S + "message_unary", R, internal_depth, p.nodes[s.from].unary);
+      link(g, p, ps.out, mu.in);
+      link(g, p, mu.out, *wm.message_unary);
+    }
+    if (!s.neighbours.empty()) {
+      NeighbourFetch& nf = g.add<NeighbourFetch>(S + "neighbour_fetch", p, e, P);
+      fetches[e] = &nf;
+      link(g, p, *bs.ds2, nf.mu);
+      AdderTree& at = g.add<AdderTree>(S + "adder_tree", p, e, P);
+      for (int c = 0; c < P; ++c) {
+        PairwiseCore& pc = g.add<PairwiseCore>(S + "pairwise_core/" + std::to_string(c), p, e, c, P);
+        link(g, p, *nf.cores[static_cast<std::size_t>(c)], pc.in);
+        link(g, p, pc.out, *at.cores[static_cast<std::size_t>(c)]);
+      }
+      link(g, p, at.out, *wm.neighbour);
+    }
+    MessageMemory& mm = g.add<MessageMemory>(S + "message_memory", p, e, readers[e].size());
+    memories[e] = &mm;
+    link(g, p, bs.mu, mm.mu);
+    link(g, p, wm.out, mm.weight);
+  }
+  for (std::size_t e = 0; e < streams; ++e)
+    for (std::size_t r2 = 0; r2 < readers[e].size(); ++r2) {
+      const auto [f, k] = readers[e][r2];
+      g.connect(*memories[e]->to_fetch[r2], *fetches[f]->messages[k], 2);  // one message ahead at most
+    }
+  Estimates& sink = g.add<Estimates>("estimates", p, r, progress);
+  for (std::size_t n = 0; n < p.nodes.size(); ++n) {
+    Resampler& rs = g.add<Resampler>(p.nodes[n].name + "/resampler", p, n);
+    const auto& in = p.nodes[n].incoming;
+    for (std::size_t k = 0; k < in.size(); ++k) {
+      g.connect(memories[in[k]]->to_belief, *rs.messages[k], 2);
+      g.connect(*rs.to_samplers[k], samplers[in[k]]->belief, 2);
+    }
+    g.connect(rs.estimate, *sink.nodes[n], 2);
+  }
+  Graph graph = std::move(g).build();
+  RunOptions ro = o.run;
+  ro.seed = p.seed();
+  RunResult run_result = run(graph, ro);
+  if (!run_result.ok()) throw DeadlockError(*run_result.deadlock);
+  std::uint64_t per_iteration = 0;
+  for (const Stream& s : p.streams) per_iteration += count(p) * (s.pairwise ? 2 : 1);
+  r.renders = per_iteration * static_cast<std::uint64_t>(p.iterations());
+  r.output_hash = belief_hash(r.beliefs);
+  r.run = std::move(run_result);
+  return r;
+}
+
+}  // namespace mcpl::pose

@@ -1,0 +1,322 @@
+#include "mcpl/pose/problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "mcpl/geometry/eigen.hpp"
+#include "mcpl/nbp/belief.hpp"
+#include "mcpl/nbp/joint_model.hpp"
+#include "mcpl/nbp/neighbour.hpp"
+#include "mcpl/scene/toolparts.hpp"
+
+namespace mcpl::pose {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kNear = 0.05;  // m: the raster cores' near plane
+
+// The labels.txt of a dataset ("label part" lines), looked up beside the annotations folder.
+std::map<std::string, int> read_label_names(const scene::Frame& f) {
+  std::map<std::string, int> out;
+  if (f.annotation_dir.empty()) return out;
+  for (const fs::path& file : {f.annotation_dir.parent_path() / "labels.txt", f.annotation_dir / "labels.txt"}) {
+    std::ifstream in(file);
+    if (!in) continue;
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream ls(line);
+      int label = 0;
+      std::string name;
+      if (ls >> label >> name) out[name] = label;
+    }
+    break;
+  }
+  return out;
+}
+
+raster::Vertex3<double> vertex(const Eigen::Vector3f& v) { return {v.x(), v.y(), v.z()}; }
+
+// A unary unit's setup for a mesh seen through the frame's observation with `label` as its mask.
+std::shared_ptr<const raster::UnarySetup> unary_setup(const Problem& p, const model::Mesh& mesh, std::uint16_t label) {
+  auto s = std::make_shared<raster::UnarySetup>();
+  const scene::Camera& c = p.frame.camera;
+  s->camera = {c.fx, c.fy, c.cx, c.cy};
+  s->vertices.reserve(mesh.vertices.size());
+  for (const auto& v : mesh.vertices) s->vertices.push_back(vertex(v));
+  s->triangles = mesh.triangles;
+  const Eigen::AlignedBox3f b = mesh.bounds();
+  s->centre = vertex(b.center());
+  s->observation = {c.width, c.height, p.depth_m.data(), p.labels.data()};
+  s->segmentation = std::make_shared<raster::LabelIntegral>(p.labels.data(), c.width, c.height, label);
+  s->label = label;
+  s->depth_threshold = p.design.runtime.depth_threshold;
+  s->near = kNear;
+  s->window = p.design.synth.raster_memory;
+  s->params = p.design.runtime.unary;
+  return s;
+}
+
+Node make_node(const Problem& p, std::string name, const model::Mesh& mesh, std::uint16_t label) {
+  Node n;
+  n.name = std::move(name);
+  n.unary = unary_setup(p, mesh, label);
+  const Eigen::AlignedBox3f b = mesh.bounds();
+  n.centre = b.center().cast<double>();
+  n.depth_offset = 0.5 * static_cast<double>(b.sizes().minCoeff());
+  n.mask = nbp::mask_pixels(p.labels.data(), p.depth_m.data(), p.frame.camera.width, p.frame.camera.height, label);
+  return n;
+}
+
+void check_consistent(const Design& d, const std::string& where) {
+  if (d.synth.object != d.runtime.object)
+    throw ConfigError(where + ": synth.yaml is for object '" + d.synth.object + "' but runtime.yaml for '" + d.runtime.object + "'");
+}
+
+}  // namespace
+
+Problem make_problem(const fs::path& synth_file, const fs::path& runtime_file, const fs::path& scene_path, const model::LoadOptions& load) {
+  Design d;
+  d.synth = read_synth(synth_file);
+  d.runtime = read_runtime(runtime_file);
+  check_consistent(d, runtime_file.string());
+  scene::Frame f = scene::read_toolparts(scene_path);
+  Problem p = make_problem(d, runtime_file.parent_path(), f, load);
+  p.synth_file = synth_file;
+  p.runtime_file = runtime_file;
+  return p;
+}
+
+Problem make_problem(const Design& design, const fs::path& design_dir, const scene::Frame& frame, const model::LoadOptions& load_in) {
+  Problem p;
+  p.design = design;
+  p.frame = frame;
+  const RuntimeConfig& rt = design.runtime;
+  const SynthConfig& sy = design.synth;
+  scene::validate(frame, frame.id);
+
+  fs::path urdf = rt.urdf;
+  if (urdf.is_relative()) urdf = design_dir / urdf;
+  model::LoadOptions load = load_in;
+  load.triangle_budget = sy.triangle_budget;
+  p.model = model::load_urdf(urdf, load);
+  if (p.model.name() != rt.object)
+    throw ConfigError("runtime.yaml: object '" + rt.object + "' but " + urdf.string() + " describes '" + p.model.name() + "'");
+  if (const scene::ObjectInstance* target = frame.target(); target && target->name != p.model.name())
+    throw ConfigError("scene " + frame.id + " shows '" + target->name + "' but the configuration estimates '" + p.model.name() + "'");
+  for (const auto& part : p.model.parts())
+    if (part.mesh.empty()) throw model::ModelError(urdf.string(), "link '" + part.name + "'", "the part has no mesh to render");
+
+  // The observation, in the raster cores' units.
+  const scene::Camera& cam = frame.camera;
+  const std::size_t pixels = static_cast<std::size_t>(cam.width) * static_cast<std::size_t>(cam.height);
+  p.depth_m.resize(pixels);
+  for (int v = 0; v < cam.height; ++v)
+    for (int u = 0; u < cam.width; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(cam.width) + static_cast<std::size_t>(u);
+      p.depth_m[i] = frame.depth_m(u, v);
+    }
+  if (frame.labels.empty()) throw scene::SceneError(frame.id + ": no segmentation (label image); the unary likelihood needs one");
+  cv::Mat labels16;
+  frame.labels.convertTo(labels16, CV_16U);
+  p.labels.assign(pixels, 0);
+  for (int v = 0; v < cam.height; ++v) std::memcpy(&p.labels[static_cast<std::size_t>(v) * static_cast<std::size_t>(cam.width)],
+                                                   labels16.ptr<std::uint16_t>(v), sizeof(std::uint16_t) * static_cast<std::size_t>(cam.width));
+
+  // Each part's label: the frame's annotation, else the dataset's labels.txt.
+  const auto names = read_label_names(frame);
+  std::vector<std::uint16_t> part_label;
+  for (const auto& part : p.model.parts()) {
+    int label = -1;
+    if (const scene::PartAnnotation* a = frame.part(part.name)) label = a->label;
+    else if (auto it = names.find(part.name); it != names.end()) label = it->second;
+    if (label <= 0 || label > 65535)
+      throw scene::SceneError(frame.id + ": no segmentation label for part '" + part.name +
+                              "' (neither the frame's annotation nor a labels.txt beside it names it)");
+    part_label.push_back(static_cast<std::uint16_t>(label));
+  }
+  std::size_t object_pixels = 0;
+  for (std::uint16_t l : p.labels) object_pixels += std::find(part_label.begin(), part_label.end(), l) != part_label.end();
+  if (object_pixels == 0) throw scene::SceneError(frame.id + ": no pixel of the segmentation belongs to '" + p.model.name() + "'");
+
+  if (sy.algorithm == Algorithm::rigid_pf) {
+    // One node: the object as a rigid body at its default articulation, its mask every part's.
+    const auto fk = p.model.forward_kinematics(p.model.default_configuration());
+    model::Mesh all;
+    for (std::size_t i = 0; i < p.model.parts().size(); ++i) {
+      model::Mesh m = p.model.parts()[i].mesh;
+      m.transform(fk[i]);
+      all.append(m);
+      p.parts.push_back({p.model.parts()[i].name, 0, fk[i]});
+    }
+    constexpr std::uint16_t kObject = 1;
+    for (std::uint16_t& l : p.labels) l = std::find(part_label.begin(), part_label.end(), l) != part_label.end() ? kObject : 0;
+    p.nodes.push_back(make_node(p, p.model.name(), all, kObject));
+  } else {
+    for (std::size_t i = 0; i < p.model.parts().size(); ++i) {
+      p.nodes.push_back(make_node(p, p.model.parts()[i].name, p.model.parts()[i].mesh, part_label[i]));
+      p.parts.push_back({p.model.parts()[i].name, i, Eigen::Isometry3d::Identity()});
+    }
+  }
+  // A part hidden entirely starts from the whole object's mask.
+  std::vector<nbp::MaskPixel> object_mask;
+  for (const Node& n : p.nodes) object_mask.insert(object_mask.end(), n.mask.begin(), n.mask.end());
+  for (Node& n : p.nodes)
+    if (n.mask.empty()) n.mask = object_mask;
+
+  if (sy.algorithm == Algorithm::nbp) {
+    for (const model::Edge& e : p.model.edges()) {
+      for (const bool to_parent : {true, false}) {
+        Stream s;
+        s.to = to_parent ? e.parent : e.child;
+        s.from = to_parent ? e.child : e.parent;
+        s.pairwise = true;
+        s.joint = nbp::joint_model(e);
+        s.s_is_parent = !to_parent;
+        s.name = p.nodes[s.from].name + "->" + p.nodes[s.to].name;
+        p.streams.push_back(std::move(s));
+      }
+    }
+    for (std::size_t e = 0; e < p.streams.size(); ++e) {
+      Stream& s = p.streams[e];
+      for (std::size_t u = 0; u < p.streams.size(); ++u)
+        if (p.streams[u].to == s.from && p.streams[u].from != s.to) s.neighbours.push_back(u);
+      if (!s.neighbours.empty() && sy.pairwise_cores < 1)
+        throw ConfigError("synth.yaml: pairwise_cores is 0 but message " + s.name + " needs Datastream2 (part '" + p.nodes[s.from].name +
+                          "' has more than one neighbour); set pairwise_cores to 1 or more");
+    }
+  }
+  // A node no message is about (a part-based filter, the rigid filter, a part without joints)
+  // is its own filter: a stream s -> s weighed by its unary alone.
+  for (std::size_t n = 0; n < p.nodes.size(); ++n) {
+    bool has = false;
+    for (const Stream& s : p.streams) has = has || s.to == n;
+    if (!has) {
+      Stream s;
+      s.to = s.from = n;
+      s.name = p.nodes[n].name;
+      p.streams.push_back(std::move(s));
+    }
+  }
+  for (std::size_t e = 0; e < p.streams.size(); ++e) p.nodes[p.streams[e].to].incoming.push_back(e);
+  return p;
+}
+
+std::vector<Particle> initial_belief(const Problem& p, std::size_t node) {
+  const Node& n = p.nodes[node];
+  const auto m = static_cast<std::size_t>(p.particles());
+  std::vector<Particle> out(m);
+  const raster::Intrinsics<double> k = n.unary->camera;
+  const geometry::Vec3<double> centre = geometry::vec3_from_eigen(n.centre);
+  for (std::size_t i = 0; i < m; ++i) {
+    Rng g = particle_rng(p.seed(), Draw::init, node, 0, i);
+    Particle x;
+    nbp::init_from_mask(std::span<const nbp::MaskPixel>(n.mask), k, n.depth_offset, g, std::span<Particle>(&x, 1));
+    // init_from_mask puts the frame's origin at the point; the point is the part's centre.
+    out[i] = geometry::from_rotation_translation(x.real, geometry::translation(x) - geometry::rotate(x.real, centre));
+  }
+  return out;
+}
+
+Particle sample_from_belief(const Problem& p, std::size_t stream, int iteration, std::size_t i, const Particle& b) {
+  Rng g = particle_rng(p.seed(), Draw::belief_sampler, stream, iteration, i);
+  return nbp::jitter(b, g, p.design.runtime.jitter, iteration - 1);
+}
+
+Particle sample_compatible(const Problem& p, std::size_t stream, int iteration, std::size_t i, const Particle& mu) {
+  const Stream& s = p.streams[stream];
+  Rng g = particle_rng(p.seed(), Draw::pairwise_sampler, stream, iteration, i);
+  return nbp::pairwise_sample(s.joint, mu, s.s_is_parent, g);
+}
+
+double neighbour_weight(const Problem& p, std::size_t stream, const Particle& mu, const std::vector<const Message*>& neighbours, int cores,
+                        std::vector<double>& slots) {
+  const Stream& s = p.streams[stream];
+  const PairwiseParams& pw = p.design.runtime.pairwise;
+  double w = 1.0;
+  for (const Message* m : neighbours) {
+    const std::size_t n = m->particles.size();
+    slots.resize(n);
+    for (int c = 0; c < cores; ++c)
+      nbp::pairwise_core<double>(s.joint, s.s_is_parent, mu, m->particles, m->weights, nbp::partition(n, static_cast<std::size_t>(c), static_cast<std::size_t>(cores)),
+                                 pw.rotation_weight, pw.beta, slots);
+    w *= nbp::adder_tree<double>(slots);
+  }
+  return w;
+}
+
+Message initial_message(const Problem& p, std::size_t stream) {
+  Message m;
+  m.particles = initial_belief(p, p.streams[stream].to);
+  m.weights.assign(m.particles.size(), 1.0 / static_cast<double>(m.particles.size()));
+  m.belief_unary.assign(m.particles.size(), 1.0);
+  return m;
+}
+
+void normalise_weights(std::vector<double>& w) {
+  double total = 0;
+  for (double& x : w) {
+    if (!(x > 0) || !std::isfinite(x)) x = 0;
+    total += x;
+  }
+  if (total > 0 && std::isfinite(total)) {
+    for (double& x : w) x /= total;
+  } else {
+    for (double& x : w) x = 1.0 / static_cast<double>(w.size());
+  }
+}
+
+bool update_belief(const Problem& p, std::size_t node, int iteration, const std::vector<const Message*>& incoming, std::vector<Particle>& belief,
+                   Particle& estimate, double& estimate_weight) {
+  std::vector<nbp::IncomingMessage> msgs;
+  std::size_t total = 0;
+  for (const Message* m : incoming) {
+    msgs.push_back({m->particles, m->weights, m->belief_unary});
+    total += m->particles.size();
+  }
+  std::vector<double> combined(total);
+  std::vector<std::size_t> picks(belief.size());
+  std::vector<Particle> next(belief.size());
+  Rng g = particle_rng(p.seed(), Draw::resampler, node, iteration, 0);
+  if (!nbp::belief_update<Rng>(msgs, g, combined, picks, next)) return false;
+  // The estimate: the combined set's particle of largest weight (first on ties).
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < total; ++i)
+    if (combined[i] > combined[best]) best = i;
+  std::size_t idx = best;
+  for (const Message* m : incoming) {
+    if (idx < m->particles.size()) {
+      estimate = m->particles[idx];
+      break;
+    }
+    idx -= m->particles.size();
+  }
+  estimate_weight = combined[best];
+  belief = std::move(next);
+  return true;
+}
+
+std::uint64_t belief_hash(const std::vector<std::vector<Particle>>& beliefs) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  auto eat = [&](double x) {
+    unsigned char b[sizeof(double)];
+    std::memcpy(b, &x, sizeof x);
+    for (unsigned char c : b) {
+      h ^= c;
+      h *= 0x100000001b3ULL;
+    }
+  };
+  for (const auto& node : beliefs)
+    for (const Particle& q : node) {
+      for (double x : {q.real.w, q.real.x, q.real.y, q.real.z, q.dual.w, q.dual.x, q.dual.y, q.dual.z}) eat(x);
+    }
+  return h;
+}
+
+}  // namespace mcpl::pose
