@@ -28,8 +28,7 @@ int run_run(const RunCli& c) {
   const bool progress_lines = !c.quiet;
   auto progress = [&](int it, double ms, const std::vector<pose::Particle>&) {
     if (!progress_lines) return;
-    std::fprintf(stderr, "\rmcpl: %s iteration %d/%d  %.1f ms", pose::to_string(p.design.synth.algorithm).c_str(), it, p.iterations(), ms);
-    if (it == p.iterations()) std::fprintf(stderr, "\n");
+    std::fprintf(stderr, "mcpl: %s iteration %d/%d  %.1f ms\n", pose::to_string(p.design.synth.algorithm).c_str(), it, p.iterations(), ms);
   };
   if (progress_lines)
     std::cerr << "mcpl: " << pose::to_string(p.design.synth.algorithm) << " on '" << p.frame.id << "' (" << p.model.name() << ", "

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   mcpl::cli::add_dataset(app, selected);
   mcpl::cli::add_configure(app, selected);
   mcpl::cli::add_run(app, selected);
+  mcpl::cli::add_eval(app, selected);
 
   try {
     app.parse(argc, argv);

@@ -4,3 +4,7 @@ target_link_libraries(graph_tests PRIVATE mcpl::graph_example)
 mcpl_test(pose_config_tests pose/config_test.cpp)
 target_link_libraries(pose_config_tests PRIVATE mcpl::pose)
 target_compile_definitions(pose_config_tests PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+mcpl_test(pose_estimator_tests pose/estimator_test.cpp)
+target_link_libraries(pose_estimator_tests PRIVATE mcpl::pose opencv_imgproc)
+target_compile_definitions(pose_estimator_tests PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

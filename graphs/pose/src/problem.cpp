@@ -7,6 +7,8 @@
 #include <map>
 #include <sstream>
 
+#include <Eigen/Eigenvalues>
+
 #include "mcpl/geometry/eigen.hpp"
 #include "mcpl/nbp/belief.hpp"
 #include "mcpl/nbp/joint_model.hpp"
@@ -63,6 +65,63 @@ std::shared_ptr<const raster::UnarySetup> unary_setup(const Problem& p, const mo
   return s;
 }
 
+// Principal axes (columns, largest variance first) of weighted points.
+Eigen::Matrix3d principal_axes(const std::vector<Eigen::Vector3d>& pts, const std::vector<double>& w, Eigen::Vector3d& mean, Eigen::Vector3d& var) {
+  double total = 0;
+  mean.setZero();
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    mean += w[i] * pts[i];
+    total += w[i];
+  }
+  mean /= total;
+  Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < pts.size(); ++i) c += w[i] * (pts[i] - mean) * (pts[i] - mean).transpose();
+  c /= total;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(c);
+  Eigen::Matrix3d axes;
+  for (int k = 0; k < 3; ++k) axes.col(k) = es.eigenvectors().col(2 - k);
+  var = Eigen::Vector3d(es.eigenvalues()(2), es.eigenvalues()(1), es.eigenvalues()(0));
+  if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
+  return axes;
+}
+
+// Section 5.1 gives random orientations; the mask says more. Its back-projected points have
+// principal axes, and for the parts of a tool (bars, handles, jaws: longer than wide, wider than
+// thick) those are the mesh's own principal axes seen from outside: four rotations (the proper
+// sign choices) put one frame on the other.
+void mask_frame(Node& n, const model::Mesh& mesh, const scene::Camera& cam) {
+  constexpr std::size_t kMinPixels = 30;
+  if (n.mask.size() < kMinPixels) return;
+  std::vector<Eigen::Vector3d> pts, tri;
+  std::vector<double> ones, area;
+  const std::size_t step = std::max<std::size_t>(1, n.mask.size() / 4000);
+  for (std::size_t i = 0; i < n.mask.size(); i += step) {
+    const nbp::MaskPixel& m = n.mask[i];
+    pts.emplace_back((m.u - cam.cx) / cam.fx * m.z, (m.v - cam.cy) / cam.fy * m.z, m.z);
+    ones.push_back(1.0);
+  }
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d a = mesh.vertices[t[0]].cast<double>(), b = mesh.vertices[t[1]].cast<double>(), c = mesh.vertices[t[2]].cast<double>();
+    tri.push_back((a + b + c) / 3.0);
+    area.push_back(0.5 * (b - a).cross(c - a).norm() + 1e-12);
+  }
+  Eigen::Vector3d mean_obs, var_obs, mean_mesh, var_mesh;
+  const Eigen::Matrix3d obs = principal_axes(pts, ones, mean_obs, var_obs);
+  const Eigen::Matrix3d mesh_axes = principal_axes(tri, area, mean_mesh, var_mesh);
+  // Only an elongated view of an elongated part gives a first axis worth trusting.
+  if (!(var_obs(0) > 2.0 * var_obs(1)) || !(var_mesh(0) > 2.0 * var_mesh(1))) return;
+  for (const double s0 : {1.0, -1.0})
+    for (const double s1 : {1.0, -1.0}) {
+      Eigen::Matrix3d signed_obs = obs;
+      signed_obs.col(0) *= s0;
+      signed_obs.col(1) *= s1;
+      signed_obs.col(2) *= s0 * s1;  // stays a rotation
+      const Eigen::Matrix3d r = signed_obs * mesh_axes.transpose();  // camera_R_part
+      n.mask_orientations.push_back(geometry::quat_from_eigen(Eigen::Quaterniond(r).normalized()));
+    }
+  n.mask_centroid = mean_obs;
+}
+
 Node make_node(const Problem& p, std::string name, const model::Mesh& mesh, std::uint16_t label) {
   Node n;
   n.name = std::move(name);
@@ -71,6 +130,7 @@ Node make_node(const Problem& p, std::string name, const model::Mesh& mesh, std:
   n.centre = b.center().cast<double>();
   n.depth_offset = 0.5 * static_cast<double>(b.sizes().minCoeff());
   n.mask = nbp::mask_pixels(p.labels.data(), p.depth_m.data(), p.frame.camera.width, p.frame.camera.height, label);
+  mask_frame(n, mesh, p.frame.camera);
   return n;
 }
 
@@ -214,11 +274,21 @@ std::vector<Particle> initial_belief(const Problem& p, std::size_t node) {
   std::vector<Particle> out(m);
   const raster::Intrinsics<double> k = n.unary->camera;
   const geometry::Vec3<double> centre = geometry::vec3_from_eigen(n.centre);
+  constexpr double kRotationNoise = 0.15, kTranslationNoise = 0.01;  // rad, m: around the mask's frame
   for (std::size_t i = 0; i < m; ++i) {
     Rng g = particle_rng(p.seed(), Draw::init, node, 0, i);
     Particle x;
-    nbp::init_from_mask(std::span<const nbp::MaskPixel>(n.mask), k, n.depth_offset, g, std::span<Particle>(&x, 1));
-    // init_from_mask puts the frame's origin at the point; the point is the part's centre.
+    if (!n.mask_orientations.empty() && i % 2 == 1) {
+      // The mask's frame: its centroid pushed back to the part's centre, one of the four
+      // orientations, with a little noise.
+      const geometry::Quat<double>& q = n.mask_orientations[(i / 2) % n.mask_orientations.size()];
+      const Eigen::Vector3d ray = n.mask_centroid.normalized();
+      const Eigen::Vector3d c = n.mask_centroid + n.depth_offset * ray;
+      x = geometry::perturb(geometry::from_rotation_translation(q, geometry::vec3_from_eigen(c)), g, kTranslationNoise, kRotationNoise);
+    } else {
+      nbp::init_from_mask(std::span<const nbp::MaskPixel>(n.mask), k, n.depth_offset, g, std::span<Particle>(&x, 1));
+    }
+    // Both put the frame's origin at the point; the point is the part's centre.
     out[i] = geometry::from_rotation_translation(x.real, geometry::translation(x) - geometry::rotate(x.real, centre));
   }
   return out;

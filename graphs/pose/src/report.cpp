@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "mcpl/geometry/eigen.hpp"
 #include "mcpl/viz/overlay.hpp"
 
 namespace mcpl::pose {
@@ -26,8 +27,14 @@ Report make_report(const Problem& p, const EstimateResult& r, const std::vector<
     pr.name = p.parts[i].name;
     pr.estimate = poses[i];
     pr.symmetric = info[i].symmetry.has_value();
+    const PartMap& pm = p.parts[i];
+    const raster::UnarySetup& unary = *p.nodes[pm.node].unary;
+    raster::RasterMemory<double> mem(unary.window);
+    pr.phi_estimate = raster::evaluate_unary(unary, {0, r.estimates[pm.node]}, mem).phi;
     if (const scene::PartAnnotation* a = p.frame.part(pr.name)) {
       pr.has_truth = true;
+      const Eigen::Isometry3d node_truth = a->camera_T_part * pm.node_T_part.inverse();
+      pr.phi_truth = raster::evaluate_unary(unary, {0, geometry::dual_quat_from_isometry(node_truth)}, mem).phi;
       pr.errors = metrics::part_errors(info[i], pr.estimate, a->camera_T_part);
       all_found = all_found && pr.errors.add_s_cm < kSuccessAddSCm;
     } else {
@@ -57,7 +64,7 @@ std::string report_text(const Problem& p, const EstimateResult& r, const Report&
   s << to_string(p.design.synth.algorithm) << " on " << p.frame.id << ": " << p.iterations() << " iterations, " << p.particles()
     << " particles, " << std::setprecision(1) << rep.per_iteration_ms << " ms per iteration (median), " << r.renders << " renders\n";
   s << std::left << std::setw(30) << "part" << std::right << std::setw(44) << "pose [x y z qw qx qy qz]";
-  if (rep.has_truth) s << std::setw(11) << "trans cm" << std::setw(11) << "rot deg" << std::setw(11) << "ADD-S cm";
+  if (rep.has_truth) s << std::setw(11) << "trans cm" << std::setw(11) << "rot deg" << std::setw(11) << "ADD-S cm" << std::setw(11) << "phi est" << std::setw(11) << "phi truth";
   s << "\n";
   for (const PartResult& pr : rep.parts) {
     s << std::left << std::setw(30) << pr.name << std::right << " ";
@@ -67,7 +74,8 @@ std::string report_text(const Problem& p, const EstimateResult& r, const Report&
     s << std::setw(43) << pose.str();
     if (pr.has_truth)
       s << std::setprecision(2) << std::setw(11) << pr.errors.trans_err_cm << std::setw(11) << pr.errors.rot_err_sym_deg
-        << (pr.symmetric ? "*" : " ") << std::setw(10) << pr.errors.add_s_cm;
+        << (pr.symmetric ? "*" : " ") << std::setw(10) << pr.errors.add_s_cm << std::scientific << std::setprecision(2) << std::setw(11)
+        << pr.phi_estimate << std::setw(11) << pr.phi_truth << std::fixed;
     s << "\n";
   }
   if (rep.has_truth) {
@@ -101,12 +109,14 @@ nlohmann::json report_json(const Problem& p, const EstimateResult& r, const Repo
     q["name"] = pr.name;
     q["pose"] = pose7(pr.estimate);
     q["symmetric"] = pr.symmetric;
+    q["phi_estimate"] = pr.phi_estimate;
     if (pr.has_truth) {
       q["trans_err_cm"] = pr.errors.trans_err_cm;
       q["rot_err_deg"] = pr.errors.rot_err_sym_deg;
       q["rot_err_full_deg"] = pr.errors.rot_err_deg;
       q["add_s_cm"] = pr.errors.add_s_cm;
       q["add_cm"] = pr.errors.add_cm;
+      q["phi_truth"] = pr.phi_truth;
     } else {
       q["trans_err_cm"] = nullptr;
       q["rot_err_deg"] = nullptr;

@@ -37,6 +37,10 @@ struct Node {
   std::vector<nbp::MaskPixel> mask;  // the node's segmented pixels with a depth reading
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // bounding-box centre, node frame
   double depth_offset = 0;           // surface to centre along the ray, for the initialisation
+  // The orientations that put the mesh's principal axes on the mask's (the four proper sign
+  // choices), and where the mask's points centre; empty when the mask is too small to say.
+  std::vector<geometry::Quat<double>> mask_orientations;
+  Eigen::Vector3d mask_centroid = Eigen::Vector3d::Zero();
   std::vector<std::size_t> incoming; // the streams whose messages are about this node
 };
 
@@ -96,7 +100,9 @@ inline Rng particle_rng(std::uint64_t seed, Draw what, std::size_t where, int it
 }
 
 // The initial belief of a node (Section 5.1): M particles whose centres sit at back-projected
-// mask pixels, pushed by depth_offset along the ray, with random orientations.
+// mask pixels, pushed by depth_offset along the ray, with random orientations — and, where the
+// mask is large enough to have principal axes, half of them instead at the mask's centroid with
+// the mesh's principal axes turned onto the mask's (each of the four sign choices, with noise).
 std::vector<Particle> initial_belief(const Problem& p, std::size_t node);
 
 // The belief sampler's draw for particle i of stream e at iteration n (1-based): belief

@@ -20,6 +20,9 @@ struct PartResult {
   bool has_truth = false;
   bool symmetric = false;  // the rotation error ignores turns about the part's axis
   metrics::PartErrors errors;
+  // The unary likelihood of the part's node at the estimate and at the truth: which of the
+  // search or the likelihood is to blame when an estimate is off.
+  double phi_estimate = 0, phi_truth = 0;
 };
 
 struct Report {

@@ -29,9 +29,12 @@ struct ObservationView {
 struct RasterCounts {
   std::uint32_t rendered = 0;  // pixels of the part's silhouette inside the window
   std::uint32_t inliers = 0;   // ... whose observed depth is within the threshold of the rendered one
-  std::uint32_t occluded = 0;  // ... where the observation is nearer by more than the threshold
+  std::uint32_t occluded = 0;  // ... where the observation is nearer by more than the threshold and
+                               //     the segmentation gives the pixel to something else
   std::uint32_t missing = 0;   // ... with no observed depth
   std::uint32_t overlap = 0;   // ... that the segmentation gives to the part
+  std::uint32_t overlap_inliers = 0;  // ... of those, inliers
+  std::uint32_t overlap_missing = 0;  // ... of those, with no observed depth
   Window window;               // the window the core used (clipped to the image)
 };
 
@@ -54,7 +57,11 @@ inline void add(RasterCounts& c, std::uint8_t f, int sign) {
   if (f & kInlier) c.inliers += d;
   if (f & kOccluded) c.occluded += d;
   if (f & kMissing) c.missing += d;
-  if (f & kOverlap) c.overlap += d;
+  if (f & kOverlap) {
+    c.overlap += d;
+    if (f & kInlier) c.overlap_inliers += d;
+    if (f & kMissing) c.overlap_missing += d;
+  }
 }
 }  // namespace detail
 
@@ -107,11 +114,11 @@ RasterCounts raster_core(const Intrinsics<S>& k, std::span<const Vertex3<S>> ver
       }
       const std::size_t px = static_cast<std::size_t>(vv) * static_cast<std::size_t>(obs.width) + static_cast<std::size_t>(u);
       const S zo = obs.depth[px];
-      std::uint8_t f = 0;
+      const bool own = obs.labels && obs.labels[px] == label;
+      std::uint8_t f = own ? detail::kOverlap : 0;
       if (!(zo > S(0))) f |= detail::kMissing;
       else if (std::abs(static_cast<double>(z - zo)) <= static_cast<double>(threshold)) f |= detail::kInlier;
-      else if (zo < z) f |= detail::kOccluded;
-      if (obs.labels && obs.labels[px] == label) f |= detail::kOverlap;
+      else if (zo < z && !own) f |= detail::kOccluded;  // something else in front; the part's own pixels cannot hide it
       mem.depth[cell] = z;
       mem.flags[cell] = f;
       detail::add(c, f, +1);

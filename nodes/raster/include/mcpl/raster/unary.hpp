@@ -2,10 +2,13 @@
 // The unary likelihood of the first paper's Eq. 8, phi = phi_rgb * phi_depth, from the counts of
 // one raster core:
 //   phi_rgb   : how well the rendered mask covers the segmentation in the window, as the
-//               intersection over union of the two masks;
-//   phi_depth : the share of rendered pixels whose observed depth is an inlier, among those the
-//               observation can speak for (pixels where the observation is nearer — something in
-//               front — and pixels with no reading are neither evidence for nor against).
+//               intersection over union of the two masks, where rendered pixels that something
+//               else hides (the observation is nearer and the segmentation gives the pixel to
+//               another label) are left out of the union;
+//   phi_depth : the share of inliers (observed depth within the threshold of the rendered one)
+//               among the rendered pixels the segmentation gives to the part and that have a
+//               reading. Judging depth on the part's own pixels only matters for thin parts on
+//               a table: anywhere on it a flat pose matches the table's depth.
 // Each is mapped to a weight exp(-lambda (1 - share)), so lambda sets how sharply the belief
 // concentrates; the parameters live in the runtime configuration.
 #include <cmath>
@@ -34,9 +37,12 @@ inline UnaryTerms unary_terms(const RasterCounts& c, std::uint32_t seg_in_window
     u.phi = p.floor;
     return u;
   }
-  const std::uint32_t judged = c.rendered - c.occluded - c.missing;
-  u.depth_share = judged > 0 ? static_cast<double>(c.inliers) / judged : 0.0;
-  const double uni = static_cast<double>(c.rendered) + seg_in_window - c.overlap;
+  // Depth is judged where the segmentation gives the pixel to the part: elsewhere a thin part
+  // lying anywhere on the table would match the table's depth.
+  const std::uint32_t judged = c.overlap - c.overlap_missing;
+  u.depth_share = judged > 0 ? static_cast<double>(c.overlap_inliers) / judged : 0.0;
+  // Rendered pixels that something else hides are no evidence against the pose.
+  const double uni = static_cast<double>(c.rendered) + seg_in_window - c.overlap - c.occluded;
   u.iou = uni > 0 ? c.overlap / uni : 0.0;
   u.phi_depth = std::exp(-p.depth_lambda * (1.0 - u.depth_share));
   u.phi_rgb = std::exp(-p.rgb_lambda * (1.0 - u.iou));

@@ -1,0 +1,256 @@
+// The pose estimators on the committed scenes: the streamed graph gives the fused loop's beliefs
+// bit for bit on both executors and any number of raster and pairwise cores; the graph has
+// Fig. 2's processes; the unary likelihood peaks at the ground truth; bad input is refused with
+// a message that names it.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "mcpl/geometry/eigen.hpp"
+#include "mcpl/geometry/random.hpp"
+#include "mcpl/pose/estimator.hpp"
+#include "mcpl/pose/report.hpp"
+#include "mcpl/scene/toolparts.hpp"
+
+namespace mcpl::pose {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSource = MCPL_SOURCE_DIR;
+fs::path urdf_of(const std::string& tool) { return kSource / "data/objects" / tool / (tool + ".urdf"); }
+fs::path frame_of(const std::string& tool, int i) {
+  char id[64];
+  std::snprintf(id, sizeof id, "%s_%010d_poses.yaml", tool.c_str(), i);
+  return kSource / "data/scenes/annotations" / id;
+}
+
+fs::path fresh(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("mcpl_estimator_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+Design small_design(const std::string& tool, Algorithm a, int particles, int iterations, int raster_cores, int pairwise_cores = -1) {
+  const auto m = model::load_urdf(urdf_of(tool), {.load_meshes = false});
+  ConfigureOptions o;
+  o.algorithm = a;
+  o.particles = particles;
+  o.iterations = iterations;
+  o.raster_cores = raster_cores;
+  o.pairwise_cores = pairwise_cores;
+  return configure(m, urdf_of(tool), o);
+}
+
+Problem problem(const Design& d, const std::string& tool, int frame = 0) {
+  return make_problem(d, urdf_of(tool).parent_path(), scene::read_toolparts(frame_of(tool, frame)));
+}
+
+EstimateResult on_graph(const Problem& p, ExecutorKind k, int threads) {
+  GraphOptions o;
+  o.run.executor = k;
+  o.run.threads = threads;
+  return estimate_graph(p, o);
+}
+
+TEST(Problem, NbpHasTwoStreamsPerJointAndDatastream2WhereANodeHasTwoNeighbours) {
+  const Problem p = problem(small_design("clamp", Algorithm::nbp, 8, 1, 1), "clamp");
+  ASSERT_EQ(p.nodes.size(), 4u);
+  ASSERT_EQ(p.streams.size(), 6u);
+  int with_neighbours = 0;
+  for (const Stream& s : p.streams) {
+    EXPECT_TRUE(s.pairwise);
+    EXPECT_NE(s.to, s.from);
+    with_neighbours += !s.neighbours.empty();
+    for (std::size_t u : s.neighbours) {
+      EXPECT_EQ(p.streams[u].to, s.from);    // messages into t ...
+      EXPECT_NE(p.streams[u].from, s.to);    // ... from its other neighbours
+    }
+  }
+  // The clamp is a chain top - bar - bottom - handle: t has another neighbour for 4 of the 6.
+  EXPECT_EQ(with_neighbours, 4);
+  for (const Node& n : p.nodes) EXPECT_FALSE(n.mask.empty()) << n.name;
+}
+
+TEST(Problem, FiltersAreOneLoopPerNodeAndTheRigidFilterOneNode) {
+  const Problem parts = problem(small_design("clamp", Algorithm::parts_pf, 8, 1, 1), "clamp");
+  EXPECT_EQ(parts.nodes.size(), 4u);
+  EXPECT_EQ(parts.streams.size(), 4u);
+  for (const Stream& s : parts.streams) {
+    EXPECT_FALSE(s.pairwise);
+    EXPECT_EQ(s.to, s.from);
+  }
+  const Problem rigid = problem(small_design("clamp", Algorithm::rigid_pf, 8, 1, 1), "clamp");
+  EXPECT_EQ(rigid.nodes.size(), 1u);
+  EXPECT_EQ(rigid.streams.size(), 1u);
+  EXPECT_EQ(rigid.parts.size(), 4u);  // every part reported, through the default articulation
+}
+
+TEST(Estimator, GraphMatchesTheFusedLoopOnEveryExecutorAndCoreCount) {
+  for (const std::string tool : {"clamp", "screwdriver"}) {
+    const Problem ref = problem(small_design(tool, Algorithm::nbp, 12, 3, 1), tool);
+    const EstimateResult fused = estimate_fused(ref, 2);
+    EXPECT_EQ(fused.iteration_ms.size(), 3u);
+    for (int r : {1, 3}) {
+      for (int pc : {1, 2}) {
+        const Problem p = problem(small_design(tool, Algorithm::nbp, 12, 3, r, tool == "clamp" ? pc : 0), tool);
+        for (auto [k, threads] : {std::pair{ExecutorKind::sequential, 1}, std::pair{ExecutorKind::tbb, 1}, std::pair{ExecutorKind::tbb, 2}}) {
+          const EstimateResult g = on_graph(p, k, threads);
+          EXPECT_EQ(g.output_hash, fused.output_hash) << tool << " R=" << r << " P=" << pc << " " << to_string(k) << " x" << threads;
+          EXPECT_EQ(g.iteration_ms.size(), 3u);
+          EXPECT_EQ(g.renders, fused.renders);
+        }
+      }
+    }
+  }
+}
+
+TEST(Estimator, FiltersMatchTooAndSeedsMatter) {
+  for (Algorithm a : {Algorithm::rigid_pf, Algorithm::parts_pf}) {
+    const Problem p = problem(small_design("grey_pliers", a, 10, 2, 2), "grey_pliers");
+    const EstimateResult f = estimate_fused(p, 1);
+    EXPECT_EQ(on_graph(p, ExecutorKind::tbb, 2).output_hash, f.output_hash) << to_string(a);
+  }
+  Design d = small_design("screwdriver", Algorithm::nbp, 10, 2, 1);
+  const std::uint64_t h1 = estimate_fused(problem(d, "screwdriver"), 1).output_hash;
+  d.runtime.seed = 2;
+  EXPECT_NE(estimate_fused(problem(d, "screwdriver"), 1).output_hash, h1);
+}
+
+TEST(Estimator, GraphHasTheProcessesOfFigure2) {
+  const Problem p = problem(small_design("clamp", Algorithm::nbp, 4, 1, 2, 2), "clamp");
+  const EstimateResult r = on_graph(p, ExecutorKind::sequential, 1);
+  ASSERT_TRUE(r.run.has_value());
+  std::set<std::string> kinds;
+  for (const auto& proc : r.run->profile.processes) kinds.insert(proc.kind);
+  for (const char* k : {"belief_sampler", "raster_core", "pairwise_sampler", "neighbour_fetch", "pairwise_core", "adder_tree", "weight_merger",
+                        "message_memory", "resampler"})
+    EXPECT_TRUE(kinds.count(k)) << k;
+  const std::string s = p.streams[0].name;
+  bool named = false;
+  for (const auto& proc : r.run->profile.processes) named = named || proc.name == s + "/belief_unary/0";
+  EXPECT_TRUE(named) << "expected " << s << "/belief_unary/0";
+}
+
+// The likelihood the estimators climb: at the true pose each part scores higher than at poses
+// a few centimetres or a few tens of degrees away, on every committed frame.
+TEST(Unary, PeaksAtTheGroundTruthOnEveryCommittedFrame) {
+  for (const auto& path : scene::list_toolparts(kSource / "data/scenes")) {
+    const scene::Frame f = scene::read_toolparts(path);
+    const std::string tool = f.target()->name;
+    const Problem p = make_problem(small_design(tool, Algorithm::nbp, 4, 1, 1), urdf_of(tool).parent_path(), f);
+    raster::RasterMemory<double> mem(p.design.synth.raster_memory);
+    Rng g(7);
+    for (std::size_t n = 0; n < p.nodes.size(); ++n) {
+      const scene::PartAnnotation* a = f.part(p.nodes[n].name);
+      ASSERT_NE(a, nullptr);
+      const Particle truth = geometry::dual_quat_from_isometry(a->camera_T_part);
+      const double at_truth = raster::evaluate_unary(*p.nodes[n].unary, {0, truth}, mem).phi;
+      int worse = 0, tries = 20;
+      for (int k = 0; k < tries; ++k) {
+        const Particle off = geometry::perturb(truth, g, 0.03, 0.5);
+        worse += raster::evaluate_unary(*p.nodes[n].unary, {0, off}, mem).phi < at_truth;
+      }
+      EXPECT_GE(worse, tries - 1) << f.id << " part " << p.nodes[n].name << " phi at truth " << at_truth;
+    }
+  }
+}
+
+// ---- bad input ----------------------------------------------------------------------------
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(BadInput, SceneOfTheWrongSizeOrTypeOrObject) {
+  const Design d = small_design("clamp", Algorithm::nbp, 4, 1, 1);
+  scene::Frame f = scene::read_toolparts(frame_of("clamp", 0));
+  scene::Frame small = f;
+  cv::resize(f.depth, small.depth, cv::Size(320, 240), 0, 0, cv::INTER_NEAREST);
+  std::string e = error_of([&] { (void)make_problem(d, urdf_of("clamp").parent_path(), small); });
+  EXPECT_NE(e.find("320 x 240"), std::string::npos) << e;
+  EXPECT_NE(e.find("640 x 480"), std::string::npos) << e;
+  scene::Frame wrong_type = f;
+  f.depth.convertTo(wrong_type.depth, CV_32F);
+  e = error_of([&] { (void)make_problem(d, urdf_of("clamp").parent_path(), wrong_type); });
+  EXPECT_NE(e.find("depth image"), std::string::npos) << e;
+  EXPECT_NE(e.find("16-bit"), std::string::npos) << e;
+  const scene::Frame other = scene::read_toolparts(frame_of("screwdriver", 0));
+  e = error_of([&] { (void)make_problem(d, urdf_of("clamp").parent_path(), other); });
+  EXPECT_NE(e.find("shows 'screwdriver'"), std::string::npos) << e;
+  scene::Frame unlabelled = f;
+  unlabelled.labels = cv::Mat::zeros(f.labels.size(), f.labels.type());
+  e = error_of([&] { (void)make_problem(d, urdf_of("clamp").parent_path(), unlabelled); });
+  EXPECT_NE(e.find("no pixel of the segmentation"), std::string::npos) << e;
+}
+
+TEST(BadInput, PartWithoutAMeshAndBadConfigurations) {
+  const fs::path dir = fresh("nomesh");
+  Design d = small_design("clamp", Algorithm::nbp, 4, 1, 1);
+  {
+    std::ofstream u(dir / "empty.urdf");
+    u << "<robot name='clamp'><link name='clamp_bar'><visual><geometry><mesh filename='missing.stl'/></geometry></visual></link></robot>";
+  }
+  d.runtime.urdf = (dir / "empty.urdf").string();
+  const scene::Frame f = scene::read_toolparts(frame_of("clamp", 0));
+  std::string e = error_of([&] { (void)make_problem(d, dir, f); });
+  EXPECT_NE(e.find("missing.stl"), std::string::npos) << e;
+
+  // Through the files: zero particles, an unknown algorithm, a NaN.
+  const Design good = small_design("clamp", Algorithm::nbp, 4, 1, 1);
+  write_synth(good.synth, dir / "synth.yaml");
+  write_runtime(good.runtime, dir / "runtime.yaml");
+  auto edit = [&](const std::string& file, const std::string& from, const std::string& to) {
+    std::ifstream in(dir / file);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    std::ofstream(dir / ("bad_" + file)) << text;
+  };
+  edit("runtime.yaml", "particles: 4", "particles: 0");
+  e = error_of([&] { (void)make_problem(dir / "synth.yaml", dir / "bad_runtime.yaml", frame_of("clamp", 0)); });
+  EXPECT_NE(e.find("particles"), std::string::npos) << e;
+  EXPECT_NE(e.find("bad_runtime.yaml"), std::string::npos) << e;
+  edit("synth.yaml", "algorithm: nbp", "algorithm: icp");
+  e = error_of([&] { (void)make_problem(dir / "bad_synth.yaml", dir / "runtime.yaml", frame_of("clamp", 0)); });
+  EXPECT_NE(e.find("icp"), std::string::npos) << e;
+  edit("runtime.yaml", "depth_threshold: 0.01", "depth_threshold: .nan");
+  e = error_of([&] { (void)make_problem(dir / "synth.yaml", dir / "bad_runtime.yaml", frame_of("clamp", 0)); });
+  EXPECT_NE(e.find("depth_threshold"), std::string::npos) << e;
+  fs::remove_all(dir);
+}
+
+TEST(Report, ErrorsAreZeroAtTheTruthAndSuccessFollowsAddS) {
+  const Problem p = problem(small_design("clamp", Algorithm::nbp, 4, 1, 1), "clamp");
+  EstimateResult r;
+  for (const Node& n : p.nodes) r.estimates.push_back(geometry::dual_quat_from_isometry(p.frame.part(n.name)->camera_T_part));
+  Report rep = make_report(p, r);
+  ASSERT_TRUE(rep.has_truth);
+  EXPECT_TRUE(rep.success);
+  for (const PartResult& pr : rep.parts) {
+    EXPECT_LT(pr.errors.trans_err_cm, 1e-6);
+    EXPECT_LT(pr.errors.add_s_cm, 1e-6);
+  }
+  r.estimates[1] = geometry::from_translation(geometry::Vec3<double>{0.05, 0, 0}) * r.estimates[1];
+  rep = make_report(p, r);
+  EXPECT_FALSE(rep.success);
+  EXPECT_NEAR(rep.parts[1].errors.trans_err_cm, 5.0, 1e-6);
+  const auto j = report_json(p, r, rep);
+  for (const char* k : {"algorithm", "iterations", "particles", "per_iteration_ms", "parts", "output_hash"}) EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_TRUE(j["parts"][0].contains("add_s_cm"));
+}
+
+}  // namespace
+}  // namespace mcpl::pose
