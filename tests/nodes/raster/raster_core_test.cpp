@@ -124,6 +124,14 @@ TEST(RasterCore, CountsTheSamePixelsAsTheFullImageRendererAfterTheWholeMesh) {
     EXPECT_NEAR(c.occluded, e.occluded, 3);
     EXPECT_EQ(c.missing, e.missing);
     EXPECT_EQ(c.overlap, e.overlap);
+    // The blob is closed and outward: culling its back faces changes no count.
+    ASSERT_TRUE(is_closed_outward_mesh<double>(verts, b.t));
+    const RasterCounts culled = raster_core<double>(kCam, verts, b.t, r, t, {0, 0, 0}, obs.view(), 5, thr, 0.05, mem, Faces::front);
+    EXPECT_EQ(culled.rendered, c.rendered);
+    EXPECT_EQ(culled.inliers, c.inliers);
+    EXPECT_EQ(culled.occluded, c.occluded);
+    EXPECT_EQ(culled.missing, c.missing);
+    EXPECT_EQ(culled.overlap, c.overlap);
     // The core's memory is reused: a second particle starts from a clean memory.
     const RasterCounts again = raster_core<double>(kCam, verts, b.t, r, t, {0, 0, 0}, obs.view(), 5, thr, 0.05, mem);
     EXPECT_EQ(again.rendered, c.rendered);

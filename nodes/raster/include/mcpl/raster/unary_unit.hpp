@@ -27,6 +27,10 @@ struct UnarySetup {
   double near = 0.05;
   int window = 150;  // W
   UnaryParams params;
+  // Skip back faces (Faces::front): about half the triangles, and no count changes — but only for
+  // a closed, outward-oriented mesh seen from outside; set it from is_closed_outward_mesh(vertices,
+  // triangles). Off by default: every triangle is drawn, whatever the mesh.
+  bool cull_back_faces = false;
 };
 
 struct ParticleToken {
@@ -50,7 +54,8 @@ inline UnaryToken evaluate_unary(const UnarySetup& s, const ParticleToken& p, Ra
   }
   UnaryToken out;
   out.index = p.index;
-  out.counts = raster_core<double>(s.camera, s.vertices, s.triangles, r, t, s.centre, s.observation, s.label, s.depth_threshold, s.near, mem);
+  out.counts = raster_core<double>(s.camera, s.vertices, s.triangles, r, t, s.centre, s.observation, s.label, s.depth_threshold, s.near, mem,
+                                   s.cull_back_faces ? Faces::front : Faces::both);
   out.phi = unary_likelihood(out.counts, s.segmentation ? s.segmentation->count(out.counts.window) : 0, s.params);
   return out;
 }
