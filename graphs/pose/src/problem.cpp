@@ -62,6 +62,8 @@ std::shared_ptr<const raster::UnarySetup> unary_setup(const Problem& p, const mo
   s->near = kNear;
   s->window = p.design.synth.raster_memory;
   s->params = p.design.runtime.unary;
+  // A closed, outward mesh seen from outside: its back faces are always hidden (same counts).
+  s->cull_back_faces = raster::is_closed_outward_mesh<double>(s->vertices, s->triangles);
   return s;
 }
 

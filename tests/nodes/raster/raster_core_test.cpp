@@ -110,10 +110,13 @@ TEST(RasterCore, CountsTheSamePixelsAsTheFullImageRendererAfterTheWholeMesh) {
         if (z == 0) continue;
         ++e.rendered;
         const double zo = obs.depth[i];
+        const bool own = obs.labels[i] == 5;
         if (zo == 0) ++e.missing;
         else if (std::abs(z - zo) <= thr) ++e.inliers;
-        else if (zo < z) ++e.occluded;
-        e.overlap += obs.labels[i] == 5;
+        else if (zo < z && !own) ++e.occluded;  // hidden by something else
+        e.overlap += own;
+        e.overlap_inliers += own && zo != 0 && std::abs(z - zo) <= thr;
+        e.overlap_missing += own && zo == 0;
       }
     SCOPED_TRACE(seed);
     EXPECT_GT(e.rendered, 500u);
@@ -124,6 +127,16 @@ TEST(RasterCore, CountsTheSamePixelsAsTheFullImageRendererAfterTheWholeMesh) {
     EXPECT_NEAR(c.occluded, e.occluded, 3);
     EXPECT_EQ(c.missing, e.missing);
     EXPECT_EQ(c.overlap, e.overlap);
+    EXPECT_NEAR(c.overlap_inliers, e.overlap_inliers, 3);
+    EXPECT_EQ(c.overlap_missing, e.overlap_missing);
+    // The blob is closed and outward: culling its back faces changes no count.
+    ASSERT_TRUE(is_closed_outward_mesh<double>(verts, b.t));
+    const RasterCounts culled = raster_core<double>(kCam, verts, b.t, r, t, {0, 0, 0}, obs.view(), 5, thr, 0.05, mem, Faces::front);
+    EXPECT_EQ(culled.rendered, c.rendered);
+    EXPECT_EQ(culled.inliers, c.inliers);
+    EXPECT_EQ(culled.occluded, c.occluded);
+    EXPECT_EQ(culled.missing, c.missing);
+    EXPECT_EQ(culled.overlap, c.overlap);
     // The core's memory is reused: a second particle starts from a clean memory.
     const RasterCounts again = raster_core<double>(kCam, verts, b.t, r, t, {0, 0, 0}, obs.view(), 5, thr, 0.05, mem);
     EXPECT_EQ(again.rendered, c.rendered);
