@@ -4,7 +4,7 @@
 // a message that names it.
 #include <gtest/gtest.h>
 
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -38,7 +38,7 @@ fs::path fresh(const std::string& name) {
 }
 
 Design small_design(const std::string& tool, Algorithm a, int particles, int iterations, int raster_cores, int pairwise_cores = -1) {
-  const auto m = model::load_urdf(urdf_of(tool), {.load_meshes = false});
+  const auto m = model::load_urdf(urdf_of(tool));
   ConfigureOptions o;
   o.algorithm = a;
   o.particles = particles;
@@ -213,7 +213,8 @@ TEST(BadInput, PartWithoutAMeshAndBadConfigurations) {
   write_runtime(good.runtime, dir / "runtime.yaml");
   auto edit = [&](const std::string& file, const std::string& from, const std::string& to) {
     std::ifstream in(dir / file);
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string text, line;
+    while (std::getline(in, line)) text += line + "\n";
     const auto at = text.find(from);
     ASSERT_NE(at, std::string::npos) << from;
     text.replace(at, from.size(), to);
