@@ -17,3 +17,13 @@ if(NOT MCPL_RUNTIME_ONLY)
   target_compile_definitions(raster_bench PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   mcpl_warnings(raster_bench)
 endif()
+
+# nbp_bench: PMPNBP's time per iteration per tool (graph on 1 and 2 threads, the fused-loop
+# baseline), renders per second, scaling with particles and triangles, memory over iterations.
+#   ./bench/nbp_bench [--json] [--quick] [--iterations N] [--repeat K] [--particles M]
+if(NOT MCPL_RUNTIME_ONLY)
+  add_executable(nbp_bench nbp_bench.cpp)
+  target_link_libraries(nbp_bench PRIVATE mcpl::pose nlohmann_json::nlohmann_json)
+  target_compile_definitions(nbp_bench PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  mcpl_warnings(nbp_bench)
+endif()

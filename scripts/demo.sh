@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds, and runs the main job on the shipped default.
-# Until the pose-estimation graph lands, the main job is the example graph with its profile.
+# Installs what is missing, builds, and runs the main job on the shipped default: PMPNBP (the
+# first paper's articulated pose estimator, streamed as its Fig. 2) on the default clamp scene.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
@@ -13,8 +13,14 @@ cmake --build build -j "$jobs" --target mcpl
 out=out/demo
 mkdir -p "$out"
 echo
-echo "== mcpl example: a particle-filter tracking graph on oneTBB, 2 threads =="
-build/apps/mcpl example --threads 2 --profile "$out/profile.json" --trace "$out/trace.json" \
+echo "== mcpl configure: the synthesize-time and runtime configuration of an NBP design for the clamp =="
+build/apps/mcpl configure --urdf data/objects/clamp/clamp.urdf --algorithm nbp --out "$out"
+echo
+echo "== mcpl run: NBP on data/scenes clamp_0000000000, oneTBB, 2 threads =="
+build/apps/mcpl run --synth "$out/synth.yaml" --runtime "$out/runtime.yaml" \
+  --scene data/scenes/annotations/clamp_0000000000_poses.yaml --threads 2 \
+  --overlay "$out/overlay.png" --profile "$out/profile.json" --trace "$out/trace.json" \
   --dot "$out/graph.dot" --svg "$out/graph.svg"
 echo
-echo "demo: artefacts in $out/ (profile.json, trace.json for Perfetto, graph.svg coloured by stall)"
+echo "demo: artefacts in $out/ (overlay.png: the estimate over the image; profile.json; trace.json for Perfetto;"
+echo "      graph.svg: the NBP graph coloured by stall; synth.yaml and runtime.yaml: the design)"

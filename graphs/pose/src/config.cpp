@@ -109,7 +109,8 @@ void write_runtime(const RuntimeConfig& c, const fs::path& file) {
   e << YAML::Key << "jitter" << YAML::Value << YAML::BeginMap << YAML::Key << "translation0" << YAML::Value << c.jitter.translation0
     << YAML::Key << "rotation0" << YAML::Value << c.jitter.rotation0 << YAML::Key << "decay" << YAML::Value << c.jitter.decay
     << YAML::Key << "translation_floor" << YAML::Value << c.jitter.translation_floor << YAML::Key << "rotation_floor" << YAML::Value
-    << c.jitter.rotation_floor << YAML::EndMap;
+    << c.jitter.rotation_floor << YAML::Key << "reinit0" << YAML::Value << c.jitter.reinit0 << YAML::Key << "reinit_floor" << YAML::Value
+    << c.jitter.reinit_floor << YAML::EndMap;
   e << YAML::EndMap;
   write_file(file, "# mcpl runtime configuration: how the accelerator is used (mcpl configure)\n", e);
 }
@@ -230,12 +231,14 @@ RuntimeConfig read_runtime(const fs::path& file) {
     c.pairwise.beta = r.number(p, "beta", "pairwise.", c.pairwise.beta, 0, 1e6);
   }
   if (const auto j = n["jitter"]) {
-    r.known({"translation0", "rotation0", "decay", "translation_floor", "rotation_floor"}, j, "jitter.");
+    r.known({"translation0", "rotation0", "decay", "translation_floor", "rotation_floor", "reinit0", "reinit_floor"}, j, "jitter.");
     c.jitter.translation0 = r.number(j, "translation0", "jitter.", c.jitter.translation0, 0, 1);
     c.jitter.rotation0 = r.number(j, "rotation0", "jitter.", c.jitter.rotation0, 0, 3.2);
     c.jitter.decay = r.number(j, "decay", "jitter.", c.jitter.decay, 0, 1);
     c.jitter.translation_floor = r.number(j, "translation_floor", "jitter.", c.jitter.translation_floor, 0, 1);
     c.jitter.rotation_floor = r.number(j, "rotation_floor", "jitter.", c.jitter.rotation_floor, 0, 3.2);
+    c.jitter.reinit0 = r.number(j, "reinit0", "jitter.", c.jitter.reinit0, 0, 1);
+    c.jitter.reinit_floor = r.number(j, "reinit_floor", "jitter.", c.jitter.reinit_floor, 0, 1);
   }
   return c;
 }

@@ -1,6 +1,7 @@
 #include "mcpl/pose/report.hpp"
 
 #include <opencv2/imgcodecs.hpp>
+#include <sys/resource.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -125,6 +126,8 @@ nlohmann::json report_json(const Problem& p, const EstimateResult& r, const Repo
     parts.push_back(q);
   }
   j["parts"] = parts;
+  rusage ru{};
+  if (getrusage(RUSAGE_SELF, &ru) == 0) j["peak_rss_mb"] = static_cast<double>(ru.ru_maxrss) / 1024.0;  // Linux: kilobytes
   if (r.run) {
     j["executor"] = r.run->profile.executor;
     j["threads"] = r.run->profile.threads;

@@ -106,7 +106,8 @@ inline Rng particle_rng(std::uint64_t seed, Draw what, std::size_t where, int it
 std::vector<Particle> initial_belief(const Problem& p, std::size_t node);
 
 // The belief sampler's draw for particle i of stream e at iteration n (1-based): belief
-// particle i with the annealed jitter.
+// particle i with the annealed jitter, or (with the schedule's reinit share) a fresh draw of the
+// initialisation's proposal.
 Particle sample_from_belief(const Problem& p, std::size_t stream, int iteration, std::size_t i, const Particle& belief_particle);
 
 // The pairwise sampler: a compatible pose of t for mu_ts.

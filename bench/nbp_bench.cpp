@@ -1,0 +1,191 @@
+// nbp_bench: how fast PMPNBP runs, per tool, on the first frame of data/scenes with the design
+// `mcpl configure` makes (256 particles per directed edge unless --particles):
+//   ms_per_iter_1t         the streamed graph on the TBB executor, 1 thread (median iteration)
+//   ms_per_iter_2t         ... 2 threads
+//   fused_ms_per_iter_2t   the fused-loop baseline (same kernels, no runtime), 2 threads
+//   overhead_pct           the runtime's cost against the fused loop: 100 (graph / fused - 1)
+//   renders_per_s          raster-core evaluations per second in the 2-thread graph
+// then, for the clamp, time per iteration against particles (64 .. 1024) and against triangles
+// (a triangle budget per part), and the resident memory after each iteration of a long run
+// (it must not grow with iterations). Graph and fused runs alternate and each figure is the best
+// of --repeat medians, so a busy machine shifts both alike: compare ratios within one run.
+//
+//   ./bench/nbp_bench [--json] [--quick] [--iterations N] [--repeat K] [--particles M] [--objects a,b]
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <unistd.h>
+
+#include "mcpl/pose/estimator.hpp"
+#include "mcpl/scene/toolparts.hpp"
+
+namespace fs = std::filesystem;
+using namespace mcpl;
+
+namespace {
+
+const fs::path kSource = MCPL_SOURCE_DIR;
+
+struct Args {
+  bool json = false, quick = false;
+  int iterations = 8, repeat = 2, particles = 256;
+  std::vector<std::string> objects{"clamp", "grey_pliers", "red_pliers", "longnose_pliers", "screwdriver", "flashlight"};
+};
+
+double rss_mb() {
+  std::ifstream f("/proc/self/statm");
+  long pages = 0, resident = 0;
+  f >> pages >> resident;
+  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+pose::Problem problem_for(const std::string& tool, int particles, int iterations, std::size_t triangle_budget = 0) {
+  const fs::path urdf = kSource / "data/objects" / tool / (tool + ".urdf");
+  const auto m = model::load_urdf(urdf);
+  pose::ConfigureOptions o;
+  o.particles = particles;
+  o.iterations = iterations;
+  pose::Design d = pose::configure(m, urdf, o);
+  d.synth.triangle_budget = triangle_budget;
+  return pose::make_problem(d, urdf.parent_path(), scene::read_toolparts(kSource / "data/scenes/annotations" / (tool + "_0000000000_poses.yaml")));
+}
+
+double graph_ms(const pose::Problem& p, int threads, std::uint64_t* renders = nullptr) {
+  pose::GraphOptions o;
+  o.run.executor = ExecutorKind::tbb;
+  o.run.threads = threads;
+  const pose::EstimateResult r = pose::estimate_graph(p, o);
+  if (renders) *renders = r.renders / static_cast<std::uint64_t>(p.iterations());
+  return pose::median(r.iteration_ms);
+}
+
+double fused_ms(const pose::Problem& p, int threads) { return pose::median(pose::estimate_fused(p, threads).iteration_ms); }
+
+template <class F>
+double best_of(int k, F f) {
+  double best = 1e300;
+  for (int i = 0; i < k; ++i) best = std::min(best, f());
+  return best;
+}
+
+std::size_t triangles_of(const pose::Problem& p) {
+  std::size_t n = 0;
+  for (const auto& part : p.model.parts()) n += part.triangle_count();
+  return n;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "nbp_bench: " << s << " needs a value\n";
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (s == "--json") a.json = true;
+    else if (s == "--quick") a.quick = true;
+    else if (s == "--iterations") a.iterations = std::stoi(next());
+    else if (s == "--repeat") a.repeat = std::stoi(next());
+    else if (s == "--particles") a.particles = std::stoi(next());
+    else if (s == "--objects") {
+      a.objects.clear();
+      std::stringstream ss(next());
+      for (std::string o; std::getline(ss, o, ',');) a.objects.push_back(o);
+    } else {
+      std::cerr << "nbp_bench: unknown option '" << s << "'\n(options: --json --quick --iterations N --repeat K --particles M --objects a,b)\n";
+      return 2;
+    }
+  }
+  if (a.quick) {
+    a.iterations = 2;
+    a.repeat = 1;
+    a.particles = std::min(a.particles, 32);
+  }
+  nlohmann::json j;
+  j["particles"] = a.particles;
+  j["iterations"] = a.iterations;
+  j["repeat"] = a.repeat;
+  nlohmann::json objects = nlohmann::json::array();
+  std::vector<double> two;
+  if (!a.json) std::cerr << "nbp_bench: " << a.particles << " particles per directed edge, " << a.iterations << " iterations per run, best of " << a.repeat << "\n";
+  for (const std::string& tool : a.objects) {
+    const pose::Problem p = problem_for(tool, a.particles, a.iterations);
+    std::uint64_t renders = 0;
+    double g1 = 1e300, g2 = 1e300, f2 = 1e300;
+    for (int k = 0; k < a.repeat; ++k) {  // interleaved: a busy moment costs every variant alike
+      g2 = std::min(g2, graph_ms(p, 2, &renders));
+      f2 = std::min(f2, fused_ms(p, 2));
+      g1 = std::min(g1, graph_ms(p, 1));
+    }
+    const double rps = static_cast<double>(renders) / (g2 / 1000.0);
+    objects.push_back({{"name", tool},
+                       {"parts", p.nodes.size()},
+                       {"streams", p.streams.size()},
+                       {"triangles", triangles_of(p)},
+                       {"ms_per_iter_1t", g1},
+                       {"ms_per_iter_2t", g2},
+                       {"fused_ms_per_iter_2t", f2},
+                       {"overhead_pct", 100.0 * (g2 / f2 - 1.0)},
+                       {"speedup_2t", g1 / g2},
+                       {"renders_per_iter", renders},
+                       {"renders_per_s", rps}});
+    two.push_back(g2);
+    if (!a.json)
+      std::cerr << std::fixed << std::setprecision(1) << "  " << std::setw(16) << std::left << tool << std::right << " 1t " << std::setw(7) << g1
+                << " ms   2t " << std::setw(7) << g2 << " ms   fused 2t " << std::setw(7) << f2 << " ms   overhead " << std::setw(5)
+                << 100.0 * (g2 / f2 - 1.0) << " %   " << std::setprecision(0) << rps << " renders/s\n";
+  }
+  j["objects"] = objects;
+  j["median_ms_per_iter_2t"] = pose::median(two);
+
+  const std::string scaling_tool = std::find(a.objects.begin(), a.objects.end(), "clamp") != a.objects.end() ? "clamp" : a.objects.front();
+  nlohmann::json by_particles = nlohmann::json::array();
+  for (int m : a.quick ? std::vector<int>{16, 32} : std::vector<int>{64, 128, 256, 512, 1024}) {
+    const pose::Problem p = problem_for(scaling_tool, m, a.iterations);
+    const double ms = best_of(a.repeat, [&] { return graph_ms(p, 2); });
+    by_particles.push_back({{"particles", m}, {"ms_per_iter_2t", ms}});
+    if (!a.json) std::cerr << "  " << scaling_tool << " " << std::setw(5) << m << " particles: " << std::setprecision(1) << ms << " ms per iteration (2t)\n";
+  }
+  j["particles_scaling"] = {{"object", scaling_tool}, {"runs", by_particles}};
+  nlohmann::json by_triangles = nlohmann::json::array();
+  for (std::size_t budget : a.quick ? std::vector<std::size_t>{250} : std::vector<std::size_t>{250, 500, 1000, 0}) {
+    const pose::Problem p = problem_for(scaling_tool, a.particles, a.iterations, budget);
+    const double ms = best_of(a.repeat, [&] { return graph_ms(p, 2); });
+    by_triangles.push_back({{"triangle_budget", budget}, {"triangles", triangles_of(p)}, {"ms_per_iter_2t", ms}});
+    if (!a.json)
+      std::cerr << "  " << scaling_tool << " budget " << std::setw(5) << budget << " (" << triangles_of(p) << " triangles): " << std::setprecision(1) << ms
+                << " ms per iteration (2t)\n";
+  }
+  j["triangle_scaling"] = {{"object", scaling_tool}, {"runs", by_triangles}};
+
+  // Memory over a long run: the resident set after each iteration.
+  {
+    const int n = a.quick ? 6 : 60;
+    const pose::Problem p = problem_for(scaling_tool, a.particles, n);
+    std::vector<double> rss;
+    pose::GraphOptions o;
+    o.run.executor = ExecutorKind::tbb;
+    o.run.threads = 2;
+    (void)pose::estimate_graph(p, o, [&](int, double, const std::vector<pose::Particle>&) { rss.push_back(rss_mb()); });
+    const std::size_t early = std::min<std::size_t>(rss.size() - 1, 4);
+    j["memory"] = {{"object", scaling_tool},
+                   {"iterations", n},
+                   {"rss_mb_after_iteration_5", rss[early]},
+                   {"rss_mb_after_last_iteration", rss.back()},
+                   {"growth_mb", rss.back() - rss[early]}};
+    if (!a.json)
+      std::cerr << "  memory: " << std::setprecision(1) << rss[early] << " MB after iteration " << early + 1 << ", " << rss.back() << " MB after iteration " << n
+                << "\n";
+  }
+  if (a.json) std::cout << j.dump(2) << "\n";
+  else std::cout << "median over the tools, 2 threads: " << std::setprecision(1) << pose::median(two) << " ms per iteration\n";
+  return 0;
+}

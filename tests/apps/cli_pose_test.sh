@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# End-to-end checks of the pose commands: mcpl configure, run and eval as a user types them, on
+# the committed scenes with small designs; their outputs, files and errors.
+# Usage: cli_pose_test.sh path/to/mcpl source_dir outdir
+set -u
+mcpl=$1
+src=$2
+out=$3
+rm -rf "$out"
+mkdir -p "$out"
+source "$(dirname "$0")/../cli_check.sh"
+scene="$src/data/scenes/annotations/clamp_0000000000_poses.yaml"
+
+check configure 0 "synth.yaml" -- "$mcpl" configure --urdf "$src/data/objects/clamp/clamp.urdf" --algorithm nbp \
+  --particles 24 --iterations 3 --raster-cores 2 --out "$out/nbp"
+check configure_pf 0 "runtime.yaml" -- "$mcpl" configure --urdf "$src/data/objects/clamp/clamp.urdf" --algorithm parts-pf \
+  --particles 24 --iterations 3 --out "$out/ppf"
+check configure_bad_algorithm 2 "algorithm" -- "$mcpl" configure --urdf "$src/data/objects/clamp/clamp.urdf" --algorithm icp --out "$out/x"
+check configure_zero_particles 2 "particles" -- "$mcpl" configure --urdf "$src/data/objects/clamp/clamp.urdf" --particles 0 --out "$out/x"
+
+check run 0 "ADD-S" -- "$mcpl" run --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene" --threads 2 \
+  --overlay "$out/overlay.png" --profile "$out/profile.json" --trace "$out/trace.json" --svg "$out/graph.svg"
+check run_progress 0 "iteration 3/3" -- "$mcpl" run --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene"
+for f in overlay.png profile.json trace.json graph.svg; do exists "$out/$f"; done
+check run_json 0 '"output_hash"' -- "$mcpl" run --json --quiet --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene"
+for key in algorithm iterations particles per_iteration_ms parts trans_err_cm rot_err_deg add_s_cm peak_rss_mb; do
+  if grep -q "\"$key\"" "$out/run_json.log"; then ok "run --json has $key"; else bad "run --json lacks $key"; fi
+done
+# The same hash from both executors, any thread count and the fused loop.
+hash() { grep '"output_hash"' | head -1; }
+h1=$("$mcpl" run --json --quiet --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene" --executor sequential | hash)
+h2=$("$mcpl" run --json --quiet --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene" --threads 2 | hash)
+h3=$("$mcpl" run --json --quiet --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene" --fused | hash)
+if [ -n "$h1" ] && [ "$h1" = "$h2" ] && [ "$h1" = "$h3" ]; then ok "same output_hash: sequential, tbb x2, fused"; else bad "hashes differ: '$h1' '$h2' '$h3'"; fi
+check run_parts_pf 0 "parts-pf on clamp_0000000000" -- "$mcpl" run --synth "$out/ppf/synth.yaml" --runtime "$out/ppf/runtime.yaml" --scene "$scene"
+
+# Bad input: one clear message, a non-zero exit.
+check run_missing_scene 1 "no such|cannot|not found|missing" -- "$mcpl" run --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" \
+  --scene "$out/nope/clamp_0000000000_poses.yaml"
+check run_other_object 1 "shows 'screwdriver'" -- "$mcpl" run --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" \
+  --scene "$src/data/scenes/annotations/screwdriver_0000000000_poses.yaml"
+sed 's/^particles: .*/particles: 0/' "$out/nbp/runtime.yaml" > "$out/zero.yaml"
+check run_zero_particles 1 "zero.yaml.*particles|particles.*zero.yaml" -- "$mcpl" run --synth "$out/nbp/synth.yaml" --runtime "$out/zero.yaml" --scene "$scene"
+sed 's/^  depth_lambda: .*/  depth_lambda: .nan/' "$out/nbp/runtime.yaml" > "$out/nan.yaml"
+check run_nan 1 "depth_lambda" -- "$mcpl" run --synth "$out/nbp/synth.yaml" --runtime "$out/nan.yaml" --scene "$scene"
+sed 's/^algorithm: .*/algorithm: icp/' "$out/nbp/synth.yaml" > "$out/icp.yaml"
+check run_unknown_algorithm 1 "icp" -- "$mcpl" run --synth "$out/icp.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene"
+
+# eval over a small set: two clamp frames, tiny designs.
+mkdir -p "$out/set/annotations" "$out/set/images/test" "$out/set/objects"
+cp -r "$src/data/scenes/objects/." "$out/set/objects/"
+cp "$src/data/scenes/labels.txt" "$out/set/"
+mkdir -p "$out/objects" && cp -r "$src/data/objects/clamp" "$out/objects/"  # the target's URDF, as the frames name it
+for i in 0 1; do
+  id=clamp_000000000$i
+  cp "$src/data/scenes/annotations/${id}_"* "$out/set/annotations/"
+  cp "$src/data/scenes/images/test/${id}_"* "$out/set/images/test/"
+done
+check eval 0 "clamp \| 2 \|" -- "$mcpl" eval --scenes "$out/set" --particles 16 --iterations 2 --table "$out/eval.md"
+exists "$out/eval.md"
+check eval_json 0 '"success_rate"' -- "$mcpl" eval --scenes "$out/set" --particles 16 --iterations 2 --algorithm pf --json --quiet --table "$out/eval_pf.md"
+check eval_empty 1 "no frames" -- "$mcpl" eval --scenes "$out/nbp"
+
+finish
