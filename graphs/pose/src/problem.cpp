@@ -240,7 +240,7 @@ Problem make_problem(const Design& design, const fs::path& design_dir, const sce
         s.from = to_parent ? e.child : e.parent;
         s.pairwise = true;
         s.joint = nbp::joint_model(e);
-        s.s_is_parent = !to_parent;
+        s.s_is_parent = to_parent;  // the message is about the parent
         s.name = p.nodes[s.from].name + "->" + p.nodes[s.to].name;
         p.streams.push_back(std::move(s));
       }

@@ -162,6 +162,30 @@ TEST(Unary, PeaksAtTheGroundTruthOnEveryCommittedFrame) {
   }
 }
 
+// The joints as the MRF models them agree with the scenes: psi is 1 between the true poses of
+// the two parts of every edge (both directions of every message stream), on every committed frame.
+TEST(Pairwise, IsOneAtTheGroundTruthOnEveryCommittedFrame) {
+  for (const auto& path : scene::list_toolparts(kSource / "data/scenes")) {
+    const scene::Frame f = scene::read_toolparts(path);
+    const std::string tool = f.target()->name;
+    const Problem p = make_problem(small_design(tool, Algorithm::nbp, 4, 1, 1), urdf_of(tool).parent_path(), f);
+    for (const Stream& s : p.streams) {
+      if (!s.pairwise) continue;
+      const Particle xs = geometry::dual_quat_from_isometry(f.part(p.nodes[s.to].name)->camera_T_part);
+      const Particle xt = geometry::dual_quat_from_isometry(f.part(p.nodes[s.from].name)->camera_T_part);
+      const auto& pw = p.design.runtime.pairwise;
+      const double psi = s.s_is_parent ? nbp::pairwise_potential(s.joint, xs, xt, pw.rotation_weight, pw.beta)
+                                       : nbp::pairwise_potential(s.joint, xt, xs, pw.rotation_weight, pw.beta);
+      EXPECT_GT(psi, 0.99) << f.id << " " << s.name;
+      // The pairwise sampler's X_t from the true X_s lies on the joint's range (psi 1 back).
+      const Particle xt_hat = sample_compatible(p, static_cast<std::size_t>(&s - p.streams.data()), 1, 0, xs);
+      const double back = s.s_is_parent ? nbp::pairwise_potential(s.joint, xs, xt_hat, pw.rotation_weight, pw.beta)
+                                        : nbp::pairwise_potential(s.joint, xt_hat, xs, pw.rotation_weight, pw.beta);
+      EXPECT_GT(back, 0.99) << f.id << " " << s.name;
+    }
+  }
+}
+
 // ---- bad input ----------------------------------------------------------------------------
 
 std::string error_of(const std::function<void()>& f) {
