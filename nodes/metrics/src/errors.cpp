@@ -39,6 +39,16 @@ double axis_rotation_error_deg(const Eigen::Matrix3d& est, const Eigen::Matrix3d
   return angle_between(est * axis, truth * axis) * kDeg;
 }
 
+double symmetric_rotation_error_deg(const Eigen::Matrix3d& est, const Eigen::Matrix3d& truth,
+                                    const std::vector<Eigen::Matrix3d>& symmetries, const std::optional<Eigen::Vector3d>& axis) {
+  const auto error = [&](const Eigen::Matrix3d& t) {
+    return axis ? axis_rotation_error_deg(est, t, *axis) : rotation_error_deg(est, t);
+  };
+  double best = error(truth);
+  for (const auto& s : symmetries) best = std::min(best, error(truth * s));
+  return best;
+}
+
 PartModelInfo make_part_model_info(const std::string& name, const model::Mesh& mesh, const PartInfoOptions& options) {
   PartModelInfo info;
   info.name = name;
@@ -51,7 +61,15 @@ PartModelInfo make_part_model_info(const std::string& name, const model::Mesh& m
   info.diameter = mesh.bounds().cast<double>().diagonal().norm();
   info.samples = sample_surface(mesh, std::max<std::size_t>(options.samples, 1), options.seed);
   info.surface = std::make_shared<const SurfaceIndex>(mesh);
-  if (options.detect_symmetry) info.symmetry = detect_symmetry_axis(*info.surface, moments, info.samples, options.symmetry);
+  if (options.detect_symmetry) {
+    SymmetryGroup group = detect_symmetry_group(*info.surface, moments, info.samples, options.symmetry);
+    info.symmetry = group.axis;
+    info.discrete_symmetries = std::move(group.rotations);
+    info.symmetry_description = std::move(group.description);
+  } else {
+    info.symmetry_description = "none (not detected)";
+  }
+  info.symmetry_order = info.discrete_symmetries.size();
   return info;
 }
 
@@ -74,8 +92,11 @@ PartErrors part_errors(const PartModelInfo& info, const Eigen::Isometry3d& est, 
   PartErrors e;
   e.trans_err_cm = 100 * (est * info.centre - truth * info.centre).norm();
   e.rot_err_deg = rotation_error_deg(est.linear(), truth.linear());
-  e.rot_err_sym_deg =
-      info.symmetry ? axis_rotation_error_deg(est.linear(), truth.linear(), info.symmetry->direction) : e.rot_err_deg;
+  // The symmetries turn about the centre, so the centre's translation error is the same for
+  // every equivalent pose.
+  e.rot_err_sym_deg = symmetric_rotation_error_deg(
+      est.linear(), truth.linear(), info.discrete_symmetries,
+      info.symmetry ? std::optional<Eigen::Vector3d>(info.symmetry->direction) : std::nullopt);
   // ADD-S in the true part frame, where the surface index lives: truth^-1 est moves a sample
   // from where the estimate puts it to the part frame; distances are unchanged by truth^-1.
   const Eigen::Isometry3d relative = truth.inverse(Eigen::Isometry) * est;

@@ -40,6 +40,69 @@ TEST(PartModelInfo, IsPreparedFromThePart) {
   const PartModelInfo plain = make_part_model_info(test::tool("flashlight").part("flashlight_light"), o);
   EXPECT_FALSE(plain.symmetry.has_value());
   EXPECT_EQ(plain.samples.size(), 300u);
+  EXPECT_EQ(plain.symmetry_order, 1u);
+  EXPECT_EQ(plain.symmetry_description, "none (not detected)");
+}
+
+TEST(PartModelInfo, CarriesTheDiscreteGroup) {
+  const PartModelInfo& bar = info("clamp", "clamp_bar");
+  ASSERT_EQ(bar.discrete_symmetries.size(), 4u);
+  EXPECT_EQ(bar.symmetry_order, 4u);
+  EXPECT_EQ(bar.symmetry_description, "D2 (C2 about x, y, z)");
+  EXPECT_TRUE(bar.discrete_symmetries.front().isIdentity(1e-12));
+  const PartModelInfo& handle = info("screwdriver", "screwdriver_handle");
+  EXPECT_EQ(handle.symmetry_order, 1u);
+  EXPECT_EQ(handle.symmetry_description, "continuous about x");
+  const PartModelInfo& jaw = info("clamp", "clamp_top_clamp");
+  EXPECT_EQ(jaw.symmetry_order, 1u);
+  EXPECT_EQ(jaw.symmetry_description, "none");
+}
+
+TEST(PartErrors, HalfTurnsOfTheBarAreFree) {
+  const PartModelInfo& bar = info("clamp", "clamp_bar");
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Isometry3d flip = test::rotation_about(Eigen::Vector3d::Unit(k), bar.centre, kPi);
+    PartErrors e = part_errors(bar, kTruth * flip, kTruth);
+    EXPECT_NEAR(e.rot_err_deg, 180, 1e-6) << k;  // the raw error stays
+    EXPECT_NEAR(e.rot_err_sym_deg, 0, 1e-6) << k;
+    EXPECT_NEAR(e.trans_err_cm, 0, 1e-9) << k;   // the turns are about the centre
+    EXPECT_LT(e.add_s_cm, 1e-4) << k;
+    EXPECT_GT(e.add_cm, 0.5) << k;
+    // A flip and a small error on top: the small error is what remains.
+    const Eigen::Isometry3d small = test::rotation_about(Eigen::Vector3d(1, 2, 3), bar.centre, 3 * kPi / 180);
+    e = part_errors(bar, kTruth * flip * small, kTruth);
+    EXPECT_NEAR(e.rot_err_sym_deg, 3, 1e-6) << k;
+    EXPECT_GT(e.rot_err_deg, 170) << k;
+  }
+  // Any rotation: the symmetric error is the brute-force minimum over the group and never above the raw one.
+  for (int i = 0; i < 20; ++i) {
+    const Eigen::Matrix3d r = test::pose(0.7 * i, 1.3 * i + 0.2, 2.1 * i - 0.4, Eigen::Vector3d::Zero()).linear();
+    const PartErrors e = part_errors(bar, kTruth * Eigen::Isometry3d(r), kTruth);
+    double best = 360;
+    for (const Eigen::Matrix3d& s : bar.discrete_symmetries)
+      best = std::min(best, rotation_error_deg(kTruth.linear() * r, kTruth.linear() * s));
+    EXPECT_NEAR(e.rot_err_sym_deg, best, 1e-9);
+    EXPECT_LE(e.rot_err_sym_deg, e.rot_err_deg + 1e-12);
+    // D2 in quaternions is {±1, ±i, ±j, ±k}: the error is 2 acos(max |q_k|) <= 2 acos(1/2) = 120°.
+    EXPECT_LE(e.rot_err_sym_deg, 120 + 1e-9);
+  }
+}
+
+TEST(PartErrors, CylinderEndOverEnd) {
+  // A plain cylinder: continuous about z and a half turn about x.
+  const PartModelInfo c = make_part_model_info("cylinder", model::make_cylinder(0.02, 0.1, 32));
+  ASSERT_TRUE(c.symmetry.has_value());
+  EXPECT_EQ(c.symmetry_order, 2u);
+  EXPECT_EQ(c.symmetry_description, "continuous about z, C2 about x");
+  for (double deg : {180.0, 170.0, 30.0}) {
+    const PartErrors e = part_errors(c, kTruth * test::rotation_about(Eigen::Vector3d::UnitY(), Eigen::Vector3d::Zero(), deg * kPi / 180), kTruth);
+    EXPECT_NEAR(e.rot_err_deg, deg, 1e-6);
+    EXPECT_NEAR(e.rot_err_sym_deg, std::min(deg, 180 - deg), 1e-6);
+  }
+  // The screwdriver's handle, a body of revolution with different ends, keeps the full error.
+  const PartModelInfo& h = info("screwdriver", "screwdriver_handle");
+  const PartErrors e = part_errors(h, kTruth * test::rotation_about(Eigen::Vector3d::UnitY(), h.centre, kPi), kTruth);
+  EXPECT_NEAR(e.rot_err_sym_deg, 180, 1e-6);
 }
 
 TEST(PartErrors, ZeroForTheTruth) {
@@ -134,14 +197,18 @@ TEST(PartErrors, RotationAboutAnotherAxis) {
 TEST(PartErrors, BoxMadeHere) {
   const PartModelInfo b = make_part_model_info("box", model::make_box({0.1, 0.04, 0.02}));
   EXPECT_FALSE(b.symmetry.has_value());
+  EXPECT_EQ(b.symmetry_order, 4u);
   EXPECT_LT(b.centre.norm(), 1e-9);
-  // Half a turn about x maps the box onto itself: ADD-S ~0 though the rotation error is 180.
+  // Half a turn about x maps the box onto itself: ADD-S ~0, the rotation error 180, the
+  // symmetric one 0.
   PartErrors e = part_errors(b, kTruth * test::rotation_about(Eigen::Vector3d::UnitX(), Eigen::Vector3d::Zero(), kPi), kTruth);
   EXPECT_NEAR(e.rot_err_deg, 180, 1e-6);
+  EXPECT_NEAR(e.rot_err_sym_deg, 0, 1e-6);
   EXPECT_LT(e.add_s_cm, 1e-6);
   // A quarter turn does not.
   e = part_errors(b, kTruth * test::rotation_about(Eigen::Vector3d::UnitX(), Eigen::Vector3d::Zero(), kPi / 2), kTruth);
   EXPECT_NEAR(e.rot_err_deg, 90, 1e-6);
+  EXPECT_NEAR(e.rot_err_sym_deg, 90, 1e-6);
   EXPECT_GT(e.add_s_cm, 0.3);
 }
 
