@@ -54,7 +54,7 @@ EstimateResult estimate_fused(const Problem& p, int threads, const Progress& pro
           const std::size_t e = k / m, i = k % m;
           const Stream& s = p.streams[e];
           // Belief sampler, then the three datastreams, then the weight merger.
-          const Particle mu = sample_from_belief(p, e, it, i, belief[s.to][i]);
+          const Particle mu = sample_from_belief(p, e, it, i, belief[s.to][i], s.pairwise ? &belief[s.from][i] : nullptr);
           const double phi_s = raster::evaluate_unary(*p.nodes[s.to].unary, {static_cast<std::uint32_t>(i), mu}, sc.mem).phi;  // Datastream0
           double w_unary = 1.0;
           if (s.pairwise) {  // Datastream1

@@ -13,6 +13,7 @@
 // processes with Datastream0 only (Fig. 5).
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "mcpl/nbp/neighbour.hpp"
@@ -61,11 +62,15 @@ std::size_t count(const Problem& p) { return static_cast<std::size_t>(p.particle
 class BeliefSampler final : public Process {
  public:
   In<BeliefToken> belief{this, "belief"};
+  std::unique_ptr<In<BeliefToken>> neighbour_belief;  // bel_t, for the neighbour's proposal
   Out<raster::ParticleToken> ds0{this, "ds0"};
   Out<raster::ParticleToken> mu{this, "mu"};
   std::unique_ptr<Out<raster::ParticleToken>> ds1, ds2;
   BeliefSampler(const Problem& p, std::size_t e) : p_(p), e_(e) {
-    if (p.streams[e].pairwise) ds1 = std::make_unique<Out<raster::ParticleToken>>(this, "ds1");
+    if (p.streams[e].pairwise) {
+      neighbour_belief = std::make_unique<In<BeliefToken>>(this, "neighbour_belief");
+      ds1 = std::make_unique<Out<raster::ParticleToken>>(this, "ds1");
+    }
     if (!p.streams[e].neighbours.empty()) ds2 = std::make_unique<Out<raster::ParticleToken>>(this, "ds2");
   }
   std::string kind() const override { return "belief_sampler"; }
@@ -73,8 +78,14 @@ class BeliefSampler final : public Process {
     const std::size_t m = count(p_);
     while (auto b = co_await belief.read()) {
       const int it = b->iteration + 1;
+      std::optional<BeliefToken> nb;
+      if (neighbour_belief) {
+        nb = co_await neighbour_belief->read();
+        if (!nb) co_return;
+      }
       for (std::size_t i = 0; i < m; ++i) {
-        const raster::ParticleToken t{static_cast<std::uint32_t>(i), sample_from_belief(p_, e_, it, i, (*b->particles)[i])};
+        const Particle* other = nb ? &(*nb->particles)[i] : nullptr;
+        const raster::ParticleToken t{static_cast<std::uint32_t>(i), sample_from_belief(p_, e_, it, i, (*b->particles)[i], other)};
         co_await ds0.write(t);
         if (ds1) co_await ds1->write(t);
         if (ds2) co_await ds2->write(t);
@@ -306,11 +317,21 @@ class Resampler final : public Process {
   std::vector<std::unique_ptr<In<MessageToken>>> messages;
   std::vector<std::unique_ptr<Out<BeliefToken>>> to_samplers;
   Out<EstimateToken> estimate{this, "estimate"};
+  std::vector<std::unique_ptr<Out<BeliefToken>>> to_neighbours;  // samplers of the streams s -> v
   Resampler(const Problem& p, std::size_t node) : p_(p), node_(node) {
     for (std::size_t k = 0; k < p.nodes[node].incoming.size(); ++k) {
       messages.push_back(std::make_unique<In<MessageToken>>(this, "message" + std::to_string(k)));
       to_samplers.push_back(std::make_unique<Out<BeliefToken>>(this, "belief" + std::to_string(k)));
     }
+    for (std::size_t k = 0; k < outgoing(p, node).size(); ++k)
+      to_neighbours.push_back(std::make_unique<Out<BeliefToken>>(this, "to_neighbour" + std::to_string(k)));
+  }
+  // The streams whose belief sampler also reads this node's belief (t = this node, t != s).
+  static std::vector<std::size_t> outgoing(const Problem& p, std::size_t node) {
+    std::vector<std::size_t> out;
+    for (std::size_t e = 0; e < p.streams.size(); ++e)
+      if (p.streams[e].pairwise && p.streams[e].from == node) out.push_back(e);
+    return out;
   }
   std::string kind() const override { return "resampler"; }
   Task run() override {
@@ -320,6 +341,10 @@ class Resampler final : public Process {
     {
       std::shared_ptr<const std::vector<Particle>> b0 = belief;
       for (auto& o : to_samplers) {
+        BeliefToken tok{0, b0};
+        co_await o->write(std::move(tok));
+      }
+      for (auto& o : to_neighbours) {
         BeliefToken tok{0, b0};
         co_await o->write(std::move(tok));
       }
@@ -337,11 +362,16 @@ class Resampler final : public Process {
       update_belief(p_, node_, it, in, *next, est, est_w);
       belief = next;
       std::shared_ptr<const std::vector<Particle>> out = belief;
-      if (it < p_.iterations())
+      if (it < p_.iterations()) {
         for (auto& o : to_samplers) {
           BeliefToken tok{it, out};
           co_await o->write(std::move(tok));
         }
+        for (auto& o : to_neighbours) {
+          BeliefToken tok{it, out};
+          co_await o->write(std::move(tok));
+        }
+      }
       EstimateToken tok{it, est, out};
       co_await estimate.write(std::move(tok));
     }
@@ -466,6 +496,8 @@ EstimateResult estimate_graph(const Problem& p, const GraphOptions& o, const Pro
       g.connect(*rs.to_samplers[k], samplers[in[k]]->belief, 2);
     }
     g.connect(rs.estimate, *sink.nodes[n], 2);
+    const auto out = Resampler::outgoing(p, n);
+    for (std::size_t k = 0; k < out.size(); ++k) g.connect(*rs.to_neighbours[k], *samplers[out[k]]->neighbour_belief, 2);
   }
   Graph graph = std::move(g).build();
   RunOptions ro = o.run;

@@ -301,10 +301,17 @@ std::vector<Particle> initial_belief(const Problem& p, std::size_t node) {
   return out;
 }
 
-Particle sample_from_belief(const Problem& p, std::size_t stream, int iteration, std::size_t i, const Particle& b) {
+Particle sample_from_belief(const Problem& p, std::size_t stream, int iteration, std::size_t i, const Particle& b, const Particle* neighbour) {
   Rng g = particle_rng(p.seed(), Draw::belief_sampler, stream, iteration, i);
   const nbp::JitterSchedule& js = p.design.runtime.jitter;
-  if (g.uniform() < js.reinit(iteration - 1)) return init_draw(p, p.streams[stream].to, i, g);
+  const Stream& s = p.streams[stream];
+  if (g.uniform() < js.reinit(iteration - 1)) {
+    // Fresh hypotheses: what the mask says, or what a neighbour's belief says through the joint
+    // (a part whose neighbours are found is pulled to where they say it must be).
+    if (neighbour && s.pairwise && g.uniform() < 0.5)
+      return nbp::jitter(nbp::pairwise_sample(s.joint, *neighbour, !s.s_is_parent, g), g, js, iteration - 1);
+    return init_draw(p, s.to, i, g);
+  }
   return nbp::jitter(b, g, js, iteration - 1);
 }
 

@@ -106,9 +106,12 @@ inline Rng particle_rng(std::uint64_t seed, Draw what, std::size_t where, int it
 std::vector<Particle> initial_belief(const Problem& p, std::size_t node);
 
 // The belief sampler's draw for particle i of stream e at iteration n (1-based): belief
-// particle i with the annealed jitter, or (with the schedule's reinit share) a fresh draw of the
-// initialisation's proposal.
-Particle sample_from_belief(const Problem& p, std::size_t stream, int iteration, std::size_t i, const Particle& belief_particle);
+// particle i of s with the annealed jitter — or, with the schedule's reinit share, a fresh
+// proposal: half the time the initialisation's (the segmentation), half the time, where the
+// stream has a joint, the neighbour's: a pose of s compatible with particle i of bel_t (null for
+// a filter's stream).
+Particle sample_from_belief(const Problem& p, std::size_t stream, int iteration, std::size_t i, const Particle& belief_particle,
+                            const Particle* neighbour_particle);
 
 // The pairwise sampler: a compatible pose of t for mu_ts.
 Particle sample_compatible(const Problem& p, std::size_t stream, int iteration, std::size_t i, const Particle& mu);
