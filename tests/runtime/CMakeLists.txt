@@ -9,3 +9,7 @@ target_link_libraries(runtime_tests PRIVATE mcpl::runtime)
 # The profile tests check stall shares against a known rate mismatch: they run alone.
 mcpl_test(runtime_profile_tests SERIAL profile_test.cpp)
 target_link_libraries(runtime_profile_tests PRIVATE mcpl::runtime nlohmann_json::nlohmann_json)
+
+# The bottleneck analysis on known rate mismatches (timing): alone too.
+mcpl_test(runtime_analysis_tests SERIAL analysis_test.cpp)
+target_link_libraries(runtime_analysis_tests PRIVATE mcpl::runtime nlohmann_json::nlohmann_json)

@@ -1,5 +1,6 @@
 #pragma once
 // The whole public runtime API.
+#include "mcpl/runtime/analysis.hpp"
 #include "mcpl/runtime/channel.hpp"
 #include "mcpl/runtime/errors.hpp"
 #include "mcpl/runtime/executor.hpp"

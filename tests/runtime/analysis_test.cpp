@@ -1,0 +1,391 @@
+// The profile report's bottleneck analysis on graphs whose answer is known: a producer-consumer
+// pair with a 3:1 rate mismatch either way, a pipeline with one slow stage, a replicated slow
+// stage; the criterion on hand-made profiles (timing-free); the SVG and JSON forms.
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <functional>
+#include <regex>
+#include <sstream>
+
+#include "test_processes.hpp"
+
+namespace mcpl::test {
+namespace {
+
+using std::chrono::microseconds;
+
+// A pass-through stage that busy-works for a fixed time per token.
+struct Work : Process {
+  In<std::int64_t> in{this, "in"};
+  Out<std::int64_t> out{this, "out"};
+  std::chrono::nanoseconds per_token;
+  explicit Work(std::chrono::nanoseconds cost) : per_token(cost) {}
+  std::string kind() const override { return "work"; }
+  Task run() override {
+    while (auto v = co_await in.read()) {
+      spin_for(per_token);
+      std::int64_t x = *v;
+      co_await out.write(std::move(x));
+    }
+  }
+};
+
+RunOptions tbb2(bool trace = false) {
+  RunOptions o;
+  o.executor = ExecutorKind::tbb;
+  o.threads = 2;
+  o.trace = trace;
+  return o;
+}
+
+// CPU time of this process (all threads), in seconds.
+double process_cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// Timing properties on a shared machine: each must hold on one of three runs (as in
+// profile_test.cpp); the last run's explanation is printed when it never does. A run in which
+// the machine did not give the graph the CPUs its busy-work needs (`cpus`: the spinning
+// processes' demand, in cores) says nothing about the analysis: when every run is starved
+// so, the test is skipped, saying how many cores it got.
+void holds_on_one_of_three(double cpus, const std::function<RunResult()>& make,
+                           const std::function<std::string(const RunResult&)>& check) {
+  std::string why;
+  double got_cpus = 0;
+  int starved = 0;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const double cpu0 = process_cpu_s();
+    RunResult r = make();
+    const double used = process_cpu_s() - cpu0;
+    got_cpus = r.profile.wall_ns > 0 ? used / (r.profile.wall_ns * 1e-9) : 0.0;
+    if (!r.ok()) {
+      why = "run deadlocked";
+      continue;
+    }
+    why = check(r);
+    if (why.empty()) return;
+    if (got_cpus < 0.9 * cpus) ++starved;
+  }
+  if (starved == 3)
+    GTEST_SKIP() << "the machine is busy: the graph needs " << cpus << " cores and got " << got_cpus
+                 << "; the stall shares cannot be measured (last run:\n"
+                 << why << ")";
+  ADD_FAILURE() << why << "\n(cores used: " << got_cpus << " of the " << cpus << " the graph needs)";
+}
+
+RunResult pair(microseconds produce, microseconds consume, bool trace = false) {
+  GraphBuilder b("pair");
+  std::vector<std::int64_t> got;
+  auto& src = b.add<Counter<>>("producer", 400, produce);
+  auto& dst = b.add<Collector<>>("consumer", &got, consume);
+  b.connect(src.out, dst.in, 4);
+  Graph g = std::move(b).build();
+  return run(g, tbb2(trace));
+}
+
+const ChannelReport& channel_of(const ProfileReport& r, const std::string& name) {
+  for (const auto& c : r.channels)
+    if (c.name == name) return c;
+  throw std::out_of_range(name);
+}
+const UnitReport* unit_of(const ProfileReport& r, const std::string& name) {
+  for (const auto& u : r.units)
+    if (u.name == name) return &u;
+  return nullptr;
+}
+bool lists(const std::vector<EvidenceLink>& v, const std::string& channel) {
+  return std::any_of(v.begin(), v.end(), [&](const EvidenceLink& l) { return l.channel == channel; });
+}
+std::string shares(const ProfileReport& r) {
+  std::ostringstream o;
+  o << "bottleneck '" << r.bottleneck.unit << "'\n" << r.to_text();
+  return o.str();
+}
+
+// Consumer three times slower: it works all the time, the producer waits on FULL 2/3 of it, and
+// the report names the consumer with the full channel before it.
+TEST(Analysis, SlowConsumerIsTheBottleneckBehindAFullChannel) {
+  holds_on_one_of_three(4.0 / 3.0, [] { return pair(microseconds(20), microseconds(60)); },
+                        [](const RunResult& run) -> std::string {
+                          const ProfileReport r = analyse(run.profile);
+                          const auto& ch = channel_of(r, "producer.out -> consumer.in");
+                          const UnitReport* p = unit_of(r, "producer");
+                          const UnitReport* c = unit_of(r, "consumer");
+                          if (!p || !c) return "units missing";
+                          const bool ok = std::abs(c->work_share - 1.0) < 0.05 && std::abs(p->wait_out_share - 2.0 / 3.0) < 0.05 &&
+                                          std::abs(ch.full_share - 2.0 / 3.0) < 0.05 && ch.empty_share < 0.03 && ch.state == "full" &&
+                                          r.bottleneck.unit == "consumer" && lists(r.bottleneck.upstream, ch.name) &&
+                                          r.bottleneck.downstream.empty() && !p->candidate;
+                          return ok ? "" : shares(r);
+                        });
+}
+
+// Producer three times slower: the consumer starves on EMPTY 2/3 of the run; the producer is it.
+TEST(Analysis, SlowProducerIsTheBottleneckBeforeAnEmptyChannel) {
+  holds_on_one_of_three(4.0 / 3.0, [] { return pair(microseconds(60), microseconds(20)); },
+                        [](const RunResult& run) -> std::string {
+                          const ProfileReport r = analyse(run.profile);
+                          const auto& ch = channel_of(r, "producer.out -> consumer.in");
+                          const UnitReport* p = unit_of(r, "producer");
+                          const UnitReport* c = unit_of(r, "consumer");
+                          if (!p || !c) return "units missing";
+                          const bool ok = std::abs(p->work_share - 1.0) < 0.05 && std::abs(c->wait_in_share - 2.0 / 3.0) < 0.05 &&
+                                          std::abs(ch.empty_share - 2.0 / 3.0) < 0.05 && ch.full_share < 0.03 && ch.state == "empty" &&
+                                          r.bottleneck.unit == "producer" && lists(r.bottleneck.downstream, ch.name) &&
+                                          r.bottleneck.upstream.empty();
+                          return ok ? "" : shares(r);
+                        });
+}
+
+// source -> stage1 -> stage2 -> stage3 -> stage4 -> sink, one stage 8x slower than the others:
+// exactly that stage is named, the channels before it full, the ones after it empty.
+class SlowStage : public testing::TestWithParam<int> {};
+
+TEST_P(SlowStage, IsNamedWithFullChannelsBeforeAndEmptyOnesAfter) {
+  const int slow = GetParam();
+  auto make = [slow] {
+    GraphBuilder b("pipeline");
+    std::vector<std::int64_t> got;
+    auto& src = b.add<Counter<>>("source", 300, microseconds(4));
+    std::vector<Work*> st;
+    for (int i = 1; i <= 4; ++i) st.push_back(&b.add<Work>("stage" + std::to_string(i), microseconds(i == slow ? 40 : 4)));
+    auto& dst = b.add<Collector<>>("sink", &got, microseconds(4));
+    b.connect(src.out, st[0]->in, 4);
+    for (int i = 0; i < 3; ++i) b.connect(st[static_cast<std::size_t>(i)]->out, st[static_cast<std::size_t>(i) + 1]->in, 4);
+    b.connect(st[3]->out, dst.in, 4);
+    Graph g = std::move(b).build();
+    return run(g, tbb2());
+  };
+  const std::vector<std::string> chain = {"source", "stage1", "stage2", "stage3", "stage4", "sink"};
+  holds_on_one_of_three(1.5, make, [&](const RunResult& run) -> std::string {
+    const ProfileReport r = analyse(run.profile);
+    bool ok = r.bottleneck.unit == "stage" + std::to_string(slow);
+    for (std::size_t i = 0; i + 1 < chain.size(); ++i) {
+      const std::string name = chain[i] + ".out -> " + chain[i + 1] + ".in";
+      const auto& ch = channel_of(r, name);
+      if (static_cast<int>(i) < slow)  // before the slow stage
+        ok = ok && ch.full_share > 0.5 && ch.state == "full" && lists(r.bottleneck.upstream, name);
+      else
+        ok = ok && ch.empty_share > 0.5 && ch.state == "empty" && lists(r.bottleneck.downstream, name);
+    }
+    return ok ? "" : shares(r);
+  });
+}
+INSTANTIATE_TEST_SUITE_P(Analysis, SlowStage, testing::Values(2, 3), [](const testing::TestParamInfo<int>& i) {
+  return "stage" + std::to_string(i.param);
+});
+
+// A slow stage replicated three times is one unit of the report, and the bottleneck.
+TEST(Analysis, ReplicatedSlowStageIsReportedAsOneStage) {
+  auto make = [] {
+    GraphBuilder b("replicated");
+    std::vector<std::int64_t> got;
+    auto& src = b.add<Counter<>>("source", 300, microseconds(4));
+    auto slow = replicate<Work>(b, "slow", 3, 2, std::chrono::nanoseconds(microseconds(90)));
+    auto& dst = b.add<Collector<>>("sink", &got, microseconds(4));
+    b.connect(src.out, slow.in, 4);
+    b.connect(slow.out, dst.in, 4);
+    Graph g = std::move(b).build();
+    return run(g, tbb2());
+  };
+  holds_on_one_of_three(2.0, make, [](const RunResult& run) -> std::string {
+    const ProfileReport r = analyse(run.profile);
+    const UnitReport* u = unit_of(r, "slow");
+    if (!u) return "no unit 'slow'\n" + r.to_text();
+    EXPECT_EQ(u->replicas, 3u);
+    EXPECT_EQ(u->members.size(), 5u);  // 3 replicas, distribute, collect
+    EXPECT_EQ(u->kind, "work");
+    EXPECT_EQ(u->parallelism, 2u);
+    EXPECT_EQ(unit_of(r, "slow/0"), nullptr);
+    EXPECT_EQ(unit_of(r, "slow/distribute"), nullptr);
+    for (const auto& p : r.processes)
+      if (p.name.rfind("slow/", 0) == 0) {
+        EXPECT_EQ(p.unit, "slow") << p.name;
+      }
+    const bool ok = r.bottleneck.unit == "slow" && r.bottleneck.replicas == 3 && r.bottleneck.load > 0.6;
+    return ok ? "" : shares(r);
+  });
+}
+
+// ---- the criterion on hand-made profiles --------------------------------------------------
+
+ProcessProfile proc(const std::string& name, const std::string& kind, double work, double in, double out) {
+  ProcessProfile p;
+  p.name = name;
+  p.kind = kind;
+  p.work_share = work;
+  p.wait_in_share = in;
+  p.wait_out_share = out;
+  p.work_ns = work * 1e6;
+  p.wait_in_ns = in * 1e6;
+  p.wait_out_ns = out * 1e6;
+  return p;
+}
+ChannelProfile chan(const std::string& from, const std::string& to, double full, double empty) {
+  ChannelProfile c;
+  c.name = from + ".out -> " + to + ".in";
+  c.producer = from;
+  c.consumer = to;
+  c.depth = 2;
+  c.tokens = 10;
+  c.full_share = full;
+  c.empty_share = empty;
+  return c;
+}
+
+TEST(AnalysisCriterion, ReplicasGroupOnlyWhenTheyFormAStage) {
+  Profile p;
+  p.graph = "g";
+  p.threads = 4;
+  p.wall_ns = 1e6;
+  p.processes = {proc("a/distribute", "distribute", 0.05, 0, 0.1),  proc("a/0", "raster_core", 0.6, 0.1, 0),
+                 proc("a/1", "raster_core", 0.4, 0.3, 0),           proc("a/collect", "collect", 0.05, 0.5, 0),
+                 proc("s/pairwise_core/0", "pairwise_core", 0.2, 0, 0), proc("s/pairwise_core/1", "pairwise_core", 0.2, 0, 0),
+                 proc("x/0", "k1", 0.1, 0, 0),                      proc("y/0", "k1", 0.1, 0, 0),
+                 proc("y/1", "k2", 0.1, 0, 0)};
+  const ProfileReport r = analyse(p);
+  const UnitReport* a = unit_of(r, "a");
+  ASSERT_NE(a, nullptr);
+  EXPECT_EQ(a->replicas, 2u);
+  EXPECT_NEAR(a->work_share, 0.5, 1e-12);  // the replicas' mean
+  EXPECT_NEAR(a->load, 0.5, 1e-12);        // (0.6 + 0.4) / min(2, 4 threads)
+  const UnitReport* pc = unit_of(r, "s/pairwise_core");  // parallel cores without distribute/collect
+  ASSERT_NE(pc, nullptr);
+  EXPECT_EQ(pc->replicas, 2u);
+  EXPECT_NE(unit_of(r, "x/0"), nullptr);  // one numbered process is no stage
+  EXPECT_NE(unit_of(r, "y/0"), nullptr);  // nor are two of different kinds
+  EXPECT_NE(unit_of(r, "y/1"), nullptr);
+  EXPECT_EQ(r.bottleneck.unit, "a");
+  EXPECT_TRUE(r.paper_claim.applicable);
+  EXPECT_TRUE(r.paper_claim.holds);
+  EXPECT_NE(r.paper_claim.statement.find("HOLDS"), std::string::npos);
+}
+
+TEST(AnalysisCriterion, OnOneThreadAStageCountsItsWholeWork) {
+  Profile p;
+  p.threads = 1;
+  p.wall_ns = 1e6;
+  // Two replicas of 0.3 each do more than the single process of 0.4 on one thread.
+  p.processes = {proc("st/0", "core", 0.3, 0, 0), proc("st/1", "core", 0.3, 0, 0), proc("single", "other", 0.4, 0, 0)};
+  EXPECT_EQ(analyse(p).bottleneck.unit, "st");
+  p.threads = 2;  // with a thread each, the replicas need 0.3 of the run, the single one 0.4
+  EXPECT_EQ(analyse(p).bottleneck.unit, "single");
+}
+
+TEST(AnalysisCriterion, AProcessBlockedOnOutputIsNoCandidateAndTheChainIsWalked) {
+  Profile p;
+  p.threads = 4;
+  p.wall_ns = 1e6;
+  // a -> b -> c -> d: b works most (0.6) but is blocked on output 0.55 of the run, so c (0.5,
+  // never blocked) is the limit; a -> b and b -> c are full, c -> d is empty.
+  p.processes = {proc("a", "src", 0.2, 0, 0.75), proc("b", "mid", 0.6, 0, 0.55), proc("c", "slow", 0.5, 0, 0), proc("d", "sink", 0.1, 0.8, 0)};
+  p.channels = {chan("a", "b", 0.75, 0), chan("b", "c", 0.55, 0), chan("c", "d", 0, 0.8)};
+  const ProfileReport r = analyse(p);
+  EXPECT_EQ(r.bottleneck.unit, "c");
+  ASSERT_EQ(r.bottleneck.upstream.size(), 2u);
+  EXPECT_EQ(r.bottleneck.upstream[0].channel, "b.out -> c.in");
+  EXPECT_EQ(r.bottleneck.upstream[0].hop, 1);
+  EXPECT_EQ(r.bottleneck.upstream[1].channel, "a.out -> b.in");
+  EXPECT_EQ(r.bottleneck.upstream[1].hop, 2);
+  ASSERT_EQ(r.bottleneck.downstream.size(), 1u);
+  EXPECT_EQ(r.bottleneck.downstream[0].channel, "c.out -> d.in");
+  EXPECT_FALSE(r.paper_claim.applicable);
+  EXPECT_NE(r.to_text().find("BOTTLENECK: process 'c'"), std::string::npos);
+}
+
+// ---- the forms ----------------------------------------------------------------------------
+
+// A small well-formedness check: every tag closed in order, attributes quoted, no NaN.
+std::string xml_problem(const std::string& s) {
+  std::vector<std::string> stack;
+  std::size_t i = 0;
+  while ((i = s.find('<', i)) != std::string::npos) {
+    const std::size_t e = s.find('>', i);
+    if (e == std::string::npos) return "unterminated tag";
+    const std::string tag = s.substr(i + 1, e - i - 1);
+    i = e + 1;
+    if (tag.empty()) return "empty tag";
+    if (tag[0] == '?' || tag[0] == '!') continue;
+    if (std::count(tag.begin(), tag.end(), '"') % 2 != 0) return "odd quotes in <" + tag + ">";
+    if (tag[0] == '/') {
+      if (stack.empty() || stack.back() != tag.substr(1)) return "unbalanced </" + tag.substr(1) + ">";
+      stack.pop_back();
+      continue;
+    }
+    if (tag.back() == '/') continue;
+    stack.push_back(tag.substr(0, tag.find_first_of(" \n")));
+  }
+  if (!stack.empty()) return "unclosed <" + stack.back() + ">";
+  if (std::regex_search(s, std::regex("[^a-z](nan|inf)[^a-z]"))) return "a NaN or infinity";
+  return {};
+}
+
+TEST(AnalysisForms, OccupancySvgAndReportJsonAreWellFormed) {
+  GraphBuilder b("forms");
+  std::vector<std::int64_t> got;
+  auto& src = b.add<Counter<>>("source", 200, microseconds(2));
+  auto mid = replicate<Work>(b, "mid", 2, 2, std::chrono::nanoseconds(microseconds(10)));
+  auto& dst = b.add<Collector<>>("sink", &got, microseconds(1));
+  b.connect(src.out, mid.in, 4);
+  b.connect(mid.out, dst.in, 3);
+  Graph g = std::move(b).build();
+  RunResult run_result = run(g, tbb2(true));
+  ASSERT_TRUE(run_result.ok());
+  ASSERT_TRUE(run_result.trace);
+
+  const std::string svg = occupancy_svg(run_result.profile, *run_result.trace);
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_NE(svg.find("<svg xmlns=\"http://www.w3.org/2000/svg\""), std::string::npos);
+  EXPECT_EQ(xml_problem(svg), "");
+  std::size_t charts = 0;
+  for (std::size_t at = 0; (at = svg.find("<g>", at)) != std::string::npos; ++at) ++charts;
+  EXPECT_EQ(charts, 6u);  // 6 channels carried tokens: source->distribute, 2 in, 2 out, collect->sink
+  EXPECT_NE(svg.find("source.out -&gt; mid/distribute.in"), std::string::npos);
+  const std::string two = occupancy_svg(run_result.profile, *run_result.trace, 2);
+  std::size_t two_charts = 0;
+  for (std::size_t at = 0; (at = two.find("<g>", at)) != std::string::npos; ++at) ++two_charts;
+  EXPECT_EQ(two_charts, 2u);
+
+  const ProfileReport r = analyse(run_result.profile, &*run_result.trace);
+  EXPECT_TRUE(r.trace_used);
+  const auto j = nlohmann::json::parse(r.to_json());
+  EXPECT_EQ(j.at("schema"), "mcpl.profile_report/1");
+  for (const char* k : {"graph", "executor", "threads", "wall_ns", "work_ns", "cpu_utilisation", "channels", "processes", "units", "kinds",
+                        "bottleneck", "paper_claim", "options"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  ASSERT_EQ(j["channels"].size(), run_result.profile.channels.size());
+  for (const char* k : {"name", "depth", "tokens", "high_water", "mean_occupancy", "full_share", "empty_share", "producer_stall_ns",
+                        "consumer_stall_ns", "time_at_depth_share", "time_empty_share", "state", "producer_unit", "consumer_unit"})
+    EXPECT_TRUE(j["channels"][0].contains(k)) << k;
+  for (const auto& c : j["channels"]) {
+    ASSERT_TRUE(c["time_at_depth_share"].is_number());
+    EXPECT_GE(c["time_at_depth_share"].get<double>(), 0.0);
+    EXPECT_LE(c["time_at_depth_share"].get<double>() + c["time_empty_share"].get<double>(), 1.0 + 1e-9);
+  }
+  EXPECT_EQ(j["units"].size(), 3u);  // source, mid (4 processes), sink
+  for (const char* k : {"found", "unit", "kind", "replicas", "load", "upstream", "downstream", "runner_up", "cpu_bound"})
+    EXPECT_TRUE(j["bottleneck"].contains(k)) << k;
+  EXPECT_FALSE(j["paper_claim"]["applicable"].get<bool>());
+  const std::string text = r.to_text();
+  EXPECT_NE(text.find("BOTTLENECK:"), std::string::npos);
+  EXPECT_NE(text.find("paper claim"), std::string::npos);
+}
+
+TEST(AnalysisForms, EmptyProfileGivesAReportWithoutABottleneck) {
+  Profile p;
+  const ProfileReport r = analyse(p);
+  EXPECT_FALSE(r.bottleneck.found);
+  EXPECT_NE(r.to_text().find("none"), std::string::npos);
+  EXPECT_TRUE(nlohmann::json::accept(r.to_json()));
+  Trace t;
+  EXPECT_EQ(xml_problem(occupancy_svg(p, t)), "");
+}
+
+}  // namespace
+}  // namespace mcpl::test
