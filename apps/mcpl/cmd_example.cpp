@@ -20,7 +20,7 @@ struct ExampleOptions {
   bool json = false;
   bool grow = false;
   std::size_t trace_cap = RunOptions{}.trace_event_cap;
-  std::string profile, trace, dot, svg;
+  std::string profile, trace, dot, svg, report;
 };
 
 int run_example(const ExampleOptions& o) {
@@ -36,9 +36,19 @@ int run_example(const ExampleOptions& o) {
   if (!o.json)
     std::cerr << "mcpl: running graph 'tracking' (" << o.cfg.frames << " frames, " << o.cfg.particles << " particles, "
               << o.cfg.replicas << " likelihood replicas) on " << o.executor << "...\n";
+  const double cpu0 = process_cpu_ns();
   RunResult r = run(g, ro);
+  const double cpu = process_cpu_ns() - cpu0;
   if (!r.ok()) throw DeadlockError(*r.deadlock);
   write_artefacts(r, o.profile, o.trace, o.dot, o.svg);
+  if (!o.report.empty()) {
+    ProfileReport rep = analyse(r.profile, r.trace ? &*r.trace : nullptr);
+    rep.process_cpu_ns = cpu;
+    const bool as_json = o.report.size() >= 5 && o.report.compare(o.report.size() - 5, 5, ".json") == 0;
+    write_file(o.report, as_json ? rep.to_json() : rep.to_text());
+    std::cerr << "mcpl: report written to " << o.report << " (bottleneck: " << (rep.bottleneck.found ? rep.bottleneck.unit : "none")
+              << ")\n";
+  }
   if (o.json) {
     nlohmann::json j;
     j["graph"] = "tracking";
@@ -81,6 +91,8 @@ void add_example(CLI::App& app, Command& selected) {
   c->add_option("--trace-cap", opts->trace_cap, "Most events the trace records")->check(CLI::PositiveNumber);
   c->add_option("--dot", opts->dot, "Write the graph, coloured by stall, as Graphviz to this file");
   c->add_option("--svg", opts->svg, "Render the coloured graph to this SVG file (needs Graphviz)");
+  c->add_option("--report", opts->report,
+                 "Write the profile report (bottleneck and its evidence) to this file; JSON when it ends in .json");
   c->add_flag("--json", opts->json, "Print one JSON object instead of tables");
   c->callback([opts, &selected] { selected = [opts] { return run_example(*opts); }; });
 }

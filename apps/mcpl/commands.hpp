@@ -19,6 +19,7 @@ void add_model(CLI::App& app, Command& selected);
 void add_configure(CLI::App& app, Command& selected);
 void add_run(CLI::App& app, Command& selected);
 void add_eval(CLI::App& app, Command& selected);
+void add_profile(CLI::App& app, Command& selected);
 
 // LoadOptions from --package-path values.
 model::LoadOptions load_options(const std::vector<std::string>& package_paths);

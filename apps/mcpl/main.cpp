@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   mcpl::cli::add_configure(app, selected);
   mcpl::cli::add_run(app, selected);
   mcpl::cli::add_eval(app, selected);
+  mcpl::cli::add_profile(app, selected);
 
   try {
     app.parse(argc, argv);

@@ -1,5 +1,7 @@
 #include "mcpl/output.hpp"
 
+#include <sys/resource.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -37,6 +39,13 @@ bool render_svg(const std::string& dot_path, const std::string& svg_path) {
   const std::string cmd = "dot -Tsvg " + shell_quote(dot_path) + " -o " + shell_quote(svg_path);
   if (std::system(cmd.c_str()) != 0) throw std::runtime_error("Graphviz failed to render '" + dot_path + "'");
   return true;
+}
+
+double process_cpu_ns() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return 1e9 * static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e3 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 void write_artefacts(const RunResult& r, const std::string& profile_json, const std::string& trace_json, const std::string& dot,

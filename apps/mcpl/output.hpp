@@ -11,6 +11,8 @@ void write_file(const std::string& path, const std::string& text);
 // Renders a .dot file to SVG with Graphviz's dot; returns false (and says why on stderr) if
 // Graphviz is not installed.
 bool render_svg(const std::string& dot_path, const std::string& svg_path);
+// CPU time of this program so far (every thread, user and system), in nanoseconds.
+double process_cpu_ns();
 // Writes what was asked for; the paths may be empty.
 void write_artefacts(const RunResult& r, const std::string& profile_json, const std::string& trace_json, const std::string& dot,
                      const std::string& svg);

@@ -332,6 +332,9 @@ std::string ProfileReport::to_text() const {
     << "), wall " << ms(wall_ns) << " ms\n";
   o << "work " << ms(work_ns) << " ms in all: the threads were busy " << pct(cpu_utilisation) << " of the run"
     << (bottleneck.cpu_bound ? " (CPU-bound: every process's speed-up shortens the run by about its work / threads)" : "") << "\n";
+  if (process_cpu_ns && *process_cpu_ns < 0.8 * work_ns)
+    o << "note: the machine was busy: the run got " << ms(*process_cpu_ns) << " ms of CPU time for " << ms(work_ns)
+      << " ms of work;\n      other programs took the cores, so every work share includes time its thread was preempted\n";
   if (trace_truncated) o << "note: the trace was truncated; its occupancy figures cover only its first part\n";
   o << "\n";
   const Bottleneck& b = bottleneck;
@@ -360,9 +363,14 @@ std::string ProfileReport::to_text() const {
       o << "  next: '" << b.runner_up << "' with load" << pct(b.runner_up_load) << ": a speed-up of the bottleneck beyond " << line
         << " makes it the limit\n";
     }
-    if (b.load < 0.5 && b.upstream.empty() && b.downstream.empty())
-      o << "  (a weak verdict: no unit is busy for half the run and no channel stalls: the run is latency-bound,\n"
-           "   its processes wait on each other in turn)\n";
+    if (b.load < 0.5 && b.upstream.empty() && b.downstream.empty()) {
+      if (b.cpu_bound)
+        o << "  (a weak verdict: no unit is busy for half the run and no channel stalls, but the threads are saturated:\n"
+             "   the run is CPU-bound and shortens by about the work a speed-up saves / threads; see the work by kind)\n";
+      else
+        o << "  (a weak verdict: no unit is busy for half the run and no channel stalls: the run is latency-bound,\n"
+             "   its processes wait on each other in turn)\n";
+    }
   }
   o << "  " << paper_claim.statement << "\n\n";
 
@@ -422,6 +430,7 @@ std::string ProfileReport::to_json() const {
   j["cpu_utilisation"] = cpu_utilisation;
   j["trace_used"] = trace_used;
   j["trace_truncated"] = trace_truncated;
+  j["process_cpu_ns"] = process_cpu_ns ? json(*process_cpu_ns) : json(nullptr);
   j["options"] = {{"evidence_share", options.evidence_share}, {"blocked_share", options.blocked_share}};
   auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
   j["channels"] = json::array();
@@ -553,7 +562,7 @@ std::string occupancy_svg(const Profile& prof, const Trace& trace, std::size_t n
   const double span_ns = std::max(1.0, trace_end_ns(prof, trace));
   const double span_ms = span_ns / 1e6;
   const int W = 900, left = 56, right = 16, plot_w = W - left - right;
-  const int chart_h = 130, plot_h = 78, top_pad = 30, header = 44;
+  const int chart_h = 142, plot_h = 78, top_pad = 42, header = 44;
   const int H = header + static_cast<int>(order.size()) * chart_h + (order.empty() ? 30 : 8);
 
   std::ostringstream o;
@@ -579,10 +588,13 @@ std::string occupancy_svg(const Profile& prof, const Trace& trace, std::size_t n
     auto Y = [&](double v) { return py + plot_h - v / ymax * plot_h; };
     auto X = [&](double t_ns) { return left + t_ns / span_ns * plot_w; };
     char title[160];
-    std::snprintf(title, sizeof title, "  depth %zu, max %zu, mean %.2f (%.0f%% of depth), full %.0f%%, empty %.0f%%", c.depth, c.high_water,
-                  c.mean_occupancy, 100 * fill(ci), 100 * c.full_share, 100 * c.empty_share);
-    o << "<g>\n<text x=\"" << left << "\" y=\"" << py - 8 << "\"><tspan font-weight=\"bold\">" << xml(c.name) << "</tspan>" << xml(title)
-      << "</text>\n";
+    std::snprintf(title, sizeof title,
+                  "depth %zu, max %zu, mean %.2f (%.0f%% of depth), %llu tokens; producer stalled on FULL %.0f%%, consumer on EMPTY "
+                  "%.0f%% of the run",
+                  c.depth, c.high_water, c.mean_occupancy, 100 * fill(ci), static_cast<unsigned long long>(c.tokens), 100 * c.full_share,
+                  100 * c.empty_share);
+    o << "<g>\n<text x=\"" << left << "\" y=\"" << py - 20 << "\" font-weight=\"bold\">" << xml(c.name) << "</text>\n<text x=\"" << left
+      << "\" y=\"" << py - 6 << "\" fill=\"#444\">" << xml(title) << "</text>\n";
     o << "<rect x=\"" << left << "\" y=\"" << py << "\" width=\"" << plot_w << "\" height=\"" << plot_h
       << "\" fill=\"#f7f7f7\" stroke=\"#999\" stroke-width=\"0.5\"/>\n";
     // Per pixel column: min, max and time-weighted mean of the step function.

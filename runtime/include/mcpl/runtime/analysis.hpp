@@ -103,6 +103,10 @@ struct ProfileReport {
   double work_ns = 0;           // all processes' work
   double cpu_utilisation = 0;   // work_ns / (threads * wall_ns)
   bool trace_used = false, trace_truncated = false;
+  // The CPU time the operating system gave the run (its caller measures it, e.g. getrusage);
+  // absent when unknown. Much less than work_ns means other programs took the cores: every
+  // process's work then includes time its thread was preempted.
+  std::optional<double> process_cpu_ns;
   AnalysisOptions options;
   std::vector<ChannelReport> channels;
   std::vector<ProcessReport> processes;

@@ -1,0 +1,98 @@
+// mcpl profile: one pose-estimation design on one frame, run as a graph with the trace on, and
+// everything a designer needs to read its channels: the report (bottleneck and evidence), the
+// profile, the trace, the coloured graph and the occupancy of the busiest channels over time.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "mcpl/commands.hpp"
+#include "mcpl/output.hpp"
+#include "mcpl/pose/estimator.hpp"
+#include "mcpl/pose/problem.hpp"
+
+namespace mcpl::cli {
+
+namespace {
+struct ProfileCli {
+  std::string synth, runtime, scene, out, executor = "tbb";
+  int threads = 0;
+  std::size_t trace_cap = RunOptions{}.trace_event_cap;
+  bool quiet = false;
+  std::vector<std::string> package_paths;
+};
+
+int run_profile(const ProfileCli& c) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(c.out, ec) && !fs::is_directory(c.out, ec))
+    throw std::runtime_error("--out '" + c.out + "' exists and is not a folder");
+  fs::create_directories(c.out, ec);
+  if (ec) throw std::runtime_error("cannot create the folder '" + c.out + "': " + ec.message());
+
+  pose::Problem p = pose::make_problem(c.synth, c.runtime, c.scene, load_options(c.package_paths));
+  const std::string algo = pose::to_string(p.design.synth.algorithm);
+  if (!c.quiet)
+    std::cerr << "mcpl: profiling " << algo << " on '" << p.frame.id << "' (" << p.model.name() << ", " << p.nodes.size() << " nodes, "
+              << p.streams.size() << " message streams, " << p.particles() << " particles, " << p.iterations() << " iterations, "
+              << c.executor << ")\n";
+  auto progress = [&](int it, double ms, const std::vector<pose::Particle>&) {
+    if (!c.quiet) std::fprintf(stderr, "mcpl: %s iteration %d/%d  %.1f ms\n", algo.c_str(), it, p.iterations(), ms);
+  };
+  pose::GraphOptions go;
+  go.run.executor = parse_executor(c.executor);
+  go.run.threads = c.threads;
+  go.run.trace = true;
+  go.run.trace_event_cap = c.trace_cap;
+  const double cpu0 = process_cpu_ns();
+  const pose::EstimateResult r = pose::estimate_graph(p, go, progress);
+  const double cpu = process_cpu_ns() - cpu0;
+  const RunResult& run = *r.run;
+  ProfileReport rep = analyse(run.profile, run.trace ? &*run.trace : nullptr);
+  rep.process_cpu_ns = cpu;
+
+  std::ostringstream text;
+  text << "design: " << algo << " on '" << p.frame.id << "' (" << p.model.name() << "), " << p.particles() << " particles, "
+       << p.iterations() << " iterations; " << c.synth << ", " << c.runtime << "\n";
+  text << "time per iteration (median): " << pose::median(r.iteration_ms) << " ms\n\n" << rep.to_text();
+
+  const fs::path dir(c.out);
+  write_file((dir / "report.txt").string(), text.str());
+  write_file((dir / "report.json").string(), rep.to_json());
+  write_file((dir / "profile.json").string(), run.profile.to_json());
+  if (run.trace) {
+    std::ostringstream os;
+    run.trace->write_chrome(os);
+    write_file((dir / "trace.json").string(), os.str());
+    write_file((dir / "occupancy.svg").string(), occupancy_svg(run.profile, *run.trace));
+    if (run.trace->truncated)
+      std::cerr << "mcpl: note: the trace reached its cap of " << run.trace->cap << " events and stops there; raise it with --trace-cap\n";
+  }
+  write_file((dir / "graph.dot").string(), run.profile.to_dot());
+  const bool svg = render_svg((dir / "graph.dot").string(), (dir / "graph.svg").string());
+  std::cout << text.str();
+  if (!c.quiet)
+    std::cerr << "mcpl: wrote " << (dir / "report.txt").string() << ", report.json, profile.json, trace.json (open it in "
+              << "https://ui.perfetto.dev), graph.dot" << (svg ? ", graph.svg" : "") << ", occupancy.svg\n";
+  return kOk;
+}
+}  // namespace
+
+void add_profile(CLI::App& app, Command& selected) {
+  auto c = std::make_shared<ProfileCli>();
+  CLI::App* s = app.add_subcommand("profile",
+                                   "Run a pose-estimation design as a graph and report its channels and its bottleneck "
+                                   "(report.txt, report.json, profile.json, trace.json, graph.dot/svg, occupancy.svg)");
+  s->add_option("--synth", c->synth, "synth.yaml")->required()->check(CLI::ExistingFile);
+  s->add_option("--runtime", c->runtime, "runtime.yaml")->required()->check(CLI::ExistingFile);
+  s->add_option("--scene", c->scene, "The frame: any of its files (rgb, depth, poses, labels) or its prefix")->required();
+  s->add_option("--out", c->out, "Folder for the files")->required();
+  s->add_option("--executor", c->executor, "tbb or sequential")->check(CLI::IsMember({"tbb", "sequential"}));
+  s->add_option("--threads", c->threads, "Worker threads (0: one per core)")->check(CLI::NonNegativeNumber);
+  s->add_option("--trace-cap", c->trace_cap, "Most events the trace records")->check(CLI::PositiveNumber);
+  s->add_flag("--quiet", c->quiet, "No progress lines");
+  s->add_option("--package-path", c->package_paths, "Where package:// URIs are looked up (repeatable)");
+  s->callback([c, &selected] { selected = [c] { return run_profile(*c); }; });
+}
+
+}  // namespace mcpl::cli
