@@ -243,6 +243,10 @@ ProfileReport analyse(const Profile& prof, const Trace* trace, const AnalysisOpt
   r.units = units;
   Bottleneck& bn = r.bottleneck;
   bn.cpu_bound = r.cpu_utilisation >= 0.9;
+  if (!r.kinds.empty()) {
+    bn.dominant_kind = r.kinds.front().kind;
+    bn.dominant_kind_work_fraction = r.kinds.front().work_fraction;
+  }
   const UnitReport* best = nullptr;
   for (const auto& u : r.units)
     if (u.candidate) {
@@ -360,9 +364,14 @@ std::string ProfileReport::to_text() const {
     if (!b.runner_up.empty()) {
       char line[160];
       std::snprintf(line, sizeof line, "%.2fx", b.runner_up_load > 0 ? b.load / b.runner_up_load : 0.0);
-      o << "  next: '" << b.runner_up << "' with load" << pct(b.runner_up_load) << ": a speed-up of the bottleneck beyond " << line
-        << " makes it the limit\n";
+      o << "  next: '" << b.runner_up << "' with load" << pct(b.runner_up_load);
+      if (!b.cpu_bound) o << ": a speed-up of the bottleneck beyond " << line << " makes it the limit";
+      o << "\n";
     }
+    if (b.cpu_bound && !b.dominant_kind.empty())
+      o << "  CPU-bound: the time goes where the work is: kind '" << b.dominant_kind << "' did" << pct(b.dominant_kind_work_fraction)
+        << " of it; every " << b.dominant_kind << " twice as fast would shorten the run by about"
+        << pct(b.dominant_kind_work_fraction / 2) << "\n";
     if (b.load < 0.5 && b.upstream.empty() && b.downstream.empty()) {
       if (b.cpu_bound)
         o << "  (a weak verdict: no unit is busy for half the run and no channel stalls, but the threads are saturated:\n"
@@ -501,7 +510,9 @@ std::string ProfileReport::to_json() const {
                      {"downstream", links(b.downstream)},
                      {"runner_up", b.runner_up.empty() ? json(nullptr) : json(b.runner_up)},
                      {"runner_up_load", b.runner_up_load},
-                     {"cpu_bound", b.cpu_bound}};
+                     {"cpu_bound", b.cpu_bound},
+                     {"dominant_kind", b.dominant_kind},
+                     {"dominant_kind_work_fraction", b.dominant_kind_work_fraction}};
   j["paper_claim"] = {{"applicable", paper_claim.applicable},
                       {"holds", paper_claim.holds},
                       {"raster_core_work_fraction", paper_claim.raster_core_work_fraction},
@@ -625,15 +636,35 @@ std::string occupancy_svg(const Profile& prof, const Trace& trace, std::size_t n
       v = s.v;
     }
     add(t, span_ns, v);
-    // The range, as one polygon (max along, min back).
-    o << "<polygon fill=\"#9ec5f0\" stroke=\"none\" points=\"";
-    for (int b = 0; b < plot_w; ++b) o << num(left + b) << "," << num(Y(hi[static_cast<std::size_t>(b)])) << " " << num(left + b + 1) << ","
-                                       << num(Y(hi[static_cast<std::size_t>(b)])) << " ";
-    for (int b = plot_w - 1; b >= 0; --b) o << num(left + b + 1) << "," << num(Y(lo[static_cast<std::size_t>(b)])) << " " << num(left + b)
-                                            << "," << num(Y(lo[static_cast<std::size_t>(b)])) << " ";
-    o << "\"/>\n<polyline fill=\"none\" stroke=\"#1f4e9c\" stroke-width=\"1\" points=\"";
-    for (int b = 0; b < plot_w; ++b) o << num(left + b + 0.5) << "," << num(Y(sum[static_cast<std::size_t>(b)] / bin)) << " ";
-    o << "\"/>\n";
+    // The range, as one polygon (max along, min back), and the mean as a line; both as steps
+    // per pixel, with a point only where the value changes.
+    auto edge = [&](const std::vector<double>& val, bool forward) {
+      std::ostringstream e;
+      const int nb = plot_w;
+      if (forward) {
+        e << num(left) << "," << num(Y(val[0])) << " ";
+        for (int bb = 1; bb < nb; ++bb) {
+          const auto i = static_cast<std::size_t>(bb);
+          if (val[i] != val[i - 1]) e << num(left + bb) << "," << num(Y(val[i - 1])) << " " << num(left + bb) << "," << num(Y(val[i])) << " ";
+        }
+        e << num(left + nb) << "," << num(Y(val[static_cast<std::size_t>(nb - 1)])) << " ";
+      } else {
+        e << num(left + nb) << "," << num(Y(val[static_cast<std::size_t>(nb - 1)])) << " ";
+        for (int bb = nb - 1; bb > 0; --bb) {
+          const auto i = static_cast<std::size_t>(bb);
+          if (val[i] != val[i - 1]) e << num(left + bb) << "," << num(Y(val[i])) << " " << num(left + bb) << "," << num(Y(val[i - 1])) << " ";
+        }
+        e << num(left) << "," << num(Y(val[0])) << " ";
+      }
+      return e.str();
+    };
+    std::vector<double> mean(static_cast<std::size_t>(plot_w));
+    for (std::size_t i = 0; i < mean.size(); ++i) {
+      mean[i] = std::round(sum[i] / bin * 100) / 100;  // to the pixel's resolution, so equal runs merge
+      if (hi[i] < 0) hi[i] = lo[i] = 0;
+    }
+    o << "<polygon fill=\"#9ec5f0\" stroke=\"none\" points=\"" << edge(hi, true) << edge(lo, false) << "\"/>\n";
+    o << "<polyline fill=\"none\" stroke=\"#1f4e9c\" stroke-width=\"1\" points=\"" << edge(mean, true) << "\"/>\n";
     // Depth line and the y axis.
     o << "<line x1=\"" << left << "\" x2=\"" << left + plot_w << "\" y1=\"" << num(Y(static_cast<double>(c.depth))) << "\" y2=\""
       << num(Y(static_cast<double>(c.depth))) << "\" stroke=\"#d62728\" stroke-width=\"1\" stroke-dasharray=\"5,3\"/>\n";

@@ -87,6 +87,11 @@ struct Bottleneck {
   std::string runner_up;                 // the candidate with the next largest load
   double runner_up_load = 0;
   bool cpu_bound = false;                // the threads were busy >= 90% of the run
+  // The kind of process that did the most work, and its share of all work: in a CPU-bound run
+  // the kind-wide answer (speeding up every process of a kind s times shortens the run by about
+  // work_fraction * (1 - 1/s)).
+  std::string dominant_kind;
+  double dominant_kind_work_fraction = 0;
 };
 
 struct PaperClaim {
