@@ -118,8 +118,10 @@ TEST(Analysis, SlowConsumerIsTheBottleneckBehindAFullChannel) {
                           const UnitReport* p = unit_of(r, "producer");
                           const UnitReport* c = unit_of(r, "consumer");
                           if (!p || !c) return "units missing";
-                          const bool ok = std::abs(c->work_share - 1.0) < 0.05 && std::abs(p->wait_out_share - 2.0 / 3.0) < 0.05 &&
-                                          std::abs(ch.full_share - 2.0 / 3.0) < 0.05 && ch.empty_share < 0.03 && ch.state == "full" &&
+                          // Waiting 2/3 of the run = parked on FULL + woken, waiting for its thread.
+                          const bool ok = std::abs(c->work_share - 1.0) < 0.05 && std::abs(p->wait_out_share - 2.0 / 3.0) < 0.06 &&
+                                          std::abs(p->wait_out_share + p->ready_share - 2.0 / 3.0) < 0.04 &&
+                                          std::abs(ch.full_share - 2.0 / 3.0) < 0.06 && ch.empty_share < 0.03 && ch.state == "full" &&
                                           r.bottleneck.unit == "consumer" && lists(r.bottleneck.upstream, ch.name) &&
                                           r.bottleneck.downstream.empty() && !p->candidate;
                           return ok ? "" : shares(r);
@@ -135,8 +137,9 @@ TEST(Analysis, SlowProducerIsTheBottleneckBeforeAnEmptyChannel) {
                           const UnitReport* p = unit_of(r, "producer");
                           const UnitReport* c = unit_of(r, "consumer");
                           if (!p || !c) return "units missing";
-                          const bool ok = std::abs(p->work_share - 1.0) < 0.05 && std::abs(c->wait_in_share - 2.0 / 3.0) < 0.05 &&
-                                          std::abs(ch.empty_share - 2.0 / 3.0) < 0.05 && ch.full_share < 0.03 && ch.state == "empty" &&
+                          const bool ok = std::abs(p->work_share - 1.0) < 0.05 && std::abs(c->wait_in_share - 2.0 / 3.0) < 0.06 &&
+                                          std::abs(c->wait_in_share + c->ready_share - 2.0 / 3.0) < 0.04 &&
+                                          std::abs(ch.empty_share - 2.0 / 3.0) < 0.06 && ch.full_share < 0.03 && ch.state == "empty" &&
                                           r.bottleneck.unit == "producer" && lists(r.bottleneck.downstream, ch.name) &&
                                           r.bottleneck.upstream.empty();
                           return ok ? "" : shares(r);
