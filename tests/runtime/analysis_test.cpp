@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <functional>
-#include <regex>
 #include <sstream>
 
 #include "test_processes.hpp"
@@ -325,7 +325,14 @@ std::string xml_problem(const std::string& s) {
     stack.push_back(tag.substr(0, tag.find_first_of(" \n")));
   }
   if (!stack.empty()) return "unclosed <" + stack.back() + ">";
-  if (std::regex_search(s, std::regex("[^a-z](nan|inf)[^a-z]"))) return "a NaN or infinity";
+  // "nan" or "inf" as a word of its own (std::regex trips GCC 12's -Wmaybe-uninitialized under ASan).
+  for (const std::string word : {"nan", "inf"}) {
+    for (std::size_t at = s.find(word); at != std::string::npos; at = s.find(word, at + 1)) {
+      const bool before = at == 0 || !std::isalpha(static_cast<unsigned char>(s[at - 1]));
+      const bool after = at + 3 >= s.size() || !std::isalpha(static_cast<unsigned char>(s[at + 3]));
+      if (before && after) return "a NaN or infinity";
+    }
+  }
   return {};
 }
 
