@@ -59,6 +59,6 @@ done
 check eval 0 "clamp \| 2 \|" -- "$mcpl" eval --scenes "$out/set" --particles 16 --iterations 2 --table "$out/eval.md"
 exists "$out/eval.md"
 check eval_json 0 '"success_rate"' -- "$mcpl" eval --scenes "$out/set" --particles 16 --iterations 2 --algorithm pf --json --quiet --table "$out/eval_pf.md"
-check eval_empty 1 "no frames" -- "$mcpl" eval --scenes "$out/nbp"
+check eval_empty 1 "no images/ folder|no frames" -- "$mcpl" eval --scenes "$out/nbp"
 
 finish
