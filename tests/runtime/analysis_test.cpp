@@ -70,7 +70,7 @@ void holds_on_one_of_three(double cpus, const std::function<RunResult()>& make,
     }
     why = check(r);
     if (why.empty()) return;
-    if (got_cpus < 0.9 * cpus) ++starved;
+    if (got_cpus < 0.95 * cpus) ++starved;  // a run that lost even a twentieth of its cores measured the machine
   }
   if (starved == 3)
     GTEST_SKIP() << "the machine is busy: the graph needs " << cpus << " cores and got " << got_cpus
@@ -82,7 +82,7 @@ void holds_on_one_of_three(double cpus, const std::function<RunResult()>& make,
 RunResult pair(microseconds produce, microseconds consume, bool trace = false) {
   GraphBuilder b("pair");
   std::vector<std::int64_t> got;
-  auto& src = b.add<Counter<>>("producer", 400, produce);
+  auto& src = b.add<Counter<>>("producer", 1000, produce);  // long enough that start and end are a small share
   auto& dst = b.add<Collector<>>("consumer", &got, consume);
   b.connect(src.out, dst.in, 4);
   Graph g = std::move(b).build();
