@@ -73,7 +73,7 @@ TEST(DiscreteSymmetry, ShippedToolParts) {
         std::printf("; nearest miss C%d about (%.2f, %.2f, %.2f): %.1fx its tolerance", nearest_turn->order,
                     nearest_turn->axis.x(), nearest_turn->axis.y(), nearest_turn->axis.z(), nearest);
       std::printf("\n");
-      EXPECT_LT(cpu_ms, 100) << part.name;
+      // (The time is printed, not judged: speed belongs in bench/, and sanitizer builds are 5x slower.)
       expect_group(part.mesh, g, part.name.c_str());
       // Every rejected turn is rejected by a margin (the nearest, flashlight_base's end-over-end
       // turn, is 3.1x the maximum's tolerance).
