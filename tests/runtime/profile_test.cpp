@@ -1,6 +1,8 @@
 // Profiling counters on known rate mismatches, and the three export formats.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
 #include <nlohmann/json.hpp>
 
 #include <map>
@@ -36,16 +38,31 @@ RunOptions tbb2() {
 // The machine is shared: another process can take a core in the middle of a run and make
 // the busy side look slower. A timing property is therefore checked on up to three runs and
 // must hold on one of them; the values of the last run are printed when it never does.
+// A run in which the machine did not give the pair the cores its busy-work needs (the slow side
+// all the time, the fast side a third of it: 4/3 cores) measured the machine, not the runtime:
+// when all three are starved so, the test is skipped and says how many cores it got.
+inline double process_cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 template <class Check>
 void holds_on_one_of_three(microseconds produce, microseconds consume, Check check) {
   std::string why;
+  const double needed = 4.0 / 3.0;
+  double got = 0;
+  int starved = 0;
   for (int attempt = 0; attempt < 3; ++attempt) {
+    const double cpu0 = process_cpu_s();
     auto r = pair_run(produce, consume, 400, 4, tbb2());
     ASSERT_TRUE(r.ok());
+    got = r.profile.wall_ns > 0 ? (process_cpu_s() - cpu0) / (r.profile.wall_ns * 1e-9) : 0.0;
     why = check(r.profile);
     if (why.empty()) return;
+    if (got < 0.95 * needed) ++starved;
   }
-  ADD_FAILURE() << why;
+  if (starved == 3) GTEST_SKIP() << "the machine is busy: the pair needs " << needed << " cores and got " << got << " (last run: " << why << ")";
+  ADD_FAILURE() << why << " (cores used: " << got << " of " << needed << ")";
 }
 
 std::string describe(const Profile& prof) {
