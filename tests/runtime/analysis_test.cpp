@@ -56,6 +56,11 @@ double process_cpu_s() {
 // so, the test is skipped, saying how many cores it got.
 void holds_on_one_of_three(double cpus, const std::function<RunResult()>& make,
                            const std::function<std::string(const RunResult&)>& check) {
+#if defined(__SANITIZE_THREAD__)
+  // ThreadSanitizer slows the runtime's own code several times over: shares measured under it
+  // are its instrumentation's. The Release and ASan builds run these; TSan runs the rest.
+  GTEST_SKIP() << "timing shares are not measured under ThreadSanitizer";
+#endif
   std::string why;
   double got_cpus = 0;
   int starved = 0;

@@ -48,6 +48,11 @@ inline double process_cpu_s() {
 }
 template <class Check>
 void holds_on_one_of_three(microseconds produce, microseconds consume, Check check) {
+#if defined(__SANITIZE_THREAD__)
+  // ThreadSanitizer slows the runtime's own code several times over: shares measured under it
+  // are its instrumentation's. The Release and ASan builds run these; TSan runs the rest.
+  GTEST_SKIP() << "timing shares are not measured under ThreadSanitizer";
+#endif
   std::string why;
   const double needed = 4.0 / 3.0;
   double got = 0;
