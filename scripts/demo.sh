@@ -19,7 +19,7 @@ echo
 echo "== mcpl run: NBP on data/scenes clamp_0000000000, oneTBB, 2 threads =="
 build/apps/mcpl run --synth "$out/synth.yaml" --runtime "$out/runtime.yaml" \
   --scene data/scenes/annotations/clamp_0000000000_poses.yaml --threads 2 \
-  --overlay "$out/overlay.png" --profile "$out/profile.json" --trace "$out/trace.json" \
+  --overlay "$out/overlay.png" --profile "$out/profile.json" --trace "$out/trace.json" --trace-cap 100000 \
   --dot "$out/graph.dot" --svg "$out/graph.svg"
 echo
 echo "demo: artefacts in $out/ (overlay.png: the estimate over the image; profile.json; trace.json for Perfetto;"

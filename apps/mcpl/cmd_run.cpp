@@ -18,6 +18,7 @@ namespace {
 struct RunCli {
   std::string synth, runtime, scene, executor = "tbb";
   int threads = 0;
+  std::size_t trace_cap = RunOptions{}.trace_event_cap;
   bool json = false, fused = false, quiet = false;
   std::string profile, trace, overlay, dot, svg;
   std::vector<std::string> package_paths;
@@ -42,6 +43,7 @@ int run_run(const RunCli& c) {
     go.run.executor = parse_executor(c.executor);
     go.run.threads = c.threads;
     go.run.trace = !c.trace.empty();
+    go.run.trace_event_cap = c.trace_cap;
     r = pose::estimate_graph(p, go, progress);
     write_artefacts(*r.run, c.profile, c.trace, c.dot, c.svg);
   }
@@ -70,6 +72,7 @@ void add_run(CLI::App& app, Command& selected) {
   s->add_flag("--quiet", c->quiet, "No progress lines");
   s->add_option("--profile", c->profile, "Write the graph's profile (JSON) to this file");
   s->add_option("--trace", c->trace, "Write a Chrome trace (Perfetto) to this file");
+  s->add_option("--trace-cap", c->trace_cap, "Most events the trace records")->check(CLI::PositiveNumber);
   s->add_option("--dot", c->dot, "Write the graph, coloured by stall, as Graphviz");
   s->add_option("--svg", c->svg, "Render the coloured graph to SVG (needs Graphviz)");
   s->add_option("--overlay", c->overlay, "Draw the estimate over the image into this PNG");
