@@ -31,13 +31,28 @@ RunResult Engine::run() {
     trace_slices_.resize(n);
     trace_counters_.resize(n);
   }
-  for (auto& c : graph_.channels_) c->ctx_ = &ctx_;
+  if (options_.record_service) {
+    service_logs_ = std::vector<ServiceLog>(n);
+    for (auto& l : service_logs_) {
+      l.used = &service_used_;
+      l.truncated = &service_truncated_;
+      l.cap = options_.service_op_cap;
+    }
+  }
+  for (auto& c : graph_.channels_) {
+    c->ctx_ = &ctx_;
+    if (options_.record_service) {
+      c->prod_log_ = &service_logs_[static_cast<std::size_t>(c->producer().index())];
+      c->cons_log_ = &service_logs_[static_cast<std::size_t>(c->consumer().index())];
+    }
+  }
   for (auto& up : graph_.processes_) {
     Process& p = *up;
     p.ctx_ = &ctx_;
     p.stream_key_ = mix_keys(options_.seed, hash_name(p.stream_name()));
     p.rng_.reseed(mix_keys(p.stream_key_, 0x5eedULL));
     p.deferred_.reserve(p.inputs().size() + p.outputs().size());
+    if (options_.record_service) p.service_ = &service_logs_[static_cast<std::size_t>(p.index())];
     if (options_.trace) {
       p.trace_slices_ = &trace_slices_[static_cast<std::size_t>(p.index())];
       p.trace_counters_ = &trace_counters_[static_cast<std::size_t>(p.index())];
@@ -91,6 +106,9 @@ RunResult Engine::run() {
   r.grown = grown_;
   r.profile = make_profile(end);
   if (options_.trace) r.trace = make_trace();
+  if (options_.record_service) r.service = make_service(!r.deadlock);
+  for (auto& c : graph_.channels_) c->prod_log_ = c->cons_log_ = nullptr;
+  for (auto& p : graph_.processes_) p->service_ = nullptr;
   return r;
 }
 
@@ -139,9 +157,11 @@ void Engine::run_slices(Process& p) {
     p.wait_channel_ = nullptr;
     p.wait_kind_ = WaitKind::none;
     p.slice_begin_ = now;
+    if (p.service_) p.service_->mark = now;
     p.resume_point_.resume();
     now = now_ticks();
     p.stats_.work += now - p.slice_begin_;
+    if (p.service_) p.service_->acc += now > p.service_->mark ? now - p.service_->mark : 0;
     ++p.stats_.slices;
     if (p.trace_slices_) record_slice(p, p.slice_begin_, now, WaitKind::none, nullptr);
     if (p.task_.done()) {
@@ -387,6 +407,32 @@ Trace Engine::make_trace() const {
   std::sort(t.counters.begin(), t.counters.end(),
             [](const Trace::Counter& a, const Trace::Counter& b) { return a.at_ns < b.at_ns; });
   return t;
+}
+
+ServiceRecord Engine::make_service(bool completed) const {
+  ServiceRecord r;
+  r.truncated = service_truncated_.load();
+  r.completed = completed;
+  for (const auto& p : graph_.processes_) r.processes.push_back(p->name());
+  for (const auto& c : graph_.channels_) {
+    ServiceRecord::ChannelInfo ci;
+    ci.name = c->name();
+    ci.out_port = c->out_port().full_name();
+    ci.producer = c->producer().index();
+    ci.consumer = c->consumer().index();
+    ci.depth = c->initial_depth();
+    ci.high_water = c->counters(start_).high_water;
+    r.channels.push_back(std::move(ci));
+  }
+  const auto ns = [](Ticks t) { return static_cast<std::uint64_t>(ticks_to_ns(static_cast<double>(t))); };
+  for (const auto& l : service_logs_) {
+    std::vector<ServiceRecord::Op> ops;
+    ops.reserve(l.ops.size());
+    for (const auto& o : l.ops) ops.push_back({ns(o.work), o.channel, static_cast<ServiceRecord::OpKind>(o.kind)});
+    r.ops.push_back(std::move(ops));
+    r.tail_ns.push_back(ns(l.acc));
+  }
+  return r;
 }
 
 }  // namespace mcpl::detail

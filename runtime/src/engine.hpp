@@ -51,6 +51,7 @@ class Engine : public Scheduler {
   void record_counters(Process& p, Ticks at);
   Profile make_profile(Ticks end) const;
   Trace make_trace() const;
+  ServiceRecord make_service(bool completed) const;
   std::uint64_t ns_since_start(Ticks t) const;
 
   Graph& graph_;
@@ -68,6 +69,9 @@ class Engine : public Scheduler {
   std::atomic<std::size_t> trace_events_{0};
   std::atomic<bool> trace_truncated_{false};
   std::vector<GrownChannel> grown_;
+  std::vector<ServiceLog> service_logs_;
+  std::atomic<std::size_t> service_used_{0};
+  std::atomic<bool> service_truncated_{false};
   std::atomic<std::uint64_t> slices_done_{0};
 };
 

@@ -13,3 +13,7 @@ target_link_libraries(runtime_profile_tests PRIVATE mcpl::runtime nlohmann_json:
 # The bottleneck analysis on known rate mismatches (timing): alone too.
 mcpl_test(runtime_analysis_tests SERIAL analysis_test.cpp)
 target_link_libraries(runtime_analysis_tests PRIVATE mcpl::runtime nlohmann_json::nlohmann_json)
+
+# FIFO sizing: the replay and the sizing on hand-made records, recording real runs.
+mcpl_test(runtime_fifo_sizing_tests fifo_sizing_test.cpp)
+target_link_libraries(runtime_fifo_sizing_tests PRIVATE mcpl::runtime)

@@ -4,6 +4,7 @@
 #include "mcpl/runtime/channel.hpp"
 #include "mcpl/runtime/errors.hpp"
 #include "mcpl/runtime/executor.hpp"
+#include "mcpl/runtime/fifo_sizing.hpp"
 #include "mcpl/runtime/graph.hpp"
 #include "mcpl/runtime/process.hpp"
 #include "mcpl/runtime/profile.hpp"

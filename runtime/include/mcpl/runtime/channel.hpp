@@ -56,6 +56,35 @@ struct RunContext {
 // Adds a pending wake of `ch` to the process that is running (the one changing the channel).
 void defer_wake(Process& waker, ChannelBase& ch);
 
+// RunOptions::record_service: one process's channel operations in order, each with the work
+// (ticks running the body) since the previous one. Written only by the thread running the
+// process; the engine marks the start of every slice and adds each slice's tail to `acc`.
+struct ServiceOpRaw {
+  Ticks work;
+  std::int32_t channel;
+  std::uint8_t kind;  // 0 read, 1 write, 2 read of end-of-stream
+};
+struct alignas(64) ServiceLog {
+  std::vector<ServiceOpRaw> ops;
+  Ticks mark = 0;  // start of the current stretch of work
+  Ticks acc = 0;   // work since the last operation in earlier slices
+  bool full = false;
+  std::atomic<std::size_t>* used = nullptr;  // shared budget of operations
+  std::atomic<bool>* truncated = nullptr;
+  std::size_t cap = 0;
+  void op(Ticks now, int channel, std::uint8_t kind) noexcept {
+    if (full) return;
+    if (used->fetch_add(1, std::memory_order_relaxed) >= cap) {
+      full = true;
+      truncated->store(true, std::memory_order_relaxed);
+      return;
+    }
+    ops.push_back({acc + (now > mark ? now - mark : 0), static_cast<std::int32_t>(channel), kind});
+    acc = 0;
+    mark = now;
+  }
+};
+
 }  // namespace detail
 
 enum class WaitKind : std::uint8_t { none, read, write, yield };
@@ -103,6 +132,11 @@ class ChannelBase {
     return tail_cache_ != h;
   }
 
+  // The consumer read end-of-stream (closed and drained): recorded under record_service.
+  void note_end_of_stream() noexcept {
+    if (cons_log_) cons_log_->op(now_ticks(), index_, 2);
+  }
+
   void check_cancelled() const {
     if (ctx_->cancelled.load(std::memory_order_relaxed)) throw GraphCancelled{};
   }
@@ -133,6 +167,7 @@ class ChannelBase {
     const Ticks now = now_ticks();
     area_p_ += static_cast<double>(t) * static_cast<double>(now - last_p_);
     last_p_ = now;
+    if (prod_log_) prod_log_->op(now, index_, 1);
     // The seq_cst store and the seq_cst load of the flag below pair with park()'s seq_cst flag
     // store and re-check (a Dekker handshake): one side always sees the other.
     // (Two constant-order stores: a memory order chosen at run time compiles to seq_cst.)
@@ -150,6 +185,7 @@ class ChannelBase {
     const Ticks now = now_ticks();
     area_c_ += static_cast<double>(h) * static_cast<double>(now - last_c_);
     last_c_ = now;
+    if (cons_log_) cons_log_->op(now, index_, 0);
     if (ctx_->concurrent) head_.store(h + 1, std::memory_order_seq_cst);
     else head_.store(h + 1, std::memory_order_release);
     if (writer_waiting_.load(std::memory_order_seq_cst)) notify_writer(now);
@@ -169,6 +205,7 @@ class ChannelBase {
   std::uint64_t full_waits_ = 0;
   Ticks reader_deferred_at_ = 0;
   bool reader_wake_deferred_ = false;
+  detail::ServiceLog* prod_log_ = nullptr;  // the producer's record (record_service), or null
 
   // Consumer's line.
   alignas(64) std::atomic<std::uint64_t> head_{0};
@@ -179,6 +216,7 @@ class ChannelBase {
   std::uint64_t empty_waits_ = 0;
   Ticks writer_deferred_at_ = 0;
   bool writer_wake_deferred_ = false;
+  detail::ServiceLog* cons_log_ = nullptr;  // the consumer's record, or null
 
   // Shared flags.
   alignas(64) std::atomic<bool> reader_waiting_{false};

@@ -27,6 +27,12 @@ struct RunOptions {
   bool trace = false;
   std::size_t trace_event_cap = 400'000;  // about 40 MB of JSON
   double max_defer_us = 20;  // longest a wake may wait to batch hand-offs (TBB only)
+  // Record, per process, the sequence of its channel operations (read, write, read of
+  // end-of-stream; blocking or not) with the work time before each: RunResult::service, the
+  // input of FIFO sizing (fifo_sizing.hpp). Off by default; when off it costs one null test
+  // per operation. Capped at service_op_cap operations in all (16 bytes each).
+  bool record_service = false;
+  std::size_t service_op_cap = 4'000'000;
 };
 
 struct WaitingProcess {
@@ -60,6 +66,7 @@ struct [[nodiscard]] RunResult {
   std::vector<GrownChannel> grown;  // with grow_full_channels: the channels that had to grow
   Profile profile;
   std::optional<Trace> trace;
+  std::optional<ServiceRecord> service;  // with record_service
   bool ok() const noexcept { return status == RunStatus::completed; }
 };
 

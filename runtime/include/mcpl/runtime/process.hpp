@@ -153,6 +153,7 @@ class Process {
   detail::RunContext* ctx_ = nullptr;
   std::vector<detail::TraceSlice>* trace_slices_ = nullptr;
   std::vector<detail::TraceCounter>* trace_counters_ = nullptr;
+  detail::ServiceLog* service_ = nullptr;  // RunOptions::record_service
 
   friend class PortBase;
   friend class GraphBuilder;
@@ -194,7 +195,7 @@ class In final : public PortBase {
         if (c.has_data()) {  // pushed just before the close
           value.emplace(c.pop());
           ++port->count_;
-        }
+        }  // else end of stream: await_resume records it
         return true;
       }
       return false;
@@ -209,6 +210,8 @@ class In final : public PortBase {
           ++port->count_;
         } else if (!c.closed()) {
           throw ChannelError("internal: reader of '" + c.name() + "' resumed on an empty open channel");
+        } else {
+          c.note_end_of_stream();
         }
       }
       return std::move(value);

@@ -82,4 +82,30 @@ struct Trace {
   void write_chrome(std::ostream& os) const;
 };
 
+// RunOptions::record_service: what each process did, in order — work for `work_ns`, then one
+// operation on one channel — the input of the trace-driven FIFO sizing (fifo_sizing.hpp).
+// Failed non-blocking operations (a read_nb on empty, a write_nb on full) and yields are not
+// operations; a read that returns end-of-stream is.
+struct ServiceRecord {
+  enum class OpKind : std::uint8_t { read = 0, write = 1, read_end = 2 };
+  struct Op {
+    std::uint64_t work_ns = 0;  // body running since the previous operation (or the start)
+    std::int32_t channel = -1;  // index into channels
+    OpKind kind = OpKind::read;
+  };
+  struct ChannelInfo {
+    std::string name;      // "producer.port -> consumer.port"
+    std::string out_port;  // "producer.port"
+    int producer = -1, consumer = -1;  // indices into processes
+    std::size_t depth = 0;       // as built
+    std::size_t high_water = 0;  // largest occupancy seen in the recorded run
+  };
+  std::vector<std::string> processes;
+  std::vector<ChannelInfo> channels;
+  std::vector<std::vector<Op>> ops;       // per process, in order
+  std::vector<std::uint64_t> tail_ns;     // per process: work after its last operation
+  bool truncated = false;  // the op cap was reached: the record is a prefix, not replayable
+  bool completed = true;   // the recorded run completed (did not deadlock)
+};
+
 }  // namespace mcpl
