@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   mcpl::cli::add_run(app, selected);
   mcpl::cli::add_eval(app, selected);
   mcpl::cli::add_profile(app, selected);
+  mcpl::cli::add_fifo_size(app, selected);
 
   try {
     app.parse(argc, argv);

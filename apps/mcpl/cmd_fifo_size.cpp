@@ -1,0 +1,133 @@
+// mcpl fifo-size: record one run of a pose-estimation design (every process's channel
+// operations with the work before each), size every FIFO by replaying that record under
+// candidate depths (runtime/include/mcpl/runtime/fifo_sizing.hpp), check the sized depths with
+// a real run, and write them into synth.yaml's fifo_depths for the lowering.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "mcpl/commands.hpp"
+#include "mcpl/output.hpp"
+#include "mcpl/pose/config.hpp"
+#include "mcpl/pose/estimator.hpp"
+#include "mcpl/pose/problem.hpp"
+
+namespace mcpl::cli {
+
+namespace {
+struct FifoSizeCli {
+  std::string synth, runtime, scene, out, executor = "tbb";
+  int threads = 0;
+  double max_slowdown = 0.01;
+  std::size_t op_cap = RunOptions{}.service_op_cap;
+  bool quiet = false;
+  std::vector<std::string> package_paths;
+};
+
+int run_fifo_size(const FifoSizeCli& c) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(c.out, ec) && !fs::is_directory(c.out, ec))
+    throw std::runtime_error("--out '" + c.out + "' exists and is not a folder");
+  fs::create_directories(c.out, ec);
+  if (ec) throw std::runtime_error("cannot create the folder '" + c.out + "': " + ec.message());
+
+  pose::Problem p = pose::make_problem(c.synth, c.runtime, c.scene, load_options(c.package_paths));
+  const std::string algo = pose::to_string(p.design.synth.algorithm);
+  auto progress = [&](int it, double ms, const std::vector<pose::Particle>&) {
+    if (!c.quiet) std::fprintf(stderr, "mcpl: %s iteration %d/%d  %.1f ms\n", algo.c_str(), it, p.iterations(), ms);
+  };
+  pose::GraphOptions go;
+  go.run.executor = parse_executor(c.executor);
+  go.run.threads = c.threads;
+  go.run.record_service = true;
+  go.run.service_op_cap = c.op_cap;
+  if (!c.quiet) std::cerr << "mcpl: recording " << algo << " on '" << p.frame.id << "' (" << p.particles() << " particles, " << p.iterations() << " iterations)\n";
+  const pose::EstimateResult rec = pose::estimate_graph(p, go, progress);
+  const ServiceRecord& record = *rec.run->service;
+  if (record.truncated)
+    throw std::runtime_error("the record reached its cap of " + std::to_string(c.op_cap) + " channel operations; raise it with --op-cap");
+  std::size_t ops = 0;
+  for (const auto& v : record.ops) ops += v.size();
+  if (!c.quiet) std::cerr << "mcpl: recorded " << ops << " channel operations; replaying\n";
+
+  FifoSizingOptions so;
+  so.max_slowdown = c.max_slowdown;
+  const FifoSizing s = size_fifos(record, so);
+  if (!s.sized) {
+    std::cout << s.to_text();
+    return kError;
+  }
+
+  // fifo_depths by producing port; "default" (the channels inside replicated stages, which
+  // the graph builds at the default depth) the largest depth needed, so that none is shallower.
+  std::map<std::string, std::size_t> depths;
+  std::size_t deepest = 1;
+  for (const auto& ch : s.channels) {
+    depths[ch.out_port] = ch.depth_needed;
+    deepest = std::max(deepest, ch.depth_needed);
+  }
+  depths["default"] = deepest;
+  p.design.synth.fifo_depths = depths;
+  pose::GraphOptions check = go;
+  check.run.record_service = false;
+  if (!c.quiet) std::cerr << "mcpl: checking the sized depths with a real run\n";
+  bool deadlocked = false;
+  std::string deadlock_message;
+  pose::EstimateResult at;
+  try {
+    at = pose::estimate_graph(p, check, progress);
+  } catch (const DeadlockError& e) {
+    deadlocked = true;
+    deadlock_message = e.what();
+  }
+
+  std::ostringstream text;
+  text << "design: " << algo << " on '" << p.frame.id << "' (" << p.model.name() << "), " << p.particles() << " particles, "
+       << p.iterations() << " iterations; " << c.synth << "\n";
+  text << "recorded " << ops << " channel operations; a depth is enough if the replay neither deadlocks nor runs more than "
+       << 100.0 * c.max_slowdown << " % longer than with unbounded channels\n\n";
+  text << s.to_text();
+  std::size_t deeper = 0;
+  if (!deadlocked) {
+    for (const auto& cp : at.run->profile.channels)
+      if (cp.initial_depth > s.channel(cp.name).depth_needed) ++deeper;
+    text << "check: a real run at the sized depths completed: time per iteration (median) " << pose::median(at.iteration_ms)
+         << " ms, as built " << pose::median(rec.iteration_ms) << " ms";
+    if (deeper > 0) text << "; " << deeper << " channels inside replicated stages ran at the default " << deepest << " (deeper than needed)";
+    text << "\n";
+  } else {
+    text << "check: the real run at the sized depths DEADLOCKED:\n" << deadlock_message << "\n";
+  }
+  const fs::path dir(c.out);
+  write_file((dir / "fifo_sizing.txt").string(), text.str());
+  pose::write_synth(p.design.synth, dir / "synth.yaml");
+  std::cout << text.str();
+  if (!c.quiet) std::cerr << "mcpl: wrote " << (dir / "fifo_sizing.txt").string() << ", " << (dir / "synth.yaml").string() << "\n";
+  return deadlocked ? kDeadlock : kOk;
+}
+}  // namespace
+
+void add_fifo_size(CLI::App& app, Command& selected) {
+  auto c = std::make_shared<FifoSizeCli>();
+  CLI::App* s = app.add_subcommand("fifo-size",
+                                   "Size every FIFO of a pose-estimation design: record one run, replay it under candidate "
+                                   "depths, check with a real run, write synth.yaml (fifo_depths) and fifo_sizing.txt");
+  s->add_option("--synth", c->synth, "synth.yaml")->required()->check(CLI::ExistingFile);
+  s->add_option("--runtime", c->runtime, "runtime.yaml")->required()->check(CLI::ExistingFile);
+  s->add_option("--scene", c->scene, "The frame: any of its files (rgb, depth, poses, labels) or its prefix")->required();
+  s->add_option("--out", c->out, "Folder for the files")->required();
+  s->add_option("--executor", c->executor, "tbb or sequential")->check(CLI::IsMember({"tbb", "sequential"}));
+  s->add_option("--threads", c->threads, "Worker threads (0: one per core)")->check(CLI::NonNegativeNumber);
+  s->add_option("--max-slowdown", c->max_slowdown, "Largest slowdown a depth may cost against unbounded channels (0.01: 1 %)")
+      ->check(CLI::Range(0.0, 10.0));
+  s->add_option("--op-cap", c->op_cap, "Most channel operations the record keeps")->check(CLI::PositiveNumber);
+  s->add_flag("--quiet", c->quiet, "No progress lines");
+  s->add_option("--package-path", c->package_paths, "Where package:// URIs are looked up (repeatable)");
+  s->callback([c, &selected] { selected = [c] { return run_fifo_size(*c); }; });
+}
+
+}  // namespace mcpl::cli
