@@ -3,6 +3,7 @@
 // candidate depths (runtime/include/mcpl/runtime/fifo_sizing.hpp), check the sized depths with
 // a real run, and write them into synth.yaml's fifo_depths for the lowering.
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -56,7 +57,9 @@ int run_fifo_size(const FifoSizeCli& c) {
 
   FifoSizingOptions so;
   so.max_slowdown = c.max_slowdown;
+  const auto t0 = std::chrono::steady_clock::now();
   const FifoSizing s = size_fifos(record, so);
+  const double sizing_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!s.sized) {
     std::cout << s.to_text();
     return kError;
@@ -89,7 +92,7 @@ int run_fifo_size(const FifoSizeCli& c) {
   text << "design: " << algo << " on '" << p.frame.id << "' (" << p.model.name() << "), " << p.particles() << " particles, "
        << p.iterations() << " iterations; " << c.synth << "\n";
   text << "recorded " << ops << " channel operations; a depth is enough if the replay neither deadlocks nor runs more than "
-       << 100.0 * c.max_slowdown << " % longer than with unbounded channels\n\n";
+       << 100.0 * c.max_slowdown << " % longer than with unbounded channels; the sizing took " << sizing_s << " s\n\n";
   text << s.to_text();
   std::size_t deeper = 0;
   if (!deadlocked) {
