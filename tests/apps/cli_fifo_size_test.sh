@@ -23,6 +23,13 @@ if grep -q "fifo_depths:" "$out/f/synth.yaml" && grep -Eq "^  [^ ]+\.[a-z_0-9]+:
 check run_sized 0 "" -- "$mcpl" run --synth "$out/f/synth.yaml" --runtime "$out/d/runtime.yaml" --scene "$scene" --threads 2
 check fifo_size_sequential 0 "completed" -- "$mcpl" fifo-size --synth "$out/d/synth.yaml" --runtime "$out/d/runtime.yaml" \
   --scene "$scene" --out "$out/fs" --executor sequential --quiet
+# The particle filters' graphs too.
+for a in pf parts-pf; do
+  check "configure_$a" 0 "synth.yaml" -- "$mcpl" configure --urdf "$src/data/objects/clamp/clamp.urdf" --algorithm "$a" \
+    --particles 16 --iterations 2 --out "$out/d_$a"
+  check "fifo_size_$a" 0 "check: a real run at the sized depths completed" -- "$mcpl" fifo-size --synth "$out/d_$a/synth.yaml" \
+    --runtime "$out/d_$a/runtime.yaml" --scene "$scene" --out "$out/f_$a" --threads 2 --quiet
+done
 check fifo_size_tiny_cap 1 "op-cap" -- "$mcpl" fifo-size --synth "$out/d/synth.yaml" --runtime "$out/d/runtime.yaml" \
   --scene "$scene" --out "$out/x" --op-cap 10 --quiet
 check fifo_size_no_out 2 "out" -- "$mcpl" fifo-size --synth "$out/d/synth.yaml" --runtime "$out/d/runtime.yaml" --scene "$scene"
