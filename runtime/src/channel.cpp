@@ -72,6 +72,18 @@ ChannelBase::Counters ChannelBase::counters(Ticks end) const noexcept {
 
 namespace detail {
 void defer_wake(Process& waker, ChannelBase& ch) { waker.deferred_.push_back(&ch); }
+
+void ServiceLog::op(Ticks now, int channel, std::uint8_t kind) noexcept {
+  if (full) return;
+  if (used->fetch_add(1, std::memory_order_relaxed) >= cap) {
+    full = true;
+    truncated->store(true, std::memory_order_relaxed);
+    return;
+  }
+  ops.push_back({acc + (now > mark ? now - mark : 0), static_cast<std::int32_t>(channel), kind});
+  acc = 0;
+  mark = now;
+}
 }  // namespace detail
 
 }  // namespace mcpl

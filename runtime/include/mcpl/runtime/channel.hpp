@@ -72,17 +72,8 @@ struct alignas(64) ServiceLog {
   std::atomic<std::size_t>* used = nullptr;  // shared budget of operations
   std::atomic<bool>* truncated = nullptr;
   std::size_t cap = 0;
-  void op(Ticks now, int channel, std::uint8_t kind) noexcept {
-    if (full) return;
-    if (used->fetch_add(1, std::memory_order_relaxed) >= cap) {
-      full = true;
-      truncated->store(true, std::memory_order_relaxed);
-      return;
-    }
-    ops.push_back({acc + (now > mark ? now - mark : 0), static_cast<std::int32_t>(channel), kind});
-    acc = 0;
-    mark = now;
-  }
+  // Out of line: the hot path of a push or pop keeps only the null test of its log pointer.
+  [[gnu::noinline]] void op(Ticks now, int channel, std::uint8_t kind) noexcept;
 };
 
 }  // namespace detail
@@ -134,7 +125,7 @@ class ChannelBase {
 
   // The consumer read end-of-stream (closed and drained): recorded under record_service.
   void note_end_of_stream() noexcept {
-    if (cons_log_) cons_log_->op(now_ticks(), index_, 2);
+    if (cons_log_) [[unlikely]] cons_log_->op(now_ticks(), index_, 2);
   }
 
   void check_cancelled() const {
@@ -167,7 +158,7 @@ class ChannelBase {
     const Ticks now = now_ticks();
     area_p_ += static_cast<double>(t) * static_cast<double>(now - last_p_);
     last_p_ = now;
-    if (prod_log_) prod_log_->op(now, index_, 1);
+    if (prod_log_) [[unlikely]] prod_log_->op(now, index_, 1);
     // The seq_cst store and the seq_cst load of the flag below pair with park()'s seq_cst flag
     // store and re-check (a Dekker handshake): one side always sees the other.
     // (Two constant-order stores: a memory order chosen at run time compiles to seq_cst.)
@@ -185,7 +176,7 @@ class ChannelBase {
     const Ticks now = now_ticks();
     area_c_ += static_cast<double>(h) * static_cast<double>(now - last_c_);
     last_c_ = now;
-    if (cons_log_) cons_log_->op(now, index_, 0);
+    if (cons_log_) [[unlikely]] cons_log_->op(now, index_, 0);
     if (ctx_->concurrent) head_.store(h + 1, std::memory_order_seq_cst);
     else head_.store(h + 1, std::memory_order_release);
     if (writer_waiting_.load(std::memory_order_seq_cst)) notify_writer(now);
