@@ -1,5 +1,7 @@
 #include "mcpl/runtime/analysis.hpp"
 
+#include "format.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -58,16 +60,8 @@ double trace_end_ns(const Profile& prof, const Trace& t) {
   return static_cast<double>(last);
 }
 
-std::string pct(double share) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%5.1f%%", 100.0 * share);
-  return b;
-}
-std::string ms(double ns) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3f", ns / 1e6);
-  return b;
-}
+using detail::ms;
+using detail::pct;
 
 }  // namespace
 

@@ -1,5 +1,7 @@
 #include "mcpl/runtime/profile.hpp"
 
+#include "format.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -74,16 +76,8 @@ std::string Profile::to_json() const {
 }
 
 namespace {
-std::string pct(double share) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%5.1f%%", 100.0 * share);
-  return b;
-}
-std::string ms(double ns) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3f", ns / 1e6);
-  return b;
-}
+using detail::ms;
+using detail::pct;
 }  // namespace
 
 std::string Profile::to_text() const {
