@@ -30,17 +30,11 @@ struct FifoSizeCli {
 
 int run_fifo_size(const FifoSizeCli& c) {
   namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::exists(c.out, ec) && !fs::is_directory(c.out, ec))
-    throw std::runtime_error("--out '" + c.out + "' exists and is not a folder");
-  fs::create_directories(c.out, ec);
-  if (ec) throw std::runtime_error("cannot create the folder '" + c.out + "': " + ec.message());
+  make_out_dir(c.out);
 
   pose::Problem p = pose::make_problem(c.synth, c.runtime, c.scene, load_options(c.package_paths));
   const std::string algo = pose::to_string(p.design.synth.algorithm);
-  auto progress = [&](int it, double ms, const std::vector<pose::Particle>&) {
-    if (!c.quiet) std::fprintf(stderr, "mcpl: %s iteration %d/%d  %.1f ms\n", algo.c_str(), it, p.iterations(), ms);
-  };
+  const pose::Progress progress = iteration_progress(p, c.quiet);
   pose::GraphOptions go;
   go.run.executor = parse_executor(c.executor);
   go.run.threads = c.threads;

@@ -27,10 +27,7 @@ struct RunCli {
 int run_run(const RunCli& c) {
   pose::Problem p = pose::make_problem(c.synth, c.runtime, c.scene, load_options(c.package_paths));
   const bool progress_lines = !c.quiet;
-  auto progress = [&](int it, double ms, const std::vector<pose::Particle>&) {
-    if (!progress_lines) return;
-    std::fprintf(stderr, "mcpl: %s iteration %d/%d  %.1f ms\n", pose::to_string(p.design.synth.algorithm).c_str(), it, p.iterations(), ms);
-  };
+  const pose::Progress progress = iteration_progress(p, c.quiet);
   if (progress_lines)
     std::cerr << "mcpl: " << pose::to_string(p.design.synth.algorithm) << " on '" << p.frame.id << "' (" << p.model.name() << ", "
               << p.nodes.size() << " nodes, " << p.streams.size() << " message streams, " << p.particles() << " particles, "

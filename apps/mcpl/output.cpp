@@ -2,6 +2,7 @@
 
 #include <sys/resource.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,22 @@
 namespace mcpl::cli {
 
 namespace fs = std::filesystem;
+
+void make_out_dir(const std::string& dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw std::runtime_error("--out '" + dir + "' exists and is not a folder");
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create the folder '" + dir + "': " + ec.message());
+}
+
+pose::Progress iteration_progress(const pose::Problem& p, bool quiet) {
+  if (quiet) return {};
+  const std::string algo = pose::to_string(p.design.synth.algorithm);
+  const int iterations = p.iterations();
+  return [algo, iterations](int it, double ms, const std::vector<pose::Particle>&) {
+    std::fprintf(stderr, "mcpl: %s iteration %d/%d  %.1f ms\n", algo.c_str(), it, iterations, ms);
+  };
+}
 
 void write_file(const std::string& path, const std::string& text) {
   const fs::path p(path);

@@ -2,10 +2,17 @@
 // Writing run artefacts: the profile (JSON), the Chrome trace, the Graphviz file and its SVG.
 #include <string>
 
+#include "mcpl/pose/estimator.hpp"
 #include "mcpl/runtime.hpp"
 
 namespace mcpl::cli {
 
+// Makes the --out folder of a command (and its parents); throws naming it if it is a file or
+// cannot be made.
+void make_out_dir(const std::string& dir);
+// The progress line per iteration ("mcpl: nbp iteration 3/10  112.4 ms") on stderr; nothing
+// when quiet.
+pose::Progress iteration_progress(const pose::Problem& p, bool quiet);
 // Writes text to a file, creating parent folders; throws with the path on failure.
 void write_file(const std::string& path, const std::string& text);
 // Renders a .dot file to SVG with Graphviz's dot; returns false (and says why on stderr) if

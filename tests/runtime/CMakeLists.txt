@@ -17,3 +17,7 @@ target_link_libraries(runtime_analysis_tests PRIVATE mcpl::runtime nlohmann_json
 # FIFO sizing: the replay and the sizing on hand-made records, recording real runs.
 mcpl_test(runtime_fifo_sizing_tests fifo_sizing_test.cpp)
 target_link_libraries(runtime_fifo_sizing_tests PRIVATE mcpl::runtime)
+
+# Stream balancing: a pipeline with one slow stage (timing: alone), the search rules on a model.
+mcpl_test(runtime_balance_tests SERIAL balance_test.cpp)
+target_link_libraries(runtime_balance_tests PRIVATE mcpl::runtime nlohmann_json::nlohmann_json)

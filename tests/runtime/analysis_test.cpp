@@ -18,22 +18,6 @@ namespace {
 
 using std::chrono::microseconds;
 
-// A pass-through stage that busy-works for a fixed time per token.
-struct Work : Process {
-  In<std::int64_t> in{this, "in"};
-  Out<std::int64_t> out{this, "out"};
-  std::chrono::nanoseconds per_token;
-  explicit Work(std::chrono::nanoseconds cost) : per_token(cost) {}
-  std::string kind() const override { return "work"; }
-  Task run() override {
-    while (auto v = co_await in.read()) {
-      spin_for(per_token);
-      std::int64_t x = *v;
-      co_await out.write(std::move(x));
-    }
-  }
-};
-
 RunOptions tbb2(bool trace = false) {
   RunOptions o;
   o.executor = ExecutorKind::tbb;

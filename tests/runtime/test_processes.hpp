@@ -54,6 +54,23 @@ struct PassThrough : Process {
   }
 };
 
+// A pass-through stage that busy-works for a fixed time per token (a per-token map, so it can be
+// replicated).
+struct Work : Process {
+  In<std::int64_t> in{this, "in"};
+  Out<std::int64_t> out{this, "out"};
+  std::chrono::nanoseconds per_token;
+  explicit Work(std::chrono::nanoseconds cost) : per_token(cost) {}
+  std::string kind() const override { return "work"; }
+  Task run() override {
+    while (auto v = co_await in.read()) {
+      spin_for(per_token);
+      std::int64_t x = *v;
+      co_await out.write(std::move(x));
+    }
+  }
+};
+
 // The executors every behaviour is checked on.
 struct ExecCase {
   ExecutorKind kind;

@@ -82,6 +82,11 @@ void write_synth(const SynthConfig& c, const fs::path& file) {
   e << YAML::Key << "pairwise_cores" << YAML::Value << c.pairwise_cores;
   e << YAML::Key << "raster_memory" << YAML::Value << c.raster_memory << YAML::Comment("W: the window is W x W pixels");
   e << YAML::Key << "triangle_budget" << YAML::Value << c.triangle_budget << YAML::Comment("per part; 0 = as loaded");
+  if (!c.replicas.empty()) {
+    e << YAML::Key << "replicas" << YAML::Value << YAML::BeginMap;
+    for (const auto& [k, v] : c.replicas) e << YAML::Key << k << YAML::Value << v;
+    e << YAML::EndMap << YAML::Comment("per stage, overriding raster_cores / pairwise_cores");
+  }
   e << YAML::Key << "fifo_depths" << YAML::Value << YAML::BeginMap;
   for (const auto& [k, v] : c.fifo_depths) e << YAML::Key << k << YAML::Value << v;
   e << YAML::EndMap;
@@ -184,7 +189,9 @@ class Reader {
 SynthConfig read_synth(const fs::path& file) {
   Reader r(file);
   const auto& n = r.root();
-  r.known({"algorithm", "object", "urdf", "raster_cores", "pairwise_cores", "raster_memory", "triangle_budget", "fifo_depths", "number_formats"}, n, "");
+  r.known({"algorithm", "object", "urdf", "raster_cores", "pairwise_cores", "raster_memory", "triangle_budget", "replicas", "fifo_depths",
+           "number_formats"},
+          n, "");
   SynthConfig c;
   try {
     c.algorithm = parse_algorithm(r.get<std::string>(n, "algorithm", "", "", true));
@@ -201,6 +208,10 @@ SynthConfig read_synth(const fs::path& file) {
     c.fifo_depths.clear();
     for (const auto& kv : f) c.fifo_depths[kv.first.as<std::string>()] = static_cast<std::size_t>(r.integer(f, kv.first.as<std::string>(), "fifo_depths.", 2, 1, 1 << 20));
     if (!c.fifo_depths.count("default")) c.fifo_depths["default"] = 16;
+  }
+  if (const auto f = n["replicas"]) {
+    if (!f.IsMap()) throw ConfigError(r.file() + ": 'replicas' must be a map of stage name to count");
+    for (const auto& kv : f) c.replicas[kv.first.as<std::string>()] = r.integer(f, kv.first.as<std::string>(), "replicas.", 1, 1, 1024);
   }
   if (const auto f = n["number_formats"])
     for (const auto& kv : f) c.number_formats[kv.first.as<std::string>()] = kv.second.as<std::string>();

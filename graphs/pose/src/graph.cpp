@@ -437,7 +437,7 @@ EstimateResult estimate_graph(const Problem& p, const GraphOptions& o, const Pro
   GraphBuilder g(to_string(p.design.synth.algorithm) + ":" + p.model.name());
   const std::size_t streams = p.streams.size();
   const auto R = static_cast<std::size_t>(p.design.synth.raster_cores);
-  const int P = std::max(1, p.design.synth.pairwise_cores);
+  const int P_all = std::max(1, p.design.synth.pairwise_cores);
   std::size_t internal_depth = 16;
   if (auto it = p.design.synth.fifo_depths.find("default"); it != p.design.synth.fifo_depths.end()) internal_depth = it->second;
 
@@ -454,18 +454,20 @@ EstimateResult estimate_graph(const Problem& p, const GraphOptions& o, const Pro
     const std::string S = s.name + "/";
     BeliefSampler& bs = g.add<BeliefSampler>(S + "belief_sampler", p, e);
     samplers[e] = &bs;
-    auto bu = replicate<raster::RasterCoreProcess>(g, S + "belief_unary", R, internal_depth, p.nodes[s.to].unary);
+    const auto R_of = [&](const std::string& stage) { return static_cast<std::size_t>(stage_replicas(p, stage, static_cast<int>(R))); };
+    auto bu = replicate<raster::RasterCoreProcess>(g, S + "belief_unary", R_of(S + "belief_unary"), internal_depth, p.nodes[s.to].unary);
     link(g, p, bs.ds0, bu.in);
     WeightMerger& wm = g.add<WeightMerger>(S + "weight_merger", p, e);
     link(g, p, bu.out, wm.belief_unary);
     if (s.pairwise) {
       PairwiseSampler& ps = g.add<PairwiseSampler>(S + "pairwise_sampler", p, e);
       link(g, p, *bs.ds1, ps.in);
-      auto mu = replicate<raster::RasterCoreProcess>(g, S + "message_unary", R, internal_depth, p.nodes[s.from].unary);
+      auto mu = replicate<raster::RasterCoreProcess>(g, S + "message_unary", R_of(S + "message_unary"), internal_depth, p.nodes[s.from].unary);
       link(g, p, ps.out, mu.in);
       link(g, p, mu.out, *wm.message_unary);
     }
     if (!s.neighbours.empty()) {
+      const int P = stage_replicas(p, S + "pairwise_core", P_all);
       NeighbourFetch& nf = g.add<NeighbourFetch>(S + "neighbour_fetch", p, e, P);
       fetches[e] = &nf;
       link(g, p, *bs.ds2, nf.mu);

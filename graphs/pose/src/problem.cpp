@@ -1,5 +1,6 @@
 #include "mcpl/pose/problem.hpp"
 
+#include <set>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -267,7 +268,35 @@ Problem make_problem(const Design& design, const fs::path& design_dir, const sce
     }
   }
   for (std::size_t e = 0; e < p.streams.size(); ++e) p.nodes[p.streams[e].to].incoming.push_back(e);
+  // Every per-stage replica count must name a stage this design has.
+  std::set<std::string> stages;
+  for (const ReplicableStage& st : replicable_stages(p)) stages.insert(st.name);
+  for (const auto& [name, k] : sy.replicas)
+    if (!stages.count(name)) {
+      std::string known;
+      for (const auto& n : stages) known += (known.empty() ? "" : ", ") + n;
+      throw ConfigError((p.synth_file.empty() ? std::string("synth.yaml") : p.synth_file.string()) + ": 'replicas." + name + "' is not a replicable stage of this design (" +
+                        to_string(sy.algorithm) + " on " + p.model.name() + "; its stages: " + known + ")");
+    }
   return p;
+}
+
+std::vector<ReplicableStage> replicable_stages(const Problem& p) {
+  std::vector<ReplicableStage> out;
+  const SynthConfig& sy = p.design.synth;
+  for (const Stream& s : p.streams) {
+    out.push_back({s.name + "/belief_unary", "raster_core", "raster_cores", sy.raster_cores});
+    if (s.pairwise) out.push_back({s.name + "/message_unary", "raster_core", "raster_cores", sy.raster_cores});
+    if (!s.neighbours.empty()) out.push_back({s.name + "/pairwise_core", "pairwise_core", "pairwise_cores", std::max(1, sy.pairwise_cores)});
+  }
+  for (ReplicableStage& st : out)
+    if (auto it = sy.replicas.find(st.name); it != sy.replicas.end()) st.replicas = it->second;
+  return out;
+}
+
+int stage_replicas(const Problem& p, const std::string& stage, int fallback) {
+  const auto it = p.design.synth.replicas.find(stage);
+  return it != p.design.synth.replicas.end() ? it->second : fallback;
 }
 
 namespace {

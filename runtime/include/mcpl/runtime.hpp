@@ -1,6 +1,7 @@
 #pragma once
 // The whole public runtime API.
 #include "mcpl/runtime/analysis.hpp"
+#include "mcpl/runtime/balance.hpp"
 #include "mcpl/runtime/channel.hpp"
 #include "mcpl/runtime/errors.hpp"
 #include "mcpl/runtime/executor.hpp"

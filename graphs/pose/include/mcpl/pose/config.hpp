@@ -37,6 +37,10 @@ struct SynthConfig {
   int raster_memory = 150;     // W: the raster core's window is W x W pixels
   std::size_t triangle_budget = 0;  // per part, 0 = the meshes as they are
   std::map<std::string, std::size_t> fifo_depths{{"default", 16}};  // by channel name; "default" for the rest
+  // Per replicable stage, overriding raster_cores / pairwise_cores for that stage alone (what
+  // `mcpl balance` writes): "<stream>/belief_unary", "<stream>/message_unary" (raster cores),
+  // "<stream>/pairwise_core" (pairwise cores). make_problem checks every name.
+  std::map<std::string, int> replicas;
   std::map<std::string, std::string> number_formats{{"pose", "ap_fixed<16,4>"}, {"depth", "ap_ufixed<12,2>"}, {"weight", "float"}};
 };
 

@@ -89,6 +89,18 @@ Problem make_problem(const std::filesystem::path& synth_file, const std::filesys
 Problem make_problem(const Design& design, const std::filesystem::path& design_dir, const scene::Frame& frame,
                      const model::LoadOptions& load = {});
 
+// A stage the design may replicate: its name (as the graph names it), the kind of its cores,
+// the synth.yaml key that sets it for every stage, and its count in this design.
+struct ReplicableStage {
+  std::string name, kind, synth_key;
+  int replicas = 1;
+};
+// "<stream>/belief_unary" and "<stream>/message_unary" (raster cores), "<stream>/pairwise_core"
+// (pairwise cores), with synth.yaml's per-stage replicas applied.
+std::vector<ReplicableStage> replicable_stages(const Problem& p);
+// synth.yaml's replicas for `stage`, else `fallback` (raster_cores or pairwise_cores).
+int stage_replicas(const Problem& p, const std::string& stage, int fallback);
+
 // The random stream of one draw site: (what, node or stream, iteration, particle). Every
 // estimator uses these, so the numbers do not depend on who draws them or in what order.
 enum class Draw : std::uint64_t { init = 1, belief_sampler = 2, pairwise_sampler = 3, resampler = 4 };

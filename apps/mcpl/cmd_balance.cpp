@@ -1,0 +1,241 @@
+// mcpl balance: replicate a pose-estimation design's bottleneck stage (raster cores, pairwise
+// cores), run again, and repeat until the target is met, the budget is spent or no step helps
+// (runtime/include/mcpl/runtime/balance.hpp); print each step and write the balanced synth.yaml.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "mcpl/commands.hpp"
+#include "mcpl/output.hpp"
+#include "mcpl/pose/config.hpp"
+#include "mcpl/pose/estimator.hpp"
+#include "mcpl/pose/problem.hpp"
+
+namespace mcpl::cli {
+
+namespace {
+struct BalanceCli {
+  std::string synth, runtime, scene, out, executor = "tbb", model = "dataflow";
+  std::string budget = "raster_cores=16,pairwise_cores=4";
+  double target_ms = 0;
+  double min_gain = 0.03;
+  int iterations = 10;
+  int threads = 0;
+  std::size_t candidates = 3, max_runs = 40;
+  bool quiet = false;
+  std::vector<std::string> package_paths;
+};
+
+// "raster_cores=16,pairwise_cores=4[,raster_cores_total=64]": per synth.yaml key the most one
+// stage may have (the key's own meaning: cores per unit), with _total the most of all stages.
+BalanceBudget parse_budget(const std::string& text, const std::vector<pose::ReplicableStage>& stages) {
+  std::map<std::string, std::string> kind_of_key;
+  for (const auto& s : stages) kind_of_key[s.synth_key] = s.kind;
+  std::string keys;
+  for (const auto& [k, v] : kind_of_key) keys += (keys.empty() ? "" : ", ") + k + ", " + k + "_total";
+  BalanceBudget b;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) throw std::runtime_error("--budget: '" + item + "' is not key=count (keys: " + keys + ")");
+    std::string key = item.substr(0, eq);
+    const std::string val = item.substr(eq + 1);
+    std::size_t used = 0;
+    long n = 0;
+    try {
+      n = std::stol(val, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != val.size() || val.empty() || n < 1 || n > 1024)
+      throw std::runtime_error("--budget: '" + item + "': the count must be a whole number in [1, 1024]");
+    const bool total = key.size() > 6 && key.compare(key.size() - 6, 6, "_total") == 0;
+    if (total) key.resize(key.size() - 6);
+    const auto it = kind_of_key.find(key);
+    if (it == kind_of_key.end()) {
+      // A key of the design's synth.yaml that this design has no stage of is no error (a rigid
+      // filter has no pairwise cores); anything else is.
+      if (key == "raster_cores" || key == "pairwise_cores") continue;
+      throw std::runtime_error("--budget: unknown key '" + item.substr(0, eq) + "' (keys: " + keys + ")");
+    }
+    (total ? b.total : b.per_stage)[it->second] = static_cast<std::size_t>(n);
+  }
+  return b;
+}
+
+// The balance's trials as a bar chart: time per iteration of each trial, kept ones green.
+std::string balance_svg(const BalanceResult& r) {
+  const double W = 760, H = 300, left = 60, right = 20, top = 30, bottom = 60;
+  const std::size_t n = r.steps.size() + 1;
+  double ymax = r.initial.ms_per_iteration;
+  for (const auto& s : r.steps) ymax = std::max(ymax, s.point.ms_per_iteration);
+  ymax = ymax > 0 ? ymax * 1.1 : 1.0;
+  const double bw = (W - left - right) / static_cast<double>(n);
+  std::ostringstream o;
+  char buf[512];
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" font-family=\"sans-serif\" font-size=\"11\">\n";
+  o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  std::snprintf(buf, sizeof buf, "<text x=\"%g\" y=\"18\" font-size=\"13\">mcpl balance (%s model): time per iteration of each trial (green: kept)</text>\n",
+                left, to_string(r.model).c_str());
+  o << buf;
+  auto y_of = [&](double v) { return top + (H - top - bottom) * (1.0 - v / ymax); };
+  for (int t = 0; t <= 4; ++t) {
+    const double v = ymax * t / 4.0;
+    std::snprintf(buf, sizeof buf,
+                  "<line x1=\"%g\" x2=\"%g\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/><text x=\"%g\" y=\"%.1f\" text-anchor=\"end\">%.0f</text>\n", left,
+                  W - right, y_of(v), y_of(v), left - 4, y_of(v) + 4, v);
+    o << buf;
+  }
+  std::snprintf(buf, sizeof buf, "<text x=\"14\" y=\"%g\" transform=\"rotate(-90 14 %g)\" text-anchor=\"middle\">ms per iteration</text>\n",
+                (top + H - bottom) / 2, (top + H - bottom) / 2);
+  o << buf;
+  double best = r.initial.ms_per_iteration;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v = i == 0 ? r.initial.ms_per_iteration : r.steps[i - 1].point.ms_per_iteration;
+    const bool kept = i == 0 || r.steps[i - 1].accepted;
+    const std::string colour = i == 0 ? "#6b7fa8" : kept ? "#3c9a48" : "#b9b9b9";
+    const double x = left + bw * static_cast<double>(i) + bw * 0.15;
+    std::snprintf(buf, sizeof buf, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"%s\"><title>%s</title></rect>\n", x, y_of(v),
+                  bw * 0.7, y_of(0) - y_of(v), colour.c_str(),
+                  (i == 0 ? std::string("start") : r.steps[i - 1].label())
+                      .c_str());
+    o << buf;
+    std::snprintf(buf, sizeof buf, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%.1f</text>\n", x + bw * 0.35, y_of(v) - 3, v);
+    o << buf;
+    std::snprintf(buf, sizeof buf, "<text x=\"%.1f\" y=\"%g\" text-anchor=\"middle\">%s</text>\n", x + bw * 0.35, H - bottom + 14,
+                  i == 0 ? "start" : std::to_string(i).c_str());
+    o << buf;
+    if (kept) best = v;
+  }
+  std::snprintf(buf, sizeof buf, "<line x1=\"%g\" x2=\"%g\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#3c9a48\" stroke-dasharray=\"4 3\"/>\n", left, W - right,
+                y_of(best), y_of(best));
+  o << buf;
+  if (r.target_ms) {
+    std::snprintf(buf, sizeof buf, "<line x1=\"%g\" x2=\"%g\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#c0392b\" stroke-dasharray=\"2 2\"/><text x=\"%g\" y=\"%.1f\" fill=\"#c0392b\" text-anchor=\"end\">target</text>\n",
+                  left, W - right, y_of(*r.target_ms), y_of(*r.target_ms), W - right, y_of(*r.target_ms) - 3);
+    o << buf;
+  }
+  std::snprintf(buf, sizeof buf, "<text x=\"%g\" y=\"%g\">trial; %s</text>\n", left, H - bottom + 32, r.stop_reason.substr(0, 110).c_str());
+  o << buf;
+  o << "</svg>\n";
+  return o.str();
+}
+
+int run_balance(const BalanceCli& c) {
+  namespace fs = std::filesystem;
+  make_out_dir(c.out);
+  pose::Problem p = pose::make_problem(c.synth, c.runtime, c.scene, load_options(c.package_paths));
+  p.design.runtime.iterations = c.iterations;
+  const std::vector<pose::ReplicableStage> rstages = pose::replicable_stages(p);
+  BalanceOptions o;
+  o.model = parse_balance_model(c.model);
+  o.budget = parse_budget(c.budget, rstages);
+  if (c.target_ms > 0) o.target_ms = c.target_ms;
+  o.min_gain = c.min_gain;
+  o.candidates = c.candidates;
+  o.max_runs = c.max_runs;
+  std::vector<BalanceStage> stages;
+  std::map<std::string, int> global;  // stage -> the synth.yaml-wide count it falls back to
+  for (const auto& s : rstages) {
+    stages.push_back({s.name, s.kind, static_cast<std::size_t>(s.replicas)});
+    global[s.name] = s.synth_key == "raster_cores" ? p.design.synth.raster_cores : std::max(1, p.design.synth.pairwise_cores);
+  }
+  const std::string algo = pose::to_string(p.design.synth.algorithm);
+  if (!c.quiet)
+    std::cerr << "mcpl: balancing " << algo << " on '" << p.frame.id << "' (" << p.model.name() << ", " << stages.size()
+              << " replicable stages, " << p.particles() << " particles, " << p.iterations() << " iterations per run, " << c.model
+              << " model)\n";
+
+  auto replicas_for = [&](const Replicas& reps) {
+    std::map<std::string, int> out;
+    for (const auto& [name, k] : reps)
+      if (static_cast<int>(k) != global[name]) out[name] = static_cast<int>(k);
+    return out;
+  };
+  int runs = 0;
+  std::map<Replicas, Profile> profiles;  // of every run, for the balanced design's coloured graph
+  const BalanceMeasure measure = [&](const Replicas& reps, bool record) {
+    p.design.synth.replicas = replicas_for(reps);
+    pose::GraphOptions go;
+    go.run.executor = parse_executor(c.executor);
+    go.run.threads = c.threads;
+    go.run.record_service = record;
+    if (!c.quiet) std::cerr << "mcpl: run " << ++runs << " ...\r" << std::flush;
+    pose::EstimateResult r = pose::estimate_graph(p, go, {});
+    BalanceRun br;
+    br.iterations = p.iterations();
+    br.wall_ms_per_iteration = pose::median(r.iteration_ms);
+    br.output_hash = r.output_hash;
+    profiles[reps] = r.run->profile;
+    br.run = std::move(*r.run);
+    return br;
+  };
+  auto progress = [&](const std::string& line) {
+    if (!c.quiet) std::cerr << "mcpl: " << line << "\n";
+  };
+  const BalanceResult res = balance(stages, measure, o, progress);
+
+  std::ostringstream text;
+  text << "design: " << algo << " on '" << p.frame.id << "' (" << p.model.name() << "), " << p.particles() << " particles, "
+       << p.iterations() << " iterations per run; " << c.synth << "; budget " << c.budget << "\n";
+  text << res.to_text();
+  p.design.synth.replicas = replicas_for(res.final.replicas);
+  const fs::path dir(c.out);
+  pose::write_synth(p.design.synth, dir / "synth.yaml");
+  write_file((dir / "balance.txt").string(), text.str());
+  write_file((dir / "balance.json").string(), res.to_json());
+  write_file((dir / "balance.svg").string(), balance_svg(res));
+  bool svg = false;
+  if (auto it = profiles.find(res.final.replicas); it != profiles.end()) {
+    write_file((dir / "graph.dot").string(), it->second.to_dot());
+    svg = render_svg((dir / "graph.dot").string(), (dir / "graph.svg").string());
+  }
+  std::cout << text.str();
+  if (!c.quiet)
+    std::cerr << "mcpl: wrote " << (dir / "synth.yaml").string() << " (balanced), balance.txt, balance.json, balance.svg, graph.dot"
+              << (svg ? ", graph.svg" : "") << "\n";
+  return kOk;
+}
+}  // namespace
+
+void add_balance(CLI::App& app, Command& selected) {
+  auto c = std::make_shared<BalanceCli>();
+  CLI::App* s = app.add_subcommand("balance",
+                                   "Balance a pose-estimation design: replicate its bottleneck stage, run again, repeat until the "
+                                   "target, the budget or no gain; write the balanced synth.yaml and the steps");
+  s->add_option("--synth", c->synth, "synth.yaml")->required()->check(CLI::ExistingFile);
+  s->add_option("--runtime", c->runtime, "runtime.yaml")->required()->check(CLI::ExistingFile);
+  s->add_option("--scene", c->scene, "The frame: any of its files (rgb, depth, poses, labels) or its prefix")->required();
+  s->add_option("--out", c->out, "Folder for synth.yaml (balanced), balance.txt/json/svg, graph.dot/svg")->required();
+  s->add_option("--budget", c->budget,
+                "Most replicas per stage by synth.yaml key (raster_cores=16,pairwise_cores=4), and of all stages with _total "
+                "(raster_cores_total=64)")
+      ->capture_default_str();
+  s->add_option("--target-ms", c->target_ms, "Stop when the time per iteration is at most this")->check(CLI::PositiveNumber);
+  s->add_option("--model", c->model,
+                "dataflow: every process its own processor, as on the FPGA (each run's record replayed); desktop: wall time on "
+                "this machine's threads")
+      ->check(CLI::IsMember({"dataflow", "desktop"}))
+      ->capture_default_str();
+  s->add_option("--min-gain", c->min_gain, "A step is kept if it saves at least this share of the time per iteration")
+      ->check(CLI::Range(0.0, 0.9))
+      ->capture_default_str();
+  s->add_option("--iterations", c->iterations, "Iterations per run (the design's own count is for accuracy, not needed here)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  s->add_option("--candidates", c->candidates, "Stages tried per step before giving up")->check(CLI::Range(1, 100))->capture_default_str();
+  s->add_option("--max-runs", c->max_runs, "Trial runs at most")->check(CLI::Range(1, 10000))->capture_default_str();
+  s->add_option("--executor", c->executor, "tbb or sequential")->check(CLI::IsMember({"tbb", "sequential"}));
+  s->add_option("--threads", c->threads, "Worker threads (0: one per core)")->check(CLI::NonNegativeNumber);
+  s->add_flag("--quiet", c->quiet, "No progress lines");
+  s->add_option("--package-path", c->package_paths, "Where package:// URIs are looked up (repeatable)");
+  s->callback([c, &selected] { selected = [c] { return run_balance(*c); }; });
+}
+
+}  // namespace mcpl::cli

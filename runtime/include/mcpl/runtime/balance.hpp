@@ -1,0 +1,131 @@
+#pragma once
+// Stream balancing: find the bottleneck, replicate it, run again, and repeat until the time per
+// iteration meets a target, the budget is spent, or no step helps. Generic over any graph whose
+// replicable stages the caller names and can rebuild at any replica count (replicate() makes
+// such stages; a stage's replicas are "name/0".."name/k-1", or "name" alone when k == 1).
+//
+// Two models of time, because a desktop and an FPGA disagree about what replication buys:
+//   desktop   the measured wall time on this machine's threads; the bottleneck is analyse()'s.
+//             Replicas beyond the thread count cannot help here.
+//   dataflow  every process its own processor, as in the hardware: the run's service record
+//             (RunOptions::record_service) replayed at the depths as built (fifo_sizing.hpp).
+//             A unit's load is its busiest member's work over the replayed makespan; the
+//             bottleneck is the unit with the largest load.
+// A step replicates the bottleneck (desktop: one more replica; dataflow: enough replicas to
+// bring its load down to the next unit's, at least one more). Units tied with it (within
+// `tie` of its load) bound the run with it, so the first move tried replicates the whole tied
+// group; then single stages by load. A move is kept if it shortens the time per iteration by
+// at least min_gain; otherwise the next is tried, up to `candidates` per step. Every run must give the same output hash:
+// replication changes speed, never results, and balance() throws if it does not.
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mcpl/runtime/analysis.hpp"
+#include "mcpl/runtime/executor.hpp"
+
+namespace mcpl {
+
+enum class BalanceModel { desktop, dataflow };
+std::string to_string(BalanceModel m);
+BalanceModel parse_balance_model(const std::string& s);  // "desktop" | "dataflow"; invalid_argument otherwise
+
+struct BalanceStage {
+  std::string name;  // as the graph names it
+  std::string kind;  // the budget it draws on, e.g. "raster_core"
+  std::size_t replicas = 1;
+};
+
+struct BalanceBudget {
+  std::map<std::string, std::size_t> per_stage;  // by kind: the most replicas one stage may have
+  std::map<std::string, std::size_t> total;      // by kind: the most replicas of all its stages together
+};
+
+using Replicas = std::map<std::string, std::size_t>;  // stage name -> replicas
+
+// One run at a replica assignment, as the caller measured it.
+struct BalanceRun {
+  RunResult run;                     // its profile, and the service record when asked for
+  int iterations = 1;                // what the dataflow makespan is divided by
+  double wall_ms_per_iteration = 0;  // e.g. the median of the per-iteration times
+  std::uint64_t output_hash = 0;     // must be the same for every assignment
+};
+// Builds the graph with these replicas and runs it; record_service: the dataflow model needs
+// the run's service record.
+using BalanceMeasure = std::function<BalanceRun(const Replicas& replicas, bool record_service)>;
+
+struct BalanceOptions {
+  BalanceModel model = BalanceModel::desktop;
+  BalanceBudget budget;
+  std::optional<double> target_ms;  // per iteration, in the model's time
+  double min_gain = 0.03;           // a step must shorten the time per iteration by this share
+  std::size_t candidates = 3;       // moves tried per step before giving up
+  // Units whose load is within this share of the bottleneck's are its group: replicated
+  // together (a move of its own, tried first), and a group doing 90% of all the work means the
+  // design is balanced (without a target, balance stops there).
+  double tie = 0.1;
+  std::size_t max_runs = 64;        // trial runs at most (the first run not counted)
+  AnalysisOptions analysis;
+};
+
+struct UnitLoad {
+  std::string unit;
+  std::string stage;  // the replicable stage it is, or empty
+  std::size_t replicas = 1;
+  double load = 0;    // share of the run its busiest member works (desktop: analyse()'s load)
+  double work = 0;    // all its members' work, ns
+};
+
+// One measured design: the starting point or a trial.
+struct BalancePoint {
+  Replicas replicas;
+  double ms_per_iteration = 0;  // in the model's time
+  double wall_ms_per_iteration = 0;
+  std::optional<double> dataflow_ms_per_iteration;  // when the run was recorded
+  std::string bottleneck;                           // the unit
+  std::vector<UnitLoad> loads;                      // largest first
+};
+
+struct StageChange {
+  std::string stage;
+  std::size_t from = 0, to = 0;
+};
+
+struct BalanceStep {
+  int trial = 0;                     // 1, 2, ... in the order run
+  std::vector<StageChange> changes;  // one stage, or the bottleneck group together
+  bool accepted = false;
+  double gain = 0;  // (current - trial) / current
+  BalancePoint point;
+  std::string note;  // why kept or dropped
+  std::string label() const;  // "a 1->3 + b 2->4"
+};
+
+struct BalanceResult {
+  BalanceModel model = BalanceModel::desktop;
+  double min_gain = 0;
+  std::optional<double> target_ms;
+  std::vector<BalanceStage> stages;  // as given
+  BalancePoint initial, final;
+  std::vector<BalanceStep> steps;
+  std::string stop_reason;
+  std::uint64_t output_hash = 0;
+
+  // The stages whose replicas changed: name -> (from, to).
+  std::map<std::string, std::pair<std::size_t, std::size_t>> changes() const;
+  std::string to_text() const;
+  std::string to_json() const;  // schema "mcpl.balance/1"
+};
+
+// progress: one line per run, as it ends (may be empty).
+BalanceResult balance(const std::vector<BalanceStage>& stages, const BalanceMeasure& measure, const BalanceOptions& options = {},
+                      const std::function<void(const std::string&)>& progress = {});
+
+// The stage a process or analysis unit belongs to: the stage itself, one of its numbered
+// replicas, or its distribute/collect glue. Empty if none.
+std::string stage_of(const std::string& name, const std::vector<BalanceStage>& stages);
+
+}  // namespace mcpl
