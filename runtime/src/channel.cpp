@@ -19,15 +19,17 @@ void ChannelBase::close() {
   if (closed_.exchange(true, std::memory_order_seq_cst)) return;
   if (ctx_ == nullptr) return;
   // End of stream is always delivered at once: the reader has nothing else to wait for.
-  if (reader_waiting_.load(std::memory_order_seq_cst) && reader_waiting_.exchange(false, std::memory_order_acq_rel))
+  if (is_parked(reader_waiting_, std::memory_order_seq_cst) && take_parked(reader_waiting_))
     ctx_->scheduler->wake(*consumer_);
 }
 
-void ChannelBase::notify_reader(std::uint64_t occupancy, Ticks now) noexcept {
+void ChannelBase::notify_reader(std::uint32_t flags, std::uint64_t occupancy, Ticks now) noexcept {
+  if (flags & kRecords) detail::record_op(*producer_, now, index_, 1);
+  if (!(flags & kParked)) return;
   const bool now_or_never = !ctx_->concurrent || 2 * occupancy >= depth_ ||
                             (reader_wake_deferred_ && now - reader_deferred_at_ >= ctx_->max_defer_ticks);
   if (now_or_never) {
-    if (reader_waiting_.exchange(false, std::memory_order_acq_rel)) ctx_->scheduler->wake(*consumer_);
+    if (take_parked(reader_waiting_)) ctx_->scheduler->wake(*consumer_);
     return;
   }
   if (!reader_wake_deferred_) {
@@ -37,14 +39,16 @@ void ChannelBase::notify_reader(std::uint64_t occupancy, Ticks now) noexcept {
   }
 }
 
-void ChannelBase::notify_writer(Ticks now) noexcept {
+void ChannelBase::notify_writer(std::uint32_t flags, Ticks now) noexcept {
+  if (flags & kRecords) detail::record_op(*consumer_, now, index_, 0);
+  if (!(flags & kParked)) return;
   bool now_or_never = !ctx_->concurrent || (writer_wake_deferred_ && now - writer_deferred_at_ >= ctx_->max_defer_ticks);
   if (!now_or_never) {
     const std::uint64_t occ = tail_.load(std::memory_order_acquire) - head_.load(std::memory_order_relaxed);
     now_or_never = 2 * (depth_ - occ) >= depth_;
   }
   if (now_or_never) {
-    if (writer_waiting_.exchange(false, std::memory_order_acq_rel)) ctx_->scheduler->wake(*producer_);
+    if (take_parked(writer_waiting_)) ctx_->scheduler->wake(*producer_);
     return;
   }
   if (!writer_wake_deferred_) {
@@ -53,6 +57,8 @@ void ChannelBase::notify_writer(Ticks now) noexcept {
     detail::defer_wake(*consumer_, *this);
   }
 }
+
+void ChannelBase::record_end_of_stream() noexcept { detail::record_op(*consumer_, now_ticks(), index_, 2); }
 
 ChannelBase::Counters ChannelBase::counters(Ticks end) const noexcept {
   Counters c;
@@ -72,6 +78,8 @@ ChannelBase::Counters ChannelBase::counters(Ticks end) const noexcept {
 
 namespace detail {
 void defer_wake(Process& waker, ChannelBase& ch) { waker.deferred_.push_back(&ch); }
+
+void record_op(Process& p, Ticks now, int channel, std::uint8_t kind) noexcept { p.service_->op(now, channel, kind); }
 
 void ServiceLog::op(Ticks now, int channel, std::uint8_t kind) noexcept {
   if (full) return;

@@ -41,9 +41,9 @@ RunResult Engine::run() {
   }
   for (auto& c : graph_.channels_) {
     c->ctx_ = &ctx_;
-    if (options_.record_service) {
-      c->prod_log_ = &service_logs_[static_cast<std::size_t>(c->producer().index())];
-      c->cons_log_ = &service_logs_[static_cast<std::size_t>(c->consumer().index())];
+    if (options_.record_service) {  // both ends record: the producer's bit, the consumer's bit
+      c->reader_waiting_.fetch_or(ChannelBase::kRecords, std::memory_order_relaxed);
+      c->writer_waiting_.fetch_or(ChannelBase::kRecords, std::memory_order_relaxed);
     }
   }
   for (auto& up : graph_.processes_) {
@@ -107,7 +107,10 @@ RunResult Engine::run() {
   r.profile = make_profile(end);
   if (options_.trace) r.trace = make_trace();
   if (options_.record_service) r.service = make_service(!r.deadlock);
-  for (auto& c : graph_.channels_) c->prod_log_ = c->cons_log_ = nullptr;
+  for (auto& c : graph_.channels_) {
+    c->reader_waiting_.fetch_and(~ChannelBase::kRecords, std::memory_order_relaxed);
+    c->writer_waiting_.fetch_and(~ChannelBase::kRecords, std::memory_order_relaxed);
+  }
   for (auto& p : graph_.processes_) p->service_ = nullptr;
   return r;
 }
@@ -144,7 +147,7 @@ bool Engine::can_resume(Process& p) const {
 void Engine::run_slices(Process& p) {
   const Ticks woke = p.woken_at_.load(std::memory_order_acquire);
   // A wake can be stale: the waker tests the flag, the parked side consumes what the waker saw
-  // and parks again, then the waker's exchange clears the new flag. The woken process checks
+  // and parks again, then the waker's bit-reset clears the new flag. The woken process checks
   // its own condition and, if it does not hold, simply parks again.
   if (p.started_ && !can_resume(p) && !park(p, woke)) return;
   Ticks now = now_ticks();
@@ -183,11 +186,11 @@ void Engine::run_slices(Process& p) {
 bool Engine::park(Process& p, Ticks) {
   ChannelBase& c = *p.wait_channel_;
   if (p.wait_kind_ == WaitKind::read) {
-    c.reader_waiting_.store(true, std::memory_order_seq_cst);
-    if (c.has_data() || c.closed()) return c.reader_waiting_.exchange(false, std::memory_order_acq_rel);
+    ChannelBase::raise_parked(c.reader_waiting_);
+    if (c.has_data() || c.closed()) return ChannelBase::take_parked(c.reader_waiting_);
   } else {
-    c.writer_waiting_.store(true, std::memory_order_seq_cst);
-    if (c.has_space()) return c.writer_waiting_.exchange(false, std::memory_order_acq_rel);
+    ChannelBase::raise_parked(c.writer_waiting_);
+    if (c.has_space()) return ChannelBase::take_parked(c.writer_waiting_);
   }
   return false;
 }
@@ -197,14 +200,14 @@ void Engine::flush_deferred(Process& p) {
     if (&c->producer() == &p) {
       c->reader_wake_deferred_ = false;
       // Only wake a reader that has something to read: it may have parked again meanwhile.
-      if (c->reader_waiting_.load(std::memory_order_acquire) && c->occupancy() > 0 &&
-          c->reader_waiting_.exchange(false, std::memory_order_acq_rel))
+      if (ChannelBase::is_parked(c->reader_waiting_, std::memory_order_acquire) && c->occupancy() > 0 &&
+          ChannelBase::take_parked(c->reader_waiting_))
         wake(c->consumer());
     }
     if (&c->consumer() == &p) {
       c->writer_wake_deferred_ = false;
-      if (c->writer_waiting_.load(std::memory_order_acquire) && c->occupancy() < c->depth_ &&
-          c->writer_waiting_.exchange(false, std::memory_order_acq_rel))
+      if (ChannelBase::is_parked(c->writer_waiting_, std::memory_order_acquire) && c->occupancy() < c->depth_ &&
+          ChannelBase::take_parked(c->writer_waiting_))
         wake(c->producer());
     }
   }
@@ -252,7 +255,7 @@ bool Engine::grow_one_full_channel() {
   auto it = std::find_if(grown_.begin(), grown_.end(), [&](const GrownChannel& g) { return g.channel == best->name(); });
   if (it == grown_.end()) grown_.push_back({best->name(), best->initial_depth_, best->depth_});
   else it->needed_depth = best->depth_;
-  if (best->writer_waiting_.exchange(false, std::memory_order_acq_rel)) wake(best->producer());
+  if (ChannelBase::take_parked(best->writer_waiting_)) wake(best->producer());
   return true;
 }
 

@@ -11,11 +11,16 @@
 //
 // Waking: a process that must wait parks itself by raising reader_waiting / writer_waiting and
 // re-checking the condition; the other side, after changing the state, clears the flag with an
-// exchange and, if it won it, wakes the process through the scheduler. Exactly one party wins,
-// so every suspension is resumed exactly once. In the concurrent (TBB) executor a wake may be
-// deferred until the channel is half full (or half free), until a short time has passed, or
-// until the waking process parks itself, so that producer and consumer hand over in batches
-// instead of spawning a task per token.
+// atomic bit-reset and, if it won it, wakes the process through the scheduler. Exactly one
+// party wins, so every suspension is resumed exactly once. In the concurrent (TBB) executor a
+// wake may be deferred until the channel is half full (or half free), until a short time has
+// passed, or until the waking process parks itself, so that producer and consumer hand over in
+// batches instead of spawning a task per token.
+//
+// Recording (RunOptions::record_service): the flag words carry a second bit, constant during a
+// run, that says the side testing the word records its operations. A push or a pop thus tests
+// one word whether or not anything is recorded, and a recorded operation takes the out-of-line
+// path of the wake: off, the recording adds no instruction to the hot path.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -72,9 +77,11 @@ struct alignas(64) ServiceLog {
   std::atomic<std::size_t>* used = nullptr;  // shared budget of operations
   std::atomic<bool>* truncated = nullptr;
   std::size_t cap = 0;
-  // Out of line: the hot path of a push or pop keeps only the null test of its log pointer.
-  [[gnu::noinline]] void op(Ticks now, int channel, std::uint8_t kind) noexcept;
+  void op(Ticks now, int channel, std::uint8_t kind) noexcept;
 };
+
+// Appends an operation to the log of `p` (which records: Process::service_ is set).
+void record_op(Process& p, Ticks now, int channel, std::uint8_t kind) noexcept;
 
 }  // namespace detail
 
@@ -125,7 +132,7 @@ class ChannelBase {
 
   // The consumer read end-of-stream (closed and drained): recorded under record_service.
   void note_end_of_stream() noexcept {
-    if (cons_log_) [[unlikely]] cons_log_->op(now_ticks(), index_, 2);
+    if (writer_waiting_.load(std::memory_order_relaxed) & kRecords) [[unlikely]] record_end_of_stream();
   }
 
   void check_cancelled() const {
@@ -158,9 +165,8 @@ class ChannelBase {
     const Ticks now = now_ticks();
     area_p_ += static_cast<double>(t) * static_cast<double>(now - last_p_);
     last_p_ = now;
-    if (prod_log_) [[unlikely]] prod_log_->op(now, index_, 1);
     // The seq_cst store and the seq_cst load of the flag below pair with park()'s seq_cst flag
-    // store and re-check (a Dekker handshake): one side always sees the other.
+    // raise and re-check (a Dekker handshake): one side always sees the other.
     // (Two constant-order stores: a memory order chosen at run time compiles to seq_cst.)
     if (ctx_->concurrent) tail_.store(t + 1, std::memory_order_seq_cst);
     else tail_.store(t + 1, std::memory_order_release);
@@ -170,19 +176,35 @@ class ChannelBase {
       occ = t + 1 - head_cache_;
       if (occ > high_water_) high_water_ = static_cast<std::size_t>(occ);
     }
-    if (reader_waiting_.load(std::memory_order_seq_cst)) notify_reader(occ, now);
+    // One test for both the parked reader and the recording (kRecords, the producer records).
+    if (const std::uint32_t f = reader_waiting_.load(std::memory_order_seq_cst)) notify_reader(f, occ, now);
   }
   void after_pop(std::uint64_t h) noexcept {
     const Ticks now = now_ticks();
     area_c_ += static_cast<double>(h) * static_cast<double>(now - last_c_);
     last_c_ = now;
-    if (cons_log_) [[unlikely]] cons_log_->op(now, index_, 0);
     if (ctx_->concurrent) head_.store(h + 1, std::memory_order_seq_cst);
     else head_.store(h + 1, std::memory_order_release);
-    if (writer_waiting_.load(std::memory_order_seq_cst)) notify_writer(now);
+    if (const std::uint32_t f = writer_waiting_.load(std::memory_order_seq_cst)) notify_writer(f, now);
   }
-  void notify_reader(std::uint64_t occupancy, Ticks now) noexcept;
-  void notify_writer(Ticks now) noexcept;
+  // Out of line, called when the flag word is not zero: records the operation (kRecords), then
+  // wakes the parked process (kParked) now or later.
+  void notify_reader(std::uint32_t flags, std::uint64_t occupancy, Ticks now) noexcept;
+  void notify_writer(std::uint32_t flags, Ticks now) noexcept;
+  void record_end_of_stream() noexcept;
+
+  // The bits of reader_waiting_ / writer_waiting_.
+  static constexpr std::uint32_t kParked = 1;   // the reader (writer) is parked on this channel
+  static constexpr std::uint32_t kRecords = 2;  // the producer (consumer) records: record_service
+  // Parks: raises kParked (seq_cst, the Dekker handshake with after_push / after_pop).
+  static void raise_parked(std::atomic<std::uint32_t>& f) noexcept { f.fetch_or(kParked, std::memory_order_seq_cst); }
+  // Clears kParked; true for the one party that cleared it (and must wake the process).
+  static bool take_parked(std::atomic<std::uint32_t>& f) noexcept {
+    return (f.fetch_and(~kParked, std::memory_order_acq_rel) & kParked) != 0;
+  }
+  static bool is_parked(const std::atomic<std::uint32_t>& f, std::memory_order order) noexcept {
+    return (f.load(order) & kParked) != 0;
+  }
 
   std::uint64_t mask_ = 0;
 
@@ -196,7 +218,6 @@ class ChannelBase {
   std::uint64_t full_waits_ = 0;
   Ticks reader_deferred_at_ = 0;
   bool reader_wake_deferred_ = false;
-  detail::ServiceLog* prod_log_ = nullptr;  // the producer's record (record_service), or null
 
   // Consumer's line.
   alignas(64) std::atomic<std::uint64_t> head_{0};
@@ -207,11 +228,11 @@ class ChannelBase {
   std::uint64_t empty_waits_ = 0;
   Ticks writer_deferred_at_ = 0;
   bool writer_wake_deferred_ = false;
-  detail::ServiceLog* cons_log_ = nullptr;  // the consumer's record, or null
 
-  // Shared flags.
-  alignas(64) std::atomic<bool> reader_waiting_{false};
-  std::atomic<bool> writer_waiting_{false};
+  // Shared flags. reader_waiting_ is tested by the producer after every push, writer_waiting_
+  // by the consumer after every pop: kParked (the other side waits) | kRecords (this side records).
+  alignas(64) std::atomic<std::uint32_t> reader_waiting_{0};
+  std::atomic<std::uint32_t> writer_waiting_{0};
   std::atomic<bool> closed_{false};
 
   // Set at build time.

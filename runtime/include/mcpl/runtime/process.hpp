@@ -160,6 +160,7 @@ class Process {
   friend class Graph;
   friend class detail::Engine;
   friend void detail::defer_wake(Process&, ChannelBase&);
+  friend void detail::record_op(Process&, Ticks, int, std::uint8_t) noexcept;
   template <class T>
   friend class In;
   template <class T>
