@@ -24,6 +24,7 @@ struct BalanceCli {
   double target_ms = 0;
   double min_gain = 0.03;
   int iterations = 10;
+  int repeat = 2;
   int threads = 0;
   std::size_t candidates = 3, max_runs = 40;
   bool quiet = false;
@@ -140,6 +141,7 @@ int run_balance(const BalanceCli& c) {
   o.min_gain = c.min_gain;
   o.candidates = c.candidates;
   o.max_runs = c.max_runs;
+  o.repeat = c.repeat;
   std::vector<BalanceStage> stages;
   std::map<std::string, int> global;  // stage -> the synth.yaml-wide count it falls back to
   for (const auto& s : rstages) {
@@ -228,6 +230,9 @@ void add_balance(CLI::App& app, Command& selected) {
       ->capture_default_str();
   s->add_option("--iterations", c->iterations, "Iterations per run (the design's own count is for accuracy, not needed here)")
       ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  s->add_option("--repeat", c->repeat, "Runs per design; its fastest counts (a busy machine only slows runs down)")
+      ->check(CLI::Range(1, 100))
       ->capture_default_str();
   s->add_option("--candidates", c->candidates, "Stages tried per step before giving up")->check(CLI::Range(1, 100))->capture_default_str();
   s->add_option("--max-runs", c->max_runs, "Trial runs at most")->check(CLI::Range(1, 10000))->capture_default_str();

@@ -142,6 +142,7 @@ BalanceResult balance(const std::vector<BalanceStage>& stages, const BalanceMeas
   BalanceResult res;
   res.model = o.model;
   res.min_gain = o.min_gain;
+  res.repeat = std::max(1, o.repeat);
   res.target_ms = o.target_ms;
   res.stages = stages;
   Replicas current;
@@ -155,9 +156,24 @@ BalanceResult balance(const std::vector<BalanceStage>& stages, const BalanceMeas
     if (progress) progress(line);
   };
 
-  const BalanceRun first = measure(current, record);
-  res.output_hash = first.output_hash;
-  res.initial = evaluate(first, current, stages, o);
+  // A design measured `repeat` times: its fastest run (noise on a shared machine only ever
+  // slows a run down). Every run's results must agree.
+  std::optional<std::uint64_t> hash;
+  auto measured = [&](const Replicas& reps, const std::string& what) {
+    std::optional<BalancePoint> best;
+    for (int k = 0; k < std::max(1, o.repeat); ++k) {
+      const BalanceRun br = measure(reps, record);
+      if (hash && br.output_hash != *hash)
+        throw std::runtime_error(what + " changed the results (output hash " + hex(*hash) + " -> " + hex(br.output_hash) +
+                                 "): a replicated stage is not a per-token map, or the graph is not deterministic");
+      hash = br.output_hash;
+      BalancePoint pt = evaluate(br, reps, stages, o);
+      if (!best || pt.ms_per_iteration < best->ms_per_iteration) best = std::move(pt);
+    }
+    return *best;
+  };
+  res.initial = measured(current, "running the design again");
+  res.output_hash = *hash;
   BalancePoint cur = res.initial;
   say("start: " + describe(cur));
 
@@ -266,15 +282,11 @@ BalanceResult balance(const std::vector<BalanceStage>& stages, const BalanceMeas
       if (static_cast<std::size_t>(trial) >= o.max_runs) break;
       Replicas next = cur.replicas;
       for (const StageChange& c : move) next[c.stage] = c.to;
-      const BalanceRun br = measure(next, record);
       ++trial;
       BalanceStep st;
       st.trial = trial;
       st.changes = move;
-      if (br.output_hash != res.output_hash)
-        throw std::runtime_error("replicating " + st.label() + " changed the results (output hash " + hex(res.output_hash) + " -> " +
-                                 hex(br.output_hash) + "): a replicated stage is not a per-token map");
-      st.point = evaluate(br, next, stages, o);
+      st.point = measured(next, "replicating " + st.label());
       st.gain = (cur.ms_per_iteration - st.point.ms_per_iteration) / cur.ms_per_iteration;
       st.accepted = st.gain >= o.min_gain;
       st.note = st.accepted ? "kept" : "dropped: gain " + pct(st.gain) + " < " + fmt(100.0 * o.min_gain) + "%";
@@ -332,6 +344,7 @@ std::string BalanceResult::to_text() const {
                                           "at its depths)\n"
                                         : " (wall time on this machine's threads)\n");
   o << "a step is kept if it saves at least " << fmt(100.0 * min_gain) << "% of the time per iteration";
+  if (repeat > 1) o << "; each design runs " << repeat << " times, its fastest run counts";
   if (target_ms) o << "; target " << fmt(*target_ms) << " ms per iteration";
   o << "\n\nstart: " << describe(initial) << "\n";
   o << loads_text(initial) << "\n";
@@ -363,7 +376,8 @@ std::string BalanceResult::to_text() const {
   const auto ch = changes();
   if (ch.empty()) o << "no stage changed\n";
   for (const auto& [n, fr] : ch) o << "  " << n << ": " << fr.first << " -> " << fr.second << " replicas\n";
-  o << "output hash " << hex(output_hash) << " in every run (" << steps.size() + 1 << " runs): the results did not change\n";
+  o << "output hash " << hex(output_hash) << " in every run (" << (steps.size() + 1) * static_cast<std::size_t>(repeat)
+    << " runs): the results did not change\n";
   return o.str();
 }
 
@@ -383,6 +397,7 @@ std::string BalanceResult::to_json() const {
   j["schema"] = "mcpl.balance/1";
   j["model"] = to_string(model);
   j["min_gain"] = min_gain;
+  j["repeat"] = repeat;
   j["target_ms"] = target_ms ? json(*target_ms) : json(nullptr);
   j["initial"] = point(initial);
   j["final"] = point(final);

@@ -1,3 +1,5 @@
+#include <time.h>
+
 #include "mcpl/runtime/channel.hpp"
 
 #include "mcpl/runtime/process.hpp"
@@ -88,9 +90,16 @@ void ServiceLog::op(Ticks now, int channel, std::uint8_t kind) noexcept {
     truncated->store(true, std::memory_order_relaxed);
     return;
   }
-  ops.push_back({acc + (now > mark ? now - mark : 0), static_cast<std::int32_t>(channel), kind});
+  const Ticks t = clock(now);
+  ops.push_back({acc + stretch(t), static_cast<std::int32_t>(channel), kind});
   acc = 0;
-  mark = now;
+  mark = t;
+}
+
+Ticks ServiceLog::thread_cpu_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<Ticks>(ts.tv_sec) * 1'000'000'000ull + static_cast<Ticks>(ts.tv_nsec);
 }
 }  // namespace detail
 

@@ -33,10 +33,21 @@ RunResult Engine::run() {
   }
   if (options_.record_service) {
     service_logs_ = std::vector<ServiceLog>(n);
+    const bool cpu = options_.service_clock == RunOptions::ServiceClock::thread_cpu;
+    Ticks cost = 0;
+    if (cpu) {  // the least of a few back-to-back reads: the clock's own share of a stretch
+      cost = ~Ticks{0};
+      for (int i = 0; i < 64; ++i) {
+        const Ticks a = ServiceLog::thread_cpu_ns(), b = ServiceLog::thread_cpu_ns();
+        cost = std::min(cost, b - a);
+      }
+    }
     for (auto& l : service_logs_) {
       l.used = &service_used_;
       l.truncated = &service_truncated_;
       l.cap = options_.service_op_cap;
+      l.cpu_clock = cpu;
+      l.clock_cost = cost;
     }
   }
   for (auto& c : graph_.channels_) {
@@ -160,11 +171,13 @@ void Engine::run_slices(Process& p) {
     p.wait_channel_ = nullptr;
     p.wait_kind_ = WaitKind::none;
     p.slice_begin_ = now;
-    if (p.service_) p.service_->mark = now;
+    if (p.service_) [[unlikely]]
+      p.service_->mark = p.service_->clock(now);
     p.resume_point_.resume();
     now = now_ticks();
     p.stats_.work += now - p.slice_begin_;
-    if (p.service_) p.service_->acc += now > p.service_->mark ? now - p.service_->mark : 0;
+    if (p.service_) [[unlikely]]
+      p.service_->acc += p.service_->stretch(p.service_->clock(now));
     ++p.stats_.slices;
     if (p.trace_slices_) record_slice(p, p.slice_begin_, now, WaitKind::none, nullptr);
     if (p.task_.done()) {
@@ -431,9 +444,10 @@ ServiceRecord Engine::make_service(bool completed) const {
   for (const auto& l : service_logs_) {
     std::vector<ServiceRecord::Op> ops;
     ops.reserve(l.ops.size());
-    for (const auto& o : l.ops) ops.push_back({ns(o.work), o.channel, static_cast<ServiceRecord::OpKind>(o.kind)});
+    const auto to_ns = [&](Ticks t) { return l.cpu_clock ? static_cast<std::uint64_t>(t) : ns(t); };
+    for (const auto& o : l.ops) ops.push_back({to_ns(o.work), o.channel, static_cast<ServiceRecord::OpKind>(o.kind)});
     r.ops.push_back(std::move(ops));
-    r.tail_ns.push_back(ns(l.acc));
+    r.tail_ns.push_back(to_ns(l.acc));
   }
   return r;
 }

@@ -24,9 +24,11 @@ if grep -q "^stop: " "$out/b/balance.txt"; then ok "the stop reason"; else bad "
 if grep -q '"schema": "mcpl.balance/1"' "$out/b/balance.json"; then ok "balance.json schema"; else bad "balance.json schema"; fi
 # From one raster core per stage the raster stages are the bottleneck: some get replicated,
 # within the budget, and the time per iteration falls.
-if grep -Eq '^  "?[^ ]+/(belief|message)_unary"?: [2-4]$' "$out/b/synth.yaml"; then ok "synth.yaml replicates raster stages"
+replicas=$(awk '/^replicas:/ { f = 1; next } /^[^ ]/ { f = 0 } f' "$out/b/synth.yaml")
+if echo "$replicas" | grep -Eq '^  "?[^ ]+/(belief|message)_unary"?: [2-4]$'; then ok "synth.yaml replicates raster stages"
 else bad "synth.yaml has no replicated raster stage"; sed 's/^/    /' "$out/b/synth.yaml"; fi
-if grep -Eq '^  "?[^ ]+"?: ([5-9]|[1-9][0-9]+)$' "$out/b/synth.yaml"; then bad "a stage beyond the budget"; else ok "within the budget"; fi
+if echo "$replicas" | grep -Eq '_unary"?: ([5-9]|[1-9][0-9]+)$|pairwise_core"?: ([3-9]|[1-9][0-9]+)$'; then bad "a stage beyond the budget"
+else ok "within the budget"; fi
 speedup=$(grep -o '"speedup": *[0-9.e+-]*' "$out/b/balance.json" | grep -o '[0-9.e+-]*$')
 if awk -v s="$speedup" 'BEGIN { exit !(s > 1.2) }'; then ok "time per iteration falls ($speedup x)"; else bad "speedup $speedup"; fi
 # The balanced design runs and its results are bit-identical to the unbalanced one's.

@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <time.h>
+
 #include <cmath>
 
 #include "test_processes.hpp"
@@ -16,19 +18,52 @@ namespace {
 
 using std::chrono::microseconds;
 
+// Spins until this thread has had `d` of CPU time: a fixed amount of work however often the
+// machine preempts the thread (the dataflow model measures work as thread CPU time).
+void spin_cpu_for(std::chrono::nanoseconds d) {
+  auto cpu_ns = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+  };
+  const std::int64_t until = cpu_ns() + d.count();
+  while (cpu_ns() < until) {
+  }
+}
+
+struct CpuWork : Process {
+  In<std::int64_t> in{this, "in"};
+  Out<std::int64_t> out{this, "out"};
+  std::chrono::nanoseconds per_token;
+  bool cpu;
+  CpuWork(std::chrono::nanoseconds cost, bool cpu_time) : per_token(cost), cpu(cpu_time) {}
+  std::string kind() const override { return "work"; }
+  Task run() override {
+    while (auto v = co_await in.read()) {
+      if (cpu)
+        spin_cpu_for(per_token);
+      else
+        spin_for(per_token);
+      std::int64_t x = *v;
+      co_await out.write(std::move(x));
+    }
+  }
+};
+
 struct Pipeline {
   microseconds a, b, c;
   std::int64_t tokens = 300;
   ExecutorKind executor = ExecutorKind::tbb;
   int threads = 2;
+  bool cpu_work = true;  // the dataflow model: fixed CPU work; the desktop model: fixed wall time
 
   BalanceRun operator()(const Replicas& reps, bool record) const {
     GraphBuilder g("pipeline");
     std::vector<std::int64_t> got;
     auto& src = g.add<Counter<>>("source", tokens);
-    auto ra = replicate<Work>(g, "a", reps.at("a"), 4, a);
-    auto rb = replicate<Work>(g, "b", reps.at("b"), 4, b);
-    auto rc = replicate<Work>(g, "c", reps.at("c"), 4, c);
+    auto ra = replicate<CpuWork>(g, "a", reps.at("a"), 4, a, cpu_work);
+    auto rb = replicate<CpuWork>(g, "b", reps.at("b"), 4, b, cpu_work);
+    auto rc = replicate<CpuWork>(g, "c", reps.at("c"), 4, c, cpu_work);
     auto& dst = g.add<Collector<>>("sink", &got);
     g.connect(src.out, ra.in, 4);
     g.connect(ra.out, rb.in, 4);
@@ -107,7 +142,8 @@ TEST(Balance, DesktopReplicatesTheSlowStageUpToTheThreads) {
 #if defined(__SANITIZE_THREAD__)
   GTEST_SKIP() << "wall-time balancing is not measured under ThreadSanitizer";
 #endif
-  const Pipeline pipe{microseconds(10), microseconds(80), microseconds(10)};
+  Pipeline pipe{microseconds(10), microseconds(80), microseconds(10)};
+  pipe.cpu_work = false;
   BalanceOptions o;
   o.model = BalanceModel::desktop;
   o.budget.per_stage["work"] = 6;
@@ -210,6 +246,30 @@ TEST(Balance, StopsWhenNoStepHelps) {
   EXPECT_NE(r.stop_reason.find("no step helps"), std::string::npos);
   EXPECT_EQ(runs, 1 + 1 + 3);  // the start, b -> 2 kept, then three candidates dropped
   EXPECT_DOUBLE_EQ(r.final.ms_per_iteration, 3.0);
+}
+
+TEST(Balance, RepeatKeepsTheFastestRun) {
+  // Every other run is twice as slow (a busy machine): with two runs per design the fast one
+  // counts, and the slow one never decides a step.
+  struct Noisy : ModelMeasure {
+    int* calls;
+    explicit Noisy(int* c) : calls(c) {}
+    BalanceRun operator()(const Replicas& reps, bool rec) const {
+      BalanceRun br = ModelMeasure::operator()(reps, rec);
+      if ((*calls)++ % 2 == 0) br.wall_ms_per_iteration *= 2;
+      return br;
+    }
+  };
+  int calls = 0;
+  BalanceOptions o;
+  o.repeat = 2;
+  o.budget.per_stage["work"] = 2;
+  const BalanceResult r = balance(abc(), Noisy(&calls), o);
+  SCOPED_TRACE(r.to_text());
+  EXPECT_DOUBLE_EQ(r.initial.ms_per_iteration, 4.0);
+  EXPECT_DOUBLE_EQ(r.final.ms_per_iteration, 2.0);
+  EXPECT_EQ(calls % 2, 0);
+  EXPECT_NE(r.to_text().find("runs 2 times"), std::string::npos);
 }
 
 TEST(Balance, ChangedResultsAreAnError) {

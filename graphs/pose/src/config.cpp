@@ -85,7 +85,7 @@ void write_synth(const SynthConfig& c, const fs::path& file) {
   if (!c.replicas.empty()) {
     e << YAML::Key << "replicas" << YAML::Value << YAML::BeginMap;
     for (const auto& [k, v] : c.replicas) e << YAML::Key << k << YAML::Value << v;
-    e << YAML::EndMap << YAML::Comment("per stage, overriding raster_cores / pairwise_cores");
+    e << YAML::EndMap;
   }
   e << YAML::Key << "fifo_depths" << YAML::Value << YAML::BeginMap;
   for (const auto& [k, v] : c.fifo_depths) e << YAML::Key << k << YAML::Value << v;

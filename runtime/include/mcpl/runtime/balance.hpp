@@ -15,8 +15,10 @@
 // bring its load down to the next unit's, at least one more). Units tied with it (within
 // `tie` of its load) bound the run with it, so the first move tried replicates the whole tied
 // group; then single stages by load. A move is kept if it shortens the time per iteration by
-// at least min_gain; otherwise the next is tried, up to `candidates` per step. Every run must give the same output hash:
-// replication changes speed, never results, and balance() throws if it does not.
+// at least min_gain; otherwise the next is tried, up to `candidates` per step. Each design is
+// run `repeat` times and its fastest run counts (a shared machine only ever slows a run).
+// Every run must give the same output hash: replication changes speed, never results, and
+// balance() throws if it does not.
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -67,7 +69,8 @@ struct BalanceOptions {
   // together (a move of its own, tried first), and a group doing 90% of all the work means the
   // design is balanced (without a target, balance stops there).
   double tie = 0.1;
-  std::size_t max_runs = 64;        // trial runs at most (the first run not counted)
+  std::size_t max_runs = 64;        // trials at most (the starting point not counted)
+  int repeat = 1;                   // runs per design; its fastest counts
   AnalysisOptions analysis;
 };
 
@@ -107,6 +110,7 @@ struct BalanceStep {
 struct BalanceResult {
   BalanceModel model = BalanceModel::desktop;
   double min_gain = 0;
+  int repeat = 1;
   std::optional<double> target_ms;
   std::vector<BalanceStage> stages;  // as given
   BalancePoint initial, final;

@@ -71,13 +71,21 @@ struct ServiceOpRaw {
 };
 struct alignas(64) ServiceLog {
   std::vector<ServiceOpRaw> ops;
+  // Both in ticks, or both in thread CPU nanoseconds (cpu_clock).
   Ticks mark = 0;  // start of the current stretch of work
   Ticks acc = 0;   // work since the last operation in earlier slices
+  bool cpu_clock = false;
+  Ticks clock_cost = 0;  // what one read of the CPU clock adds to a measured stretch
   bool full = false;
   std::atomic<std::size_t>* used = nullptr;  // shared budget of operations
   std::atomic<bool>* truncated = nullptr;
   std::size_t cap = 0;
   void op(Ticks now, int channel, std::uint8_t kind) noexcept;
+  // The clock the stretches are measured with: `now` (ticks), or the thread's CPU time.
+  Ticks clock(Ticks now) const noexcept { return cpu_clock ? thread_cpu_ns() : now; }
+  // A stretch from mark to t, less the clock's own cost.
+  Ticks stretch(Ticks t) const noexcept { return t > mark + clock_cost ? t - mark - clock_cost : 0; }
+  static Ticks thread_cpu_ns() noexcept;
 };
 
 // Appends an operation to the log of `p` (which records: Process::service_ is set).

@@ -33,6 +33,12 @@ struct RunOptions {
   // per operation. Capped at service_op_cap operations in all (16 bytes each).
   bool record_service = false;
   std::size_t service_op_cap = 4'000'000;
+  // What the recorded work is measured with. thread_cpu: the CPU time of the thread running
+  // the process (CLOCK_THREAD_CPUTIME_ID, ~0.2 us a read, its own cost subtracted): time the
+  // operating system gave another program is not the process's work, which is what a replay
+  // needs on a shared machine. wall: the cycle counter, cheaper, but preemption counts as work.
+  enum class ServiceClock { thread_cpu, wall };
+  ServiceClock service_clock = ServiceClock::thread_cpu;
 };
 
 struct WaitingProcess {
