@@ -253,7 +253,7 @@ TEST(Balance, RepeatKeepsTheFastestRun) {
   // counts, and the slow one never decides a step.
   struct Noisy : ModelMeasure {
     int* calls;
-    explicit Noisy(int* c) : calls(c) {}
+    explicit Noisy(int* counter) : calls(counter) {}
     BalanceRun operator()(const Replicas& reps, bool rec) const {
       BalanceRun br = ModelMeasure::operator()(reps, rec);
       if ((*calls)++ % 2 == 0) br.wall_ms_per_iteration *= 2;
