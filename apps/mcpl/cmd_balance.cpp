@@ -1,6 +1,8 @@
 // mcpl balance: replicate a pose-estimation design's bottleneck stage (raster cores, pairwise
 // cores), run again, and repeat until the target is met, the budget is spent or no step helps
 // (runtime/include/mcpl/runtime/balance.hpp); print each step and write the balanced synth.yaml.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -70,6 +72,17 @@ BalanceBudget parse_budget(const std::string& text, const std::vector<pose::Repl
   return b;
 }
 
+std::string xml_escape(const std::string& s) {
+  std::string o;
+  for (char ch : s) {
+    if (ch == '<') o += "&lt;";
+    else if (ch == '>') o += "&gt;";
+    else if (ch == '&') o += "&amp;";
+    else o += ch;
+  }
+  return o;
+}
+
 // The balance's trials as a bar chart: time per iteration of each trial, kept ones green.
 std::string balance_svg(const BalanceResult& r) {
   const double W = 760, H = 300, left = 60, right = 20, top = 30, bottom = 60;
@@ -102,11 +115,9 @@ std::string balance_svg(const BalanceResult& r) {
     const bool kept = i == 0 || r.steps[i - 1].accepted;
     const std::string colour = i == 0 ? "#6b7fa8" : kept ? "#3c9a48" : "#b9b9b9";
     const double x = left + bw * static_cast<double>(i) + bw * 0.15;
-    std::snprintf(buf, sizeof buf, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"%s\"><title>%s</title></rect>\n", x, y_of(v),
-                  bw * 0.7, y_of(0) - y_of(v), colour.c_str(),
-                  (i == 0 ? std::string("start") : r.steps[i - 1].label())
-                      .c_str());
-    o << buf;
+    std::snprintf(buf, sizeof buf, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"%s\">", x, y_of(v), bw * 0.7,
+                  y_of(0) - y_of(v), colour.c_str());
+    o << buf << "<title>" << xml_escape(i == 0 ? std::string("start") : r.steps[i - 1].label()) << "</title></rect>\n";
     std::snprintf(buf, sizeof buf, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%.1f</text>\n", x + bw * 0.35, y_of(v) - 3, v);
     o << buf;
     std::snprintf(buf, sizeof buf, "<text x=\"%.1f\" y=\"%g\" text-anchor=\"middle\">%s</text>\n", x + bw * 0.35, H - bottom + 14,
@@ -122,7 +133,7 @@ std::string balance_svg(const BalanceResult& r) {
                   left, W - right, y_of(*r.target_ms), y_of(*r.target_ms), W - right, y_of(*r.target_ms) - 3);
     o << buf;
   }
-  std::snprintf(buf, sizeof buf, "<text x=\"%g\" y=\"%g\">trial; %s</text>\n", left, H - bottom + 32, r.stop_reason.substr(0, 110).c_str());
+  std::snprintf(buf, sizeof buf, "<text x=\"%g\" y=\"%g\">trial; %s</text>\n", left, H - bottom + 32, xml_escape(r.stop_reason.substr(0, 110)).c_str());
   o << buf;
   o << "</svg>\n";
   return o.str();
@@ -161,6 +172,7 @@ int run_balance(const BalanceCli& c) {
     return out;
   };
   int runs = 0;
+  const bool tty = isatty(fileno(stderr)) != 0;
   std::map<Replicas, Profile> profiles;  // of every run, for the balanced design's coloured graph
   const BalanceMeasure measure = [&](const Replicas& reps, bool record) {
     p.design.synth.replicas = replicas_for(reps);
@@ -168,7 +180,8 @@ int run_balance(const BalanceCli& c) {
     go.run.executor = parse_executor(c.executor);
     go.run.threads = c.threads;
     go.run.record_service = record;
-    if (!c.quiet) std::cerr << "mcpl: run " << ++runs << " ...\r" << std::flush;
+    ++runs;
+    if (!c.quiet && tty) std::cerr << "mcpl: run " << runs << " ...\r" << std::flush;  // overwritten by the next line
     pose::EstimateResult r = pose::estimate_graph(p, go, {});
     BalanceRun br;
     br.iterations = p.iterations();
