@@ -10,6 +10,7 @@
 #include <time.h>
 
 #include <cmath>
+#include <thread>
 
 #include "test_processes.hpp"
 
@@ -86,6 +87,45 @@ struct Pipeline {
 };
 
 std::vector<BalanceStage> abc() { return {{"a", "work", 1}, {"b", "work", 1}, {"c", "work", 1}}; }
+
+// The dataflow model replays recorded work; the recording measures it as the thread's CPU time,
+// so time the thread does not run (here a sleep, on a busy machine a preemption) is not work.
+struct Sleeper : Process {
+  Out<std::int64_t> out{this, "out"};
+  Task run() override {
+    for (std::int64_t i = 0; i < 3; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(3));
+      spin_cpu_for(microseconds(200));
+      co_await out.write(std::move(i));
+    }
+  }
+};
+
+TEST(Balance, RecordedWorkIsTheThreadsCpuTime) {
+  for (const auto clock : {RunOptions::ServiceClock::thread_cpu, RunOptions::ServiceClock::wall}) {
+    GraphBuilder g("sleeper");
+    std::vector<std::int64_t> got;
+    auto& s = g.add<Sleeper>("sleeper");
+    auto& c = g.add<Collector<>>("sink", &got);
+    g.connect(s.out, c.in, 4);
+    Graph graph = std::move(g).build();
+    RunOptions o;
+    o.record_service = true;
+    o.service_clock = clock;
+    const RunResult r = run(graph, o);
+    ASSERT_TRUE(r.service.has_value());
+    const auto& ops = r.service->ops[0];
+    ASSERT_EQ(ops.size(), 3u);
+    for (const auto& op : ops) {
+      if (clock == RunOptions::ServiceClock::thread_cpu) {
+        EXPECT_GE(op.work_ns, 150'000u);  // the 200 us spin
+        EXPECT_LT(op.work_ns, 2'000'000u);  // not the 3 ms sleep
+      } else {
+        EXPECT_GE(op.work_ns, 3'000'000u);  // the sleep counts
+      }
+    }
+  }
+}
 
 TEST(Balance, StageOfNamesReplicasAndGlue) {
   const std::vector<BalanceStage> s = {{"x->y/belief_unary", "raster_core", 2}, {"x->y/pairwise_core", "pairwise_core", 1}};
