@@ -63,7 +63,7 @@ BalancePoint evaluate(const BalanceRun& br, const Replicas& replicas, const std:
     if (rec.truncated) throw std::runtime_error("the service record reached its cap; the dataflow model needs the whole run (raise the op cap)");
     std::vector<std::size_t> depths;
     for (const auto& c : rec.channels) depths.push_back(c.depth);
-    const ReplayResult rr = replay(rec, depths);
+    const ReplayResult rr = replay(rec, depths, o.model == BalanceModel::dataflow);
     if (rr.deadlocked) throw std::runtime_error("the replay of the run at its own depths deadlocked:\n" + rr.message);
     const double makespan = static_cast<double>(std::max<std::uint64_t>(1, rr.makespan_ns));
     pt.dataflow_ms_per_iteration = makespan / 1e6 / iterations;
@@ -80,6 +80,7 @@ BalancePoint evaluate(const BalanceRun& br, const Replicas& replicas, const std:
         u.replicas = stage.empty() ? 1 : replicas_in(replicas, stage);
         u.load = std::max(u.load, work / makespan);
         u.work += work;
+        u.critical = u.critical.value_or(0.0) + static_cast<double>(rr.critical_ns[i]) / makespan;
       }
       for (auto& [n, u] : units) pt.loads.push_back(u);
     }
@@ -90,7 +91,7 @@ BalancePoint evaluate(const BalanceRun& br, const Replicas& replicas, const std:
     const ProfileReport rep = analyse(br.run.profile, nullptr, o.analysis);
     for (const UnitReport& u : rep.units) {
       const std::string stage = stage_of(u.name, stages);
-      pt.loads.push_back({u.name, stage, stage.empty() ? u.replicas : replicas_in(replicas, stage), u.load, u.work_ns});
+      pt.loads.push_back({u.name, stage, stage.empty() ? u.replicas : replicas_in(replicas, stage), u.load, u.work_ns, std::nullopt});
     }
     pt.bottleneck = rep.bottleneck.found ? rep.bottleneck.unit : std::string();
     pt.ms_per_iteration = pt.wall_ms_per_iteration;
@@ -98,7 +99,13 @@ BalancePoint evaluate(const BalanceRun& br, const Replicas& replicas, const std:
     pt.ms_per_iteration = *pt.dataflow_ms_per_iteration;
   }
   std::stable_sort(pt.loads.begin(), pt.loads.end(), [](const UnitLoad& a, const UnitLoad& b) { return a.load > b.load; });
-  if (pt.bottleneck.empty() && !pt.loads.empty()) pt.bottleneck = pt.loads.front().unit;
+  if (pt.bottleneck.empty() && !pt.loads.empty()) {
+    // The dataflow model: the unit with the most work on the critical path.
+    const UnitLoad* best = &pt.loads.front();
+    for (const UnitLoad& u : pt.loads)
+      if (u.critical.value_or(0) > best->critical.value_or(0)) best = &u;
+    pt.bottleneck = best->unit;
+  }
   // A stage that is one process (k == 1, or a numbered single core) reports its own name.
   if (const std::string s = stage_of(pt.bottleneck, stages); !s.empty()) pt.bottleneck = s;
   return pt;
@@ -121,10 +128,19 @@ std::string describe(const BalancePoint& p) {
 // The busiest units of a point: "  load  unit (replicas)".
 std::string loads_text(const BalancePoint& p, std::size_t n = 5) {
   std::ostringstream o;
-  o << "  busiest units (load: the share of the run its busiest member works):\n";
-  for (std::size_t i = 0; i < std::min(n, p.loads.size()); ++i) {
-    const UnitLoad& u = p.loads[i];
-    o << "  " << std::setw(6) << fmt(100.0 * u.load) << "%  " << u.unit;
+  const bool critical = !p.loads.empty() && p.loads.front().critical.has_value();
+  std::vector<const UnitLoad*> shown;
+  for (const UnitLoad& u : p.loads) shown.push_back(&u);
+  if (critical)  // most work on the critical path first: what bounds the run
+    std::stable_sort(shown.begin(), shown.end(), [](const UnitLoad* a, const UnitLoad* b) { return *a->critical > *b->critical; });
+  o << (critical ? "  units by work on the critical path (critical: its share of the makespan; load: the share its busiest "
+                   "member works):\n  critical    load  unit\n"
+                 : "  busiest units (load: the share of the run its busiest member works):\n");
+  for (std::size_t i = 0; i < std::min(n, shown.size()); ++i) {
+    const UnitLoad& u = *shown[i];
+    o << "  ";
+    if (critical) o << std::setw(7) << fmt(100.0 * *u.critical) << "% ";
+    o << std::setw(6) << fmt(100.0 * u.load) << "%  " << u.unit;
     if (!u.stage.empty()) o << " (" << u.replicas << (u.replicas == 1 ? " replica" : " replicas") << ")";
     o << "\n";
   }
@@ -199,9 +215,17 @@ BalanceResult balance(const std::vector<BalanceStage>& stages, const BalanceMeas
     // The bottleneck group: the bottleneck and every unit within `tie` of its load. Units that
     // share the bottleneck's load bound the run together (parallel branches of one iteration),
     // so replicating one of them alone cannot help: they are replicated together.
+    // The dataflow model ranks by work on the critical path: the replicable stage with the most
+    // (the bottleneck itself when it is one). The desktop model: analyse()'s bottleneck.
     const UnitLoad* top = nullptr;
     for (const UnitLoad& u : cur.loads)
       if (u.unit == cur.bottleneck) top = &u;
+    if (o.model == BalanceModel::dataflow) {
+      const UnitLoad* best = nullptr;
+      for (const UnitLoad& u : cur.loads)
+        if (!u.stage.empty() && (!best || u.critical.value_or(0) > best->critical.value_or(0))) best = &u;
+      if (best && best->critical.value_or(0) > 0) top = best;
+    }
     if (!top && !cur.loads.empty()) top = &cur.loads.front();
     std::vector<const UnitLoad*> group;
     double next_load = 0, group_work = 0, all_work = 0;
@@ -249,11 +273,14 @@ BalanceResult balance(const std::vector<BalanceStage>& stages, const BalanceMeas
       }
       if (joint.size() > 1) moves.push_back(joint);
     }
-    // Then single stages by load, the bottleneck first.
-    std::vector<const UnitLoad*> order;
-    if (top && !top->stage.empty()) order.push_back(top);
+    // Then single stages, the top first, then by work on the critical path (dataflow), by load.
+    std::vector<const UnitLoad*> rest, order;
     for (const UnitLoad& u : cur.loads)
-      if (!u.stage.empty() && &u != top && u.load > 0) order.push_back(&u);
+      if (!u.stage.empty() && &u != top && u.load > 0) rest.push_back(&u);
+    std::stable_sort(rest.begin(), rest.end(),
+                     [](const UnitLoad* a, const UnitLoad* b) { return a->critical.value_or(0) > b->critical.value_or(0); });
+    if (top && !top->stage.empty()) order.push_back(top);
+    order.insert(order.end(), rest.begin(), rest.end());
     for (const UnitLoad* u : order) {
       if (moves.size() >= o.candidates) break;
       double below = 0;
@@ -389,7 +416,11 @@ std::string BalanceResult::to_json() const {
     j["replicas"] = p.replicas;
     json loads = json::array();
     for (std::size_t i = 0; i < std::min<std::size_t>(p.loads.size(), 10); ++i)
-      loads.push_back({{"unit", p.loads[i].unit}, {"stage", p.loads[i].stage}, {"replicas", p.loads[i].replicas}, {"load", p.loads[i].load}});
+      loads.push_back({{"unit", p.loads[i].unit},
+                       {"stage", p.loads[i].stage},
+                       {"replicas", p.loads[i].replicas},
+                       {"load", p.loads[i].load},
+                       {"critical", p.loads[i].critical ? json(*p.loads[i].critical) : json(nullptr)}});
     j["top_loads"] = loads;
     return j;
   };

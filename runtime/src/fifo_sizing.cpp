@@ -22,7 +22,9 @@ struct Event {
 
 }  // namespace
 
-ReplayResult replay(const ServiceRecord& rec, const std::vector<std::size_t>& depths) {
+ReplayResult replay(const ServiceRecord& rec, const std::vector<std::size_t>& depths) { return replay(rec, depths, false); }
+
+ReplayResult replay(const ServiceRecord& rec, const std::vector<std::size_t>& depths, bool critical_path) {
   if (rec.truncated) throw std::invalid_argument("replay: the service record is truncated (RunOptions::service_op_cap)");
   const std::size_t nc = rec.channels.size();
   const std::size_t np = rec.processes.size();
@@ -35,6 +37,7 @@ ReplayResult replay(const ServiceRecord& rec, const std::vector<std::size_t>& de
   std::vector<std::size_t> next(np, 0);    // index of the next operation
   std::vector<char> done(np, 0);
   std::vector<char> finishing(np, 0);      // doing the tail work
+  std::vector<std::uint64_t> finish_at(np, 0);
   std::vector<int> waits_on(np, -1);
   std::vector<std::vector<int>> produces(np);
   for (std::size_t c = 0; c < nc; ++c) {
@@ -58,11 +61,25 @@ ReplayResult replay(const ServiceRecord& rec, const std::vector<std::size_t>& de
       q.push({t + rec.tail_ns[static_cast<std::size_t>(p)], seq++, p});
     }
   };
-  // A blocked process retries its operation at t (its work is already done).
-  auto wake = [&](int& slot, std::uint64_t t) {
+  // For the critical path: what let each operation (index ops.size(): the finish) complete.
+  // Its own work (q < 0), or the operation j of process q that woke it.
+  struct Cause {
+    int q = -1;
+    std::uint32_t j = 0;
+  };
+  std::vector<std::vector<Cause>> cause;
+  std::vector<Cause> woken_by(np);
+  std::vector<char> retrying(np, 0);
+  if (critical_path)
+    for (std::size_t p = 0; p < np; ++p) cause.emplace_back(rec.ops[p].size() + 1);
+  // A blocked process retries its operation at t (its work is already done); `by` is the
+  // process whose operation `by_op` woke it.
+  auto wake = [&](int& slot, std::uint64_t t, int by, std::size_t by_op) {
     if (slot < 0) return;
     q.push({t, seq++, slot});
     waits_on[static_cast<std::size_t>(slot)] = -1;
+    woken_by[static_cast<std::size_t>(slot)] = {by, static_cast<std::uint32_t>(by_op)};
+    retrying[static_cast<std::size_t>(slot)] = 1;
     slot = -1;
   };
   for (std::size_t p = 0; p < np; ++p) schedule_next(static_cast<int>(p), 0);
@@ -76,11 +93,12 @@ ReplayResult replay(const ServiceRecord& rec, const std::vector<std::size_t>& de
     const auto p = static_cast<std::size_t>(e.process);
     if (finishing[p]) {
       done[p] = 1;
+      finish_at[p] = now;
       --live;
       r.makespan_ns = std::max(r.makespan_ns, now);
       for (int c : produces[p]) {
         closed[static_cast<std::size_t>(c)] = 1;
-        wake(blocked_reader[static_cast<std::size_t>(c)], now);
+        wake(blocked_reader[static_cast<std::size_t>(c)], now, e.process, rec.ops[p].size());
       }
       continue;
     }
@@ -92,7 +110,7 @@ ReplayResult replay(const ServiceRecord& rec, const std::vector<std::size_t>& de
       if (occ[c] < depths[c]) {
         ++occ[c];
         r.high_water[c] = std::max(r.high_water[c], occ[c]);
-        wake(blocked_reader[c], now);
+        wake(blocked_reader[c], now, e.process, next[p]);
         ok = true;
       } else {
         blocked_writer[c] = e.process;
@@ -100,7 +118,7 @@ ReplayResult replay(const ServiceRecord& rec, const std::vector<std::size_t>& de
     } else if (op.kind == Kind::read) {
       if (occ[c] > 0) {
         --occ[c];
-        wake(blocked_writer[c], now);
+        wake(blocked_writer[c], now, e.process, next[p]);
         ok = true;
       } else {
         blocked_reader[c] = e.process;
@@ -112,6 +130,8 @@ ReplayResult replay(const ServiceRecord& rec, const std::vector<std::size_t>& de
                                        "' with tokens left: an inconsistent record");
     }
     if (ok) {
+      if (critical_path && retrying[p]) cause[p][next[p]] = woken_by[p];
+      retrying[p] = 0;
       ++next[p];
       schedule_next(e.process, now);
     } else {
@@ -136,6 +156,34 @@ ReplayResult replay(const ServiceRecord& rec, const std::vector<std::size_t>& de
         r.deadlock_channels.push_back(waits_on[p]);
     }
     r.message = m.str();
+  }
+  if (critical_path && !r.deadlocked) {
+    // Walk back from the last process to finish: its own work is on the path and leads to its
+    // previous operation; an operation that had to wait leads to the one that woke it (at the
+    // same time). The work met on the way adds up to the makespan.
+    r.critical_ns.assign(np, 0);
+    std::size_t last = 0;
+    std::uint64_t latest = 0;
+    for (std::size_t p = 0; p < np; ++p)
+      if (finish_at[p] >= latest) {
+        latest = finish_at[p];
+        last = p;
+      }
+    std::size_t p = last, k = rec.ops[last].size();
+    std::size_t steps = 0, budget = np + 1;
+    for (const auto& v : rec.ops) budget += v.size();
+    for (;;) {
+      if (++steps > 2 * budget) throw std::logic_error("replay: the critical path does not end");
+      const Cause c = cause[p][k];
+      if (c.q >= 0) {
+        p = static_cast<std::size_t>(c.q);
+        k = c.j;
+        continue;
+      }
+      r.critical_ns[p] += k == rec.ops[p].size() ? rec.tail_ns[p] : rec.ops[p][k].work_ns;
+      if (k == 0) break;
+      --k;
+    }
   }
   return r;
 }

@@ -10,11 +10,13 @@
 //   dataflow  every process its own processor, as in the hardware: the run's service record
 //             (RunOptions::record_service) replayed at the depths as built (fifo_sizing.hpp).
 //             A unit's load is its busiest member's work over the replayed makespan; the
-//             bottleneck is the unit with the largest load.
-// A step replicates the bottleneck (desktop: one more replica; dataflow: enough replicas to
-// bring its load down to the next unit's, at least one more). Units tied with it (within
-// `tie` of its load) bound the run with it, so the first move tried replicates the whole tied
-// group; then single stages by load. A move is kept if it shortens the time per iteration by
+//             bottleneck is the unit with the most work on the replay's critical path.
+// A step replicates the bottleneck stage — dataflow: the replicable stage with the most work
+// on the critical path, taken to enough replicas to bring its load down to the next unit's (at
+// least one more); desktop: analyse()'s bottleneck, one more replica. Units tied with it
+// (within `tie` of its load) bound the run with it, so the first move tried replicates the
+// whole tied group; then single stages (by critical-path work, then load). A move is kept if
+// it shortens the time per iteration by
 // at least min_gain; otherwise the next is tried, up to `candidates` per step. Each design is
 // run `repeat` times and its fastest run counts (a shared machine only ever slows a run).
 // Every run must give the same output hash: replication changes speed, never results, and
@@ -80,6 +82,9 @@ struct UnitLoad {
   std::size_t replicas = 1;
   double load = 0;    // share of the run its busiest member works (desktop: analyse()'s load)
   double work = 0;    // all its members' work, ns
+  // The dataflow model: its members' work on the replay's critical path, as a share of the
+  // makespan (the shares of all units add up to 1).
+  std::optional<double> critical;
 };
 
 // One measured design: the starting point or a trial.

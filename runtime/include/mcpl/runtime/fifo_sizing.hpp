@@ -40,11 +40,17 @@ struct ReplayResult {
   std::vector<std::size_t> high_water;  // per channel
   std::vector<int> deadlock_channels;   // the channels the stuck processes wait on
   std::string message;                  // the deadlock: each stuck process, its channel, FULL/EMPTY
+  // With critical_path: per process, its work on the critical path — the chain of work and
+  // wake-ups that ends at the last finish (an operation that waited leads to the one that woke
+  // it). The entries add up to makespan_ns. Speeding up a process shortens the run by at most
+  // its entry; one with none on the path cannot shorten it at all.
+  std::vector<std::uint64_t> critical_ns;
 };
 
 // depths: one per channel of the record (kUnboundedDepth for no bound). Throws
 // std::invalid_argument on a truncated record or a wrong number of depths.
 ReplayResult replay(const ServiceRecord& record, const std::vector<std::size_t>& depths);
+ReplayResult replay(const ServiceRecord& record, const std::vector<std::size_t>& depths, bool critical_path);
 
 struct FifoSizingOptions {
   double max_slowdown = 0.01;  // a depth is enough if the makespan is within (1 + this) * T
