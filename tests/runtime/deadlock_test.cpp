@@ -4,70 +4,11 @@
 
 #include <chrono>
 
+#include "reconvergent.hpp"
 #include "test_processes.hpp"
 
 namespace mcpl::test {
 namespace {
-
-// fork writes every token first to `short` (straight to join), then to `long_in` (through
-// batch, which reads K tokens before it writes any). join reads the long branch first.
-// While batch gathers its K tokens, join waits on `long`, so `short` must hold K tokens:
-// with depth K-1 the fork blocks on a FULL short branch, batch and join wait on EMPTY ones.
-constexpr int K = 6;
-constexpr int N = 3 * K;
-
-struct Fork : Process {
-  Out<int> shortcut{this, "short"};
-  Out<int> long_in{this, "long"};
-  Task run() override {
-    for (int i = 0; i < N; ++i) {
-      co_await shortcut.write(i);
-      co_await long_in.write(i);
-    }
-  }
-};
-struct Batch : Process {
-  In<int> in{this, "in"};
-  Out<int> out{this, "out"};
-  Task run() override {
-    std::vector<int> buf;
-    for (;;) {
-      auto v = co_await in.read();
-      if (v) buf.push_back(*v);
-      if (buf.size() == static_cast<std::size_t>(K) || (!v && !buf.empty())) {
-        for (int x : buf) co_await out.write(x);
-        buf.clear();
-      }
-      if (!v) break;
-    }
-  }
-};
-struct Join : Process {
-  In<int> longer{this, "long"};
-  In<int> shorter{this, "short"};
-  std::vector<int>* got;
-  explicit Join(std::vector<int>* g) : got(g) {}
-  Task run() override {
-    for (;;) {
-      auto a = co_await longer.read();
-      if (!a) break;
-      auto b = co_await shorter.read();
-      if (!b || *a != *b) throw std::runtime_error("join out of step");
-      got->push_back(*a);
-    }
-  }
-};
-
-Graph reconvergent(std::size_t short_depth, std::vector<int>* got) {
-  GraphBuilder b("reconvergent");
-  auto& f = b.add<Fork>("fork");
-  auto& l = b.add<Batch>("batch");
-  auto& j = b.add<Join>("join", got);
-  b.connect(f.shortcut, j.shorter, short_depth);
-  b.connect(f.long_in, l.in, 1);
-  b.connect(l.out, j.longer, 1);
-  return std::move(b).build();
-}
 
 #define EXPECT_HAS(text, part) EXPECT_NE((text).find(part), std::string::npos) << "message:\n" << (text)
 
@@ -75,7 +16,7 @@ class Deadlock : public testing::TestWithParam<ExecCase> {};
 
 TEST_P(Deadlock, AShallowBranchIsDiagnosedWithTheCycleWithinASecond) {
   std::vector<int> got;
-  Graph g = reconvergent(K - 1, &got);
+  Graph g = reconvergent({K - 1, 1, 1}, &got);
   const auto t0 = std::chrono::steady_clock::now();
   auto r = run(g, GetParam().options());
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -101,7 +42,7 @@ TEST_P(Deadlock, AShallowBranchIsDiagnosedWithTheCycleWithinASecond) {
 TEST_P(Deadlock, GrowingFullChannelsFindsTheDepthWorkedOutByHand) {
   for (std::size_t start : {std::size_t{1}, std::size_t{3}, static_cast<std::size_t>(K - 1)}) {
     std::vector<int> got;
-    Graph g = reconvergent(start, &got);
+    Graph g = reconvergent({start, 1, 1}, &got);
     RunOptions o = GetParam().options();
     o.grow_full_channels = true;
     auto r = run(g, o);
@@ -119,7 +60,7 @@ TEST_P(Deadlock, GrowingFullChannelsFindsTheDepthWorkedOutByHand) {
 
 TEST_P(Deadlock, EnoughDepthRunsWithoutGrowth) {
   std::vector<int> got;
-  Graph g = reconvergent(K, &got);
+  Graph g = reconvergent({K, 1, 1}, &got);
   RunOptions o = GetParam().options();
   o.grow_full_channels = true;
   auto r = run(g, o);

@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 
+#include "reconvergent.hpp"
 #include "test_processes.hpp"
 
 namespace mcpl::test {
@@ -93,8 +94,7 @@ TEST(Replay, RejectsATruncatedRecordAndWrongDepths) {
 // reads K tokens before it writes any); join reads the long branch first. While batch gathers
 // K tokens join waits on `long`, so `short` must hold K tokens; with K - 1 the fork blocks on
 // a FULL short branch while batch and join wait on EMPTY ones.
-constexpr int K = 6;
-constexpr int N = 3 * K;
+// (K and N: reconvergent.hpp, the graph the recording tests below run.)
 
 // fork: 1 ns before each write to short; batch: 1 ns per read; join: 1000 ns per token (the
 // slow end, so that buffering beyond K cannot buy anything: the fork and batch are idle most
@@ -220,66 +220,14 @@ TEST(FifoSizing, ABurstOfEightNeedsSevenSlotsWhenTheConsumerWaitsForIt) {
 
 // --- recording ------------------------------------------------------------------------------
 
-struct Fork : Process {
-  Out<int> shortcut{this, "short"};
-  Out<int> long_in{this, "long"};
-  Task run() override {
-    for (int i = 0; i < N; ++i) {
-      co_await shortcut.write(i);
-      co_await long_in.write(i);
-    }
-  }
-};
-struct Batch : Process {
-  In<int> in{this, "in"};
-  Out<int> out{this, "out"};
-  Task run() override {
-    std::vector<int> buf;
-    for (;;) {
-      auto v = co_await in.read();
-      if (v) buf.push_back(*v);
-      if (buf.size() == static_cast<std::size_t>(K) || (!v && !buf.empty())) {
-        for (int x : buf) co_await out.write(x);
-        buf.clear();
-      }
-      if (!v) break;
-    }
-  }
-};
-// As deadlock_test.cpp's, with busy work per token (so that the join is the slow end).
-struct Join : Process {
-  In<int> longer{this, "long"};
-  In<int> shorter{this, "short"};
-  std::vector<int>* got;
-  explicit Join(std::vector<int>* g) : got(g) {}
-  Task run() override {
-    for (;;) {
-      auto a = co_await longer.read();
-      if (!a) break;
-      auto b = co_await shorter.read();
-      if (!b || *a != *b) throw std::runtime_error("join out of step");
-      spin_for(std::chrono::microseconds(20));
-      got->push_back(*a);
-    }
-  }
-};
-
-Graph reconvergent(std::vector<std::size_t> d, std::vector<int>* got) {
-  GraphBuilder b("reconvergent");
-  auto& f = b.add<Fork>("fork");
-  auto& l = b.add<Batch>("batch");
-  auto& j = b.add<Join>("join", got);
-  b.connect(f.shortcut, j.shorter, d[0]);
-  b.connect(f.long_in, l.in, d[1]);
-  b.connect(l.out, j.longer, d[2]);
-  return std::move(b).build();
-}
+// The graph is reconvergent.hpp's, with busy work in the join (so that it is the slow end).
+constexpr auto kJoinWork = std::chrono::microseconds(20);
 
 class Recording : public testing::TestWithParam<ExecCase> {};
 
 TEST_P(Recording, IsOffByDefault) {
   std::vector<int> got;
-  Graph g = reconvergent({64, 64, 64}, &got);
+  Graph g = reconvergent({64, 64, 64}, &got, kJoinWork);
   auto r = run(g, GetParam().options());
   ASSERT_TRUE(r.ok());
   EXPECT_FALSE(r.service);
@@ -288,7 +236,7 @@ TEST_P(Recording, IsOffByDefault) {
 // The order of a process's operations, blocking and not, and end-of-stream reads.
 TEST_P(Recording, RecordsEveryOperationInOrder) {
   std::vector<int> got;
-  Graph g = reconvergent({64, 64, 64}, &got);
+  Graph g = reconvergent({64, 64, 64}, &got, kJoinWork);
   RunOptions o = GetParam().options();
   o.record_service = true;
   auto r = run(g, o);
@@ -368,7 +316,7 @@ TEST(Recording, NonBlockingOperationsAreRecordedAndTheCapTruncates) {
 // sized depths complete, the short branch one shallower deadlocks.
 TEST_P(Recording, SizingARealRunFindsAtLeastKAndKMinusOneDeadlocks) {
   std::vector<int> got;
-  Graph g = reconvergent({64, 64, 64}, &got);
+  Graph g = reconvergent({64, 64, 64}, &got, kJoinWork);
   RunOptions o = GetParam().options();
   o.record_service = true;
   auto r = run(g, o);
@@ -380,7 +328,7 @@ TEST_P(Recording, SizingARealRunFindsAtLeastKAndKMinusOneDeadlocks) {
   EXPECT_EQ(s.channels[0].high_water_seen, r.profile.channel("fork.short -> join.short").high_water);
   {
     std::vector<int> got2;
-    Graph g2 = reconvergent(d, &got2);
+    Graph g2 = reconvergent(d, &got2, kJoinWork);
     auto r2 = run(g2, GetParam().options());
     EXPECT_TRUE(r2.ok()) << s.to_text();
     EXPECT_EQ(got2.size(), static_cast<std::size_t>(N));
@@ -389,7 +337,7 @@ TEST_P(Recording, SizingARealRunFindsAtLeastKAndKMinusOneDeadlocks) {
     std::vector<int> got3;
     std::vector<std::size_t> shallow = d;
     shallow[0] = K - 1;
-    Graph g3 = reconvergent(shallow, &got3);
+    Graph g3 = reconvergent(shallow, &got3, kJoinWork);
     auto r3 = run(g3, GetParam().options());
     EXPECT_EQ(r3.status, RunStatus::deadlocked);
   }
