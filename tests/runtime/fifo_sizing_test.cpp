@@ -270,6 +270,73 @@ TEST_P(Recording, RecordsEveryOperationInOrder) {
   EXPECT_LE(static_cast<double>(work), r.profile.process("join").work_ns * 1.0001 + 1000);
 }
 
+// The recording rides on the wake flags of the channels: on depth-1 channels, where every
+// process parks over and over, each process's operations are still all there, in the order its
+// program does them (the same as on deep channels, whatever the executor); a deadlocked run's
+// record says so.
+class RecordingWhileParking : public testing::TestWithParam<ExecCase> {};
+
+std::vector<std::vector<std::pair<int, Kind>>> op_sequences(const ServiceRecord& s) {
+  std::vector<std::vector<std::pair<int, Kind>>> v;
+  for (const auto& ops : s.ops) {
+    v.emplace_back();
+    for (const auto& o : ops) v.back().emplace_back(o.channel, o.kind);
+  }
+  return v;
+}
+
+TEST_P(RecordingWhileParking, KeepsEveryOperationInProgramOrder) {
+  RunOptions o = GetParam().options();
+  o.record_service = true;
+  std::vector<int> got;
+  Graph g = reconvergent({K, 1, 1}, &got);
+  auto r = run(g, o);
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(got.size(), static_cast<std::size_t>(N));
+  const ServiceRecord& s = *r.service;
+  EXPECT_FALSE(s.truncated);
+  EXPECT_TRUE(s.completed);
+  EXPECT_GT(r.profile.channel("fork.long -> batch.in").full_waits, 0u);  // it did park
+  const auto seq = op_sequences(s);
+  // fork: short, long, short, long, ...
+  ASSERT_EQ(seq[0].size(), static_cast<std::size_t>(2 * N));
+  for (std::size_t i = 0; i < seq[0].size(); ++i) EXPECT_EQ(seq[0][i], std::make_pair(i % 2 == 0 ? 0 : 1, Kind::write)) << i;
+  // batch: K reads of fork.long, K writes to join.long, ..., end of stream.
+  ASSERT_EQ(seq[1].size(), static_cast<std::size_t>(2 * N + 1));
+  for (std::size_t i = 0; i + 1 < seq[1].size(); ++i)
+    EXPECT_EQ(seq[1][i], (i / K) % 2 == 0 ? std::make_pair(1, Kind::read) : std::make_pair(2, Kind::write)) << i;
+  EXPECT_EQ(seq[1].back(), std::make_pair(1, Kind::read_end));
+  // join: long, short, long, short, ..., end of stream on long.
+  ASSERT_EQ(seq[2].size(), static_cast<std::size_t>(2 * N + 1));
+  for (std::size_t i = 0; i + 1 < seq[2].size(); ++i) EXPECT_EQ(seq[2][i], std::make_pair(i % 2 == 0 ? 2 : 0, Kind::read)) << i;
+  EXPECT_EQ(seq[2].back(), std::make_pair(2, Kind::read_end));
+
+  std::vector<int> got_deep;
+  Graph deep = reconvergent({64, 64, 64}, &got_deep);
+  auto rd = run(deep, o);
+  ASSERT_TRUE(rd.ok());
+  EXPECT_EQ(op_sequences(*rd.service), seq);
+}
+
+TEST_P(RecordingWhileParking, ADeadlockedRunsRecordIsMarkedIncomplete) {
+  RunOptions o = GetParam().options();
+  o.record_service = true;
+  std::vector<int> got;
+  Graph g = reconvergent({K - 1, 1, 1}, &got);
+  auto r = run(g, o);
+  ASSERT_EQ(r.status, RunStatus::deadlocked);
+  ASSERT_TRUE(r.service);
+  EXPECT_FALSE(r.service->completed);
+  EXPECT_FALSE(r.service->truncated);
+  // The fork filled the short branch (K - 1 writes) and got one token into the long one.
+  const auto seq = op_sequences(*r.service);
+  std::size_t short_writes = 0;
+  for (const auto& x : seq[0]) short_writes += x == std::make_pair(0, Kind::write) ? 1 : 0;
+  EXPECT_EQ(short_writes, static_cast<std::size_t>(K - 1));
+}
+
+INSTANTIATE_TEST_SUITE_P(Executors, RecordingWhileParking, testing::ValuesIn(all_executors()), exec_name);
+
 TEST(Recording, NonBlockingOperationsAreRecordedAndTheCapTruncates) {
   for (std::size_t cap : {std::size_t{1000}, std::size_t{3}}) {
     GraphBuilder b("nb");
