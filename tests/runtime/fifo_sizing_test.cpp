@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 
+#include "reconvergent.hpp"
 #include "test_processes.hpp"
 
 namespace mcpl::test {
@@ -93,8 +94,7 @@ TEST(Replay, RejectsATruncatedRecordAndWrongDepths) {
 // reads K tokens before it writes any); join reads the long branch first. While batch gathers
 // K tokens join waits on `long`, so `short` must hold K tokens; with K - 1 the fork blocks on
 // a FULL short branch while batch and join wait on EMPTY ones.
-constexpr int K = 6;
-constexpr int N = 3 * K;
+// (K and N: reconvergent.hpp, the graph the recording tests below run.)
 
 // fork: 1 ns before each write to short; batch: 1 ns per read; join: 1000 ns per token (the
 // slow end, so that buffering beyond K cannot buy anything: the fork and batch are idle most
@@ -220,66 +220,14 @@ TEST(FifoSizing, ABurstOfEightNeedsSevenSlotsWhenTheConsumerWaitsForIt) {
 
 // --- recording ------------------------------------------------------------------------------
 
-struct Fork : Process {
-  Out<int> shortcut{this, "short"};
-  Out<int> long_in{this, "long"};
-  Task run() override {
-    for (int i = 0; i < N; ++i) {
-      co_await shortcut.write(i);
-      co_await long_in.write(i);
-    }
-  }
-};
-struct Batch : Process {
-  In<int> in{this, "in"};
-  Out<int> out{this, "out"};
-  Task run() override {
-    std::vector<int> buf;
-    for (;;) {
-      auto v = co_await in.read();
-      if (v) buf.push_back(*v);
-      if (buf.size() == static_cast<std::size_t>(K) || (!v && !buf.empty())) {
-        for (int x : buf) co_await out.write(x);
-        buf.clear();
-      }
-      if (!v) break;
-    }
-  }
-};
-// As deadlock_test.cpp's, with busy work per token (so that the join is the slow end).
-struct Join : Process {
-  In<int> longer{this, "long"};
-  In<int> shorter{this, "short"};
-  std::vector<int>* got;
-  explicit Join(std::vector<int>* g) : got(g) {}
-  Task run() override {
-    for (;;) {
-      auto a = co_await longer.read();
-      if (!a) break;
-      auto b = co_await shorter.read();
-      if (!b || *a != *b) throw std::runtime_error("join out of step");
-      spin_for(std::chrono::microseconds(20));
-      got->push_back(*a);
-    }
-  }
-};
-
-Graph reconvergent(std::vector<std::size_t> d, std::vector<int>* got) {
-  GraphBuilder b("reconvergent");
-  auto& f = b.add<Fork>("fork");
-  auto& l = b.add<Batch>("batch");
-  auto& j = b.add<Join>("join", got);
-  b.connect(f.shortcut, j.shorter, d[0]);
-  b.connect(f.long_in, l.in, d[1]);
-  b.connect(l.out, j.longer, d[2]);
-  return std::move(b).build();
-}
+// The graph is reconvergent.hpp's, with busy work in the join (so that it is the slow end).
+constexpr auto kJoinWork = std::chrono::microseconds(20);
 
 class Recording : public testing::TestWithParam<ExecCase> {};
 
 TEST_P(Recording, IsOffByDefault) {
   std::vector<int> got;
-  Graph g = reconvergent({64, 64, 64}, &got);
+  Graph g = reconvergent({64, 64, 64}, &got, kJoinWork);
   auto r = run(g, GetParam().options());
   ASSERT_TRUE(r.ok());
   EXPECT_FALSE(r.service);
@@ -288,7 +236,7 @@ TEST_P(Recording, IsOffByDefault) {
 // The order of a process's operations, blocking and not, and end-of-stream reads.
 TEST_P(Recording, RecordsEveryOperationInOrder) {
   std::vector<int> got;
-  Graph g = reconvergent({64, 64, 64}, &got);
+  Graph g = reconvergent({64, 64, 64}, &got, kJoinWork);
   RunOptions o = GetParam().options();
   o.record_service = true;
   auto r = run(g, o);
@@ -321,6 +269,73 @@ TEST_P(Recording, RecordsEveryOperationInOrder) {
   for (const auto& x : join) work += x.work_ns;
   EXPECT_LE(static_cast<double>(work), r.profile.process("join").work_ns * 1.0001 + 1000);
 }
+
+// The recording rides on the wake flags of the channels: on depth-1 channels, where every
+// process parks over and over, each process's operations are still all there, in the order its
+// program does them (the same as on deep channels, whatever the executor); a deadlocked run's
+// record says so.
+class RecordingWhileParking : public testing::TestWithParam<ExecCase> {};
+
+std::vector<std::vector<std::pair<int, Kind>>> op_sequences(const ServiceRecord& s) {
+  std::vector<std::vector<std::pair<int, Kind>>> v;
+  for (const auto& ops : s.ops) {
+    v.emplace_back();
+    for (const auto& o : ops) v.back().emplace_back(o.channel, o.kind);
+  }
+  return v;
+}
+
+TEST_P(RecordingWhileParking, KeepsEveryOperationInProgramOrder) {
+  RunOptions o = GetParam().options();
+  o.record_service = true;
+  std::vector<int> got;
+  Graph g = reconvergent({K, 1, 1}, &got);
+  auto r = run(g, o);
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(got.size(), static_cast<std::size_t>(N));
+  const ServiceRecord& s = *r.service;
+  EXPECT_FALSE(s.truncated);
+  EXPECT_TRUE(s.completed);
+  EXPECT_GT(r.profile.channel("fork.long -> batch.in").full_waits, 0u);  // it did park
+  const auto seq = op_sequences(s);
+  // fork: short, long, short, long, ...
+  ASSERT_EQ(seq[0].size(), static_cast<std::size_t>(2 * N));
+  for (std::size_t i = 0; i < seq[0].size(); ++i) EXPECT_EQ(seq[0][i], std::make_pair(i % 2 == 0 ? 0 : 1, Kind::write)) << i;
+  // batch: K reads of fork.long, K writes to join.long, ..., end of stream.
+  ASSERT_EQ(seq[1].size(), static_cast<std::size_t>(2 * N + 1));
+  for (std::size_t i = 0; i + 1 < seq[1].size(); ++i)
+    EXPECT_EQ(seq[1][i], (i / K) % 2 == 0 ? std::make_pair(1, Kind::read) : std::make_pair(2, Kind::write)) << i;
+  EXPECT_EQ(seq[1].back(), std::make_pair(1, Kind::read_end));
+  // join: long, short, long, short, ..., end of stream on long.
+  ASSERT_EQ(seq[2].size(), static_cast<std::size_t>(2 * N + 1));
+  for (std::size_t i = 0; i + 1 < seq[2].size(); ++i) EXPECT_EQ(seq[2][i], std::make_pair(i % 2 == 0 ? 2 : 0, Kind::read)) << i;
+  EXPECT_EQ(seq[2].back(), std::make_pair(2, Kind::read_end));
+
+  std::vector<int> got_deep;
+  Graph deep = reconvergent({64, 64, 64}, &got_deep);
+  auto rd = run(deep, o);
+  ASSERT_TRUE(rd.ok());
+  EXPECT_EQ(op_sequences(*rd.service), seq);
+}
+
+TEST_P(RecordingWhileParking, ADeadlockedRunsRecordIsMarkedIncomplete) {
+  RunOptions o = GetParam().options();
+  o.record_service = true;
+  std::vector<int> got;
+  Graph g = reconvergent({K - 1, 1, 1}, &got);
+  auto r = run(g, o);
+  ASSERT_EQ(r.status, RunStatus::deadlocked);
+  ASSERT_TRUE(r.service);
+  EXPECT_FALSE(r.service->completed);
+  EXPECT_FALSE(r.service->truncated);
+  // The fork filled the short branch (K - 1 writes) and got one token into the long one.
+  const auto seq = op_sequences(*r.service);
+  std::size_t short_writes = 0;
+  for (const auto& x : seq[0]) short_writes += x == std::make_pair(0, Kind::write) ? 1 : 0;
+  EXPECT_EQ(short_writes, static_cast<std::size_t>(K - 1));
+}
+
+INSTANTIATE_TEST_SUITE_P(Executors, RecordingWhileParking, testing::ValuesIn(all_executors()), exec_name);
 
 TEST(Recording, NonBlockingOperationsAreRecordedAndTheCapTruncates) {
   for (std::size_t cap : {std::size_t{1000}, std::size_t{3}}) {
@@ -368,7 +383,7 @@ TEST(Recording, NonBlockingOperationsAreRecordedAndTheCapTruncates) {
 // sized depths complete, the short branch one shallower deadlocks.
 TEST_P(Recording, SizingARealRunFindsAtLeastKAndKMinusOneDeadlocks) {
   std::vector<int> got;
-  Graph g = reconvergent({64, 64, 64}, &got);
+  Graph g = reconvergent({64, 64, 64}, &got, kJoinWork);
   RunOptions o = GetParam().options();
   o.record_service = true;
   auto r = run(g, o);
@@ -380,7 +395,7 @@ TEST_P(Recording, SizingARealRunFindsAtLeastKAndKMinusOneDeadlocks) {
   EXPECT_EQ(s.channels[0].high_water_seen, r.profile.channel("fork.short -> join.short").high_water);
   {
     std::vector<int> got2;
-    Graph g2 = reconvergent(d, &got2);
+    Graph g2 = reconvergent(d, &got2, kJoinWork);
     auto r2 = run(g2, GetParam().options());
     EXPECT_TRUE(r2.ok()) << s.to_text();
     EXPECT_EQ(got2.size(), static_cast<std::size_t>(N));
@@ -389,7 +404,7 @@ TEST_P(Recording, SizingARealRunFindsAtLeastKAndKMinusOneDeadlocks) {
     std::vector<int> got3;
     std::vector<std::size_t> shallow = d;
     shallow[0] = K - 1;
-    Graph g3 = reconvergent(shallow, &got3);
+    Graph g3 = reconvergent(shallow, &got3, kJoinWork);
     auto r3 = run(g3, GetParam().options());
     EXPECT_EQ(r3.status, RunStatus::deadlocked);
   }
