@@ -122,6 +122,35 @@ ServiceRecord reconvergent_record() {
   return rb.r;
 }
 
+// The critical path of the pipeline above, by hand: the source's first token (10 ns), then the
+// stage's 100 tokens back to back (100 x 30), then the sink's last 20 ns: 10 + 3000 + 20 =
+// 3030, the makespan. A slower sink (50 ns a token) takes the path over after its first token:
+// source 10, stage 30 (its first token), sink 100 x 50 = 5000 (its first read waits, the rest
+// are its own work).
+TEST(Replay, CriticalPathMatchesTheArithmetic) {
+  const ReplayResult x = replay(pipeline(100, 10, 30, 20), all(2, kUnboundedDepth), true);
+  ASSERT_FALSE(x.deadlocked) << x.message;
+  ASSERT_EQ(x.critical_ns.size(), 3u);
+  EXPECT_EQ(x.critical_ns[0], 10u);
+  EXPECT_EQ(x.critical_ns[1], 3000u);
+  EXPECT_EQ(x.critical_ns[2], 20u);
+  const ReplayResult y = replay(pipeline(100, 10, 30, 50), all(2, kUnboundedDepth), true);
+  EXPECT_EQ(y.makespan_ns, 5040u);
+  EXPECT_EQ(y.critical_ns[0], 10u);
+  EXPECT_EQ(y.critical_ns[1], 30u);
+  EXPECT_EQ(y.critical_ns[2], 5000u);
+  // Without the flag there is none; with it the path adds up to the makespan on any depths.
+  EXPECT_TRUE(replay(pipeline(10, 1, 3, 2), all(2, 1)).critical_ns.empty());
+  for (std::size_t d : {std::size_t{1}, std::size_t{4}}) {
+    const ReplayResult z = replay(reconvergent_record(), {d + 5, 1, 1}, true);
+    ASSERT_FALSE(z.deadlocked) << z.message;
+    std::uint64_t sum = 0;
+    for (auto c : z.critical_ns) sum += c;
+    EXPECT_EQ(sum, z.makespan_ns) << "depth " << d;
+    EXPECT_GT(z.critical_ns[2], z.critical_ns[0]);  // the slow join bounds the run
+  }
+}
+
 TEST(Replay, AShallowShortBranchDeadlocksNamingTheChannels) {
   const ServiceRecord r = reconvergent_record();
   const ReplayResult x = replay(r, {K - 1, 1, 1});
