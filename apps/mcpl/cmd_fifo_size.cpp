@@ -59,15 +59,10 @@ int run_fifo_size(const FifoSizeCli& c) {
     return kError;
   }
 
-  // fifo_depths by producing port; "default" (the channels inside replicated stages, which
-  // the graph builds at the default depth) the largest depth needed, so that none is shallower.
-  std::map<std::string, std::size_t> depths;
-  std::size_t deepest = 1;
-  for (const auto& ch : s.channels) {
-    depths[ch.out_port] = ch.depth_needed;
-    deepest = std::max(deepest, ch.depth_needed);
-  }
-  depths["default"] = deepest;
+  // fifo_depths by producing port, every channel (those inside replicated stages too); the
+  // design's "default" stays for channels this run did not have.
+  std::map<std::string, std::size_t> depths = p.design.synth.fifo_depths;
+  for (const auto& ch : s.channels) depths[ch.out_port] = ch.depth_needed;
   p.design.synth.fifo_depths = depths;
   pose::GraphOptions check = go;
   check.run.record_service = false;
@@ -88,14 +83,13 @@ int run_fifo_size(const FifoSizeCli& c) {
   text << "recorded " << ops << " channel operations; a depth is enough if the replay neither deadlocks nor runs more than "
        << 100.0 * c.max_slowdown << " % longer than with unbounded channels; the sizing took " << sizing_s << " s\n\n";
   text << s.to_text();
-  std::size_t deeper = 0;
   if (!deadlocked) {
+    std::size_t off = 0;  // every channel must have run at its sized depth
     for (const auto& cp : at.run->profile.channels)
-      if (cp.initial_depth > s.channel(cp.name).depth_needed) ++deeper;
+      if (cp.initial_depth != s.channel(cp.name).depth_needed) ++off;
+    if (off > 0) throw std::logic_error(std::to_string(off) + " channels of the check run were not built at their sized depth");
     text << "check: a real run at the sized depths completed: time per iteration (median) " << pose::median(at.iteration_ms)
-         << " ms, as built " << pose::median(rec.iteration_ms) << " ms";
-    if (deeper > 0) text << "; " << deeper << " channels inside replicated stages ran at the default " << deepest << " (deeper than needed)";
-    text << "\n";
+         << " ms, as built " << pose::median(rec.iteration_ms) << " ms\n";
   } else {
     text << "check: the real run at the sized depths DEADLOCKED:\n" << deadlock_message << "\n";
   }

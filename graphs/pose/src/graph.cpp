@@ -430,6 +430,15 @@ void link(GraphBuilder& b, const Problem& p, Out<T>& from, In<T>& to) {
   b.connect(from, to, depth_of(p, from));
 }
 
+// A channel of whole particle sets or messages: synth.yaml's fifo_depths by its port, else 2
+// (one set ahead at most; the default, sized for per-particle streams, does not apply).
+template <class T>
+void link_sets(GraphBuilder& b, const Problem& p, Out<T>& from, In<T>& to) {
+  const auto& d = p.design.synth.fifo_depths;
+  const auto it = d.find(from.full_name());
+  b.connect(from, to, it != d.end() ? it->second : 2);
+}
+
 }  // namespace
 
 EstimateResult estimate_graph(const Problem& p, const GraphOptions& o, const Progress& progress) {
@@ -438,8 +447,8 @@ EstimateResult estimate_graph(const Problem& p, const GraphOptions& o, const Pro
   const std::size_t streams = p.streams.size();
   const auto R = static_cast<std::size_t>(p.design.synth.raster_cores);
   const int P_all = std::max(1, p.design.synth.pairwise_cores);
-  std::size_t internal_depth = 16;
-  if (auto it = p.design.synth.fifo_depths.find("default"); it != p.design.synth.fifo_depths.end()) internal_depth = it->second;
+  // Channels inside replicated stages: by their producing port too, else the default.
+  const DepthOf internal_depth = [&p](const PortBase& from) { return depth_of(p, from); };
 
   std::vector<BeliefSampler*> samplers(streams);
   std::vector<MessageMemory*> memories(streams);
@@ -487,19 +496,19 @@ EstimateResult estimate_graph(const Problem& p, const GraphOptions& o, const Pro
   for (std::size_t e = 0; e < streams; ++e)
     for (std::size_t r2 = 0; r2 < readers[e].size(); ++r2) {
       const auto [f, k] = readers[e][r2];
-      g.connect(*memories[e]->to_fetch[r2], *fetches[f]->messages[k], 2);  // one message ahead at most
+      link_sets(g, p, *memories[e]->to_fetch[r2], *fetches[f]->messages[k]);
     }
   Estimates& sink = g.add<Estimates>("estimates", p, r, progress);
   for (std::size_t n = 0; n < p.nodes.size(); ++n) {
     Resampler& rs = g.add<Resampler>(p.nodes[n].name + "/resampler", p, n);
     const auto& in = p.nodes[n].incoming;
     for (std::size_t k = 0; k < in.size(); ++k) {
-      g.connect(memories[in[k]]->to_belief, *rs.messages[k], 2);
-      g.connect(*rs.to_samplers[k], samplers[in[k]]->belief, 2);
+      link_sets(g, p, memories[in[k]]->to_belief, *rs.messages[k]);
+      link_sets(g, p, *rs.to_samplers[k], samplers[in[k]]->belief);
     }
-    g.connect(rs.estimate, *sink.nodes[n], 2);
+    link_sets(g, p, rs.estimate, *sink.nodes[n]);
     const auto out = Resampler::outgoing(p, n);
-    for (std::size_t k = 0; k < out.size(); ++k) g.connect(*rs.to_neighbours[k], *samplers[out[k]]->neighbour_belief, 2);
+    for (std::size_t k = 0; k < out.size(); ++k) link_sets(g, p, *rs.to_neighbours[k], *samplers[out[k]]->neighbour_belief);
   }
   Graph graph = std::move(g).build();
   RunOptions ro = o.run;

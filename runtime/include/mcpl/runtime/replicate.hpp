@@ -6,6 +6,7 @@
 //
 // The stage class P must have exactly one input port `in` and one output port `out` and must
 // write exactly one output per input (a per-token map, as a raster core is).
+#include <functional>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -85,11 +86,15 @@ struct Replicated {
   std::vector<P*> replicas;
 };
 
+// The depth of each internal channel, by the port it leaves (e.g. "stage/distribute.out2",
+// "stage/1.out"): what lets a FIFO sizing set every channel of a replicated stage on its own.
+using DepthOf = std::function<std::size_t(const PortBase& from)>;
+
 // Adds stage `name` replicated k times. Processes: name/distribute, name/0 .. name/(k-1),
 // name/collect; with k == 1 the stage alone, under `name`. `depth` is the depth of the
-// internal channels; `args` are passed to every replica's constructor.
+// internal channels (a number, or a DepthOf); `args` are passed to every replica's constructor.
 template <class P, class... Args>
-Replicated<P> replicate(GraphBuilder& b, const std::string& name, std::size_t k, std::size_t depth, Args&&... args) {
+Replicated<P> replicate(GraphBuilder& b, const std::string& name, std::size_t k, const DepthOf& depth, Args&&... args) {
   using R = Replicated<P>;
   using InT = typename R::InT;
   using OutT = typename R::OutT;
@@ -105,11 +110,16 @@ Replicated<P> replicate(GraphBuilder& b, const std::string& name, std::size_t k,
     P& r = b.add<P>(name + "/" + std::to_string(j), args...);
     b.set_stream_name(r, name);
     r.in.set_stream_position(j, k);
-    b.connect(*dist.outs[j], r.in, depth);
-    b.connect(r.out, *coll.ins[j], depth);
+    b.connect(*dist.outs[j], r.in, depth(*dist.outs[j]));
+    b.connect(r.out, *coll.ins[j], depth(r.out));
     reps.push_back(&r);
   }
   return R{dist.in, coll.out, std::move(reps)};
+}
+
+template <class P, class... Args>
+Replicated<P> replicate(GraphBuilder& b, const std::string& name, std::size_t k, std::size_t depth, Args&&... args) {
+  return replicate<P>(b, name, k, DepthOf([depth](const PortBase&) { return depth; }), std::forward<Args>(args)...);
 }
 
 }  // namespace mcpl
