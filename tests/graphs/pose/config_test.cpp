@@ -48,6 +48,7 @@ TEST(ConfigFiles, RoundTrip) {
   o.seed = 99;
   Design design = configure(m, urdf_of("grey_pliers"), o);
   design.synth.fifo_depths["predict.out -> likelihood.in"] = 33;
+  design.synth.replicas["grey_pliers_handle_left/belief_unary"] = 5;
   write_synth(design.synth, d / "synth.yaml");
   write_runtime(design.runtime, d / "runtime.yaml");
   const SynthConfig s = read_synth(d / "synth.yaml");
@@ -56,6 +57,7 @@ TEST(ConfigFiles, RoundTrip) {
   EXPECT_EQ(s.raster_cores, 16);
   EXPECT_EQ(s.raster_memory, 80);
   EXPECT_EQ(s.fifo_depths.at("predict.out -> likelihood.in"), 33u);
+  EXPECT_EQ(s.replicas, design.synth.replicas);
   EXPECT_EQ(s.urdf, design.synth.urdf);
   EXPECT_EQ(r.particles, 64);
   EXPECT_EQ(r.iterations, 7);
@@ -96,6 +98,10 @@ TEST(ConfigFiles, BadValuesAreRejectedNamingTheFileAndTheKey) {
   EXPECT_HAS(error_of([&] { read_synth(sy); }), "synth.yaml: 'algorithm': unknown algorithm 'gradient-descent'");
   std::ofstream(sy) << "algorithm: nbp\nurdf: x.urdf\nraster_cores: 0\n";
   EXPECT_HAS(error_of([&] { read_synth(sy); }), "'raster_cores' = 0 is outside [1, 1024]");
+  std::ofstream(sy) << "algorithm: nbp\nurdf: x.urdf\nreplicas:\n  a->b/belief_unary: 1.5\n";
+  EXPECT_HAS(error_of([&] { read_synth(sy); }), "'replicas.a->b/belief_unary' must be a whole number");
+  std::ofstream(sy) << "algorithm: nbp\nurdf: x.urdf\nreplicas: [1, 2]\n";
+  EXPECT_HAS(error_of([&] { read_synth(sy); }), "'replicas' must be a map of stage name to count");
   EXPECT_HAS(error_of([&] { read_synth(d / "none.yaml"); }), "none.yaml: no such file");
   fs::remove_all(d);
 }
