@@ -141,6 +141,11 @@ TEST(Balance, StageOfNamesReplicasAndGlue) {
 // The dataflow model (every process its own processor, the run's record replayed): b's load is
 // three times the others', so one step takes it to 3 replicas; then no step helps.
 TEST(Balance, DataflowReplicatesTheSlowStageAndNoOther) {
+#if defined(__SANITIZE_THREAD__)
+  // ThreadSanitizer adds microseconds of its own to every channel operation, which the record
+  // counts as the stages' work: a and c stop being light. The Release and ASan builds run this.
+  GTEST_SKIP() << "recorded work is ThreadSanitizer's instrumentation under TSan";
+#endif
   const Pipeline pipe{microseconds(20), microseconds(60), microseconds(20)};
   BalanceOptions o;
   o.model = BalanceModel::dataflow;
