@@ -185,7 +185,9 @@ int run_balance(const BalanceCli& c) {
     pose::EstimateResult r = pose::estimate_graph(p, go, {});
     BalanceRun br;
     br.iterations = p.iterations();
-    br.wall_ms_per_iteration = pose::median(r.iteration_ms);
+    // The whole run over its iterations, as the dataflow model's makespan is: the median of the
+    // per-iteration times says little where filters run ahead of each other (the part filters).
+    br.wall_ms_per_iteration = r.run->profile.wall_ns / 1e6 / p.iterations();
     br.output_hash = r.output_hash;
     profiles[reps] = r.run->profile;
     br.run = std::move(*r.run);
