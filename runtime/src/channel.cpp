@@ -23,8 +23,8 @@ void ChannelBase::close() {
     ctx_->scheduler->wake(*consumer_);
 }
 
-void ChannelBase::notify_reader(std::uint32_t flags, std::uint64_t occupancy, Ticks now) noexcept {
-  if (flags & kRecords) detail::record_op(*producer_, now, index_, 1);
+void ChannelBase::notify_reader(std::uint8_t flags, std::uint64_t occupancy, Ticks now) noexcept {
+  if (flags & kRecords) record(*producer_, now, 1);
   if (!(flags & kParked)) return;
   const bool now_or_never = !ctx_->concurrent || 2 * occupancy >= depth_ ||
                             (reader_wake_deferred_ && now - reader_deferred_at_ >= ctx_->max_defer_ticks);
@@ -39,8 +39,8 @@ void ChannelBase::notify_reader(std::uint32_t flags, std::uint64_t occupancy, Ti
   }
 }
 
-void ChannelBase::notify_writer(std::uint32_t flags, Ticks now) noexcept {
-  if (flags & kRecords) detail::record_op(*consumer_, now, index_, 0);
+void ChannelBase::notify_writer(std::uint8_t flags, Ticks now) noexcept {
+  if (flags & kRecords) record(*consumer_, now, 0);
   if (!(flags & kParked)) return;
   bool now_or_never = !ctx_->concurrent || (writer_wake_deferred_ && now - writer_deferred_at_ >= ctx_->max_defer_ticks);
   if (!now_or_never) {
@@ -58,7 +58,11 @@ void ChannelBase::notify_writer(std::uint32_t flags, Ticks now) noexcept {
   }
 }
 
-void ChannelBase::record_end_of_stream() noexcept { detail::record_op(*consumer_, now_ticks(), index_, 2); }
+void ChannelBase::record_end_of_stream() noexcept { record(*consumer_, now_ticks(), 2); }
+
+void ChannelBase::record(const Process& p, Ticks now, std::uint8_t kind) noexcept {
+  ctx_->service[static_cast<std::size_t>(p.index())].op(now, index_, kind);
+}
 
 ChannelBase::Counters ChannelBase::counters(Ticks end) const noexcept {
   Counters c;
@@ -78,8 +82,6 @@ ChannelBase::Counters ChannelBase::counters(Ticks end) const noexcept {
 
 namespace detail {
 void defer_wake(Process& waker, ChannelBase& ch) { waker.deferred_.push_back(&ch); }
-
-void record_op(Process& p, Ticks now, int channel, std::uint8_t kind) noexcept { p.service_->op(now, channel, kind); }
 
 void ServiceLog::op(Ticks now, int channel, std::uint8_t kind) noexcept {
   if (full) return;

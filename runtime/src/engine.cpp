@@ -38,6 +38,7 @@ RunResult Engine::run() {
       l.truncated = &service_truncated_;
       l.cap = options_.service_op_cap;
     }
+    ctx_.service = service_logs_.data();
   }
   for (auto& c : graph_.channels_) {
     c->ctx_ = &ctx_;
@@ -52,7 +53,6 @@ RunResult Engine::run() {
     p.stream_key_ = mix_keys(options_.seed, hash_name(p.stream_name()));
     p.rng_.reseed(mix_keys(p.stream_key_, 0x5eedULL));
     p.deferred_.reserve(p.inputs().size() + p.outputs().size());
-    if (options_.record_service) p.service_ = &service_logs_[static_cast<std::size_t>(p.index())];
     if (options_.trace) {
       p.trace_slices_ = &trace_slices_[static_cast<std::size_t>(p.index())];
       p.trace_counters_ = &trace_counters_[static_cast<std::size_t>(p.index())];
@@ -108,10 +108,9 @@ RunResult Engine::run() {
   if (options_.trace) r.trace = make_trace();
   if (options_.record_service) r.service = make_service(!r.deadlock);
   for (auto& c : graph_.channels_) {
-    c->reader_waiting_.fetch_and(~ChannelBase::kRecords, std::memory_order_relaxed);
-    c->writer_waiting_.fetch_and(~ChannelBase::kRecords, std::memory_order_relaxed);
+    c->reader_waiting_.fetch_and(static_cast<std::uint8_t>(~ChannelBase::kRecords), std::memory_order_relaxed);
+    c->writer_waiting_.fetch_and(static_cast<std::uint8_t>(~ChannelBase::kRecords), std::memory_order_relaxed);
   }
-  for (auto& p : graph_.processes_) p->service_ = nullptr;
   return r;
 }
 
@@ -147,7 +146,7 @@ bool Engine::can_resume(Process& p) const {
 void Engine::run_slices(Process& p) {
   const Ticks woke = p.woken_at_.load(std::memory_order_acquire);
   // A wake can be stale: the waker tests the flag, the parked side consumes what the waker saw
-  // and parks again, then the waker's bit-reset clears the new flag. The woken process checks
+  // and parks again, then the waker's exchange clears the new flag. The woken process checks
   // its own condition and, if it does not hold, simply parks again.
   if (p.started_ && !can_resume(p) && !park(p, woke)) return;
   Ticks now = now_ticks();
@@ -160,11 +159,12 @@ void Engine::run_slices(Process& p) {
     p.wait_channel_ = nullptr;
     p.wait_kind_ = WaitKind::none;
     p.slice_begin_ = now;
-    if (p.service_) p.service_->mark = now;
+    ServiceLog* const log = ctx_.service ? &ctx_.service[static_cast<std::size_t>(p.index())] : nullptr;
+    if (log) log->mark = now;
     p.resume_point_.resume();
     now = now_ticks();
     p.stats_.work += now - p.slice_begin_;
-    if (p.service_) p.service_->acc += now > p.service_->mark ? now - p.service_->mark : 0;
+    if (log) log->acc += now > log->mark ? now - log->mark : 0;
     ++p.stats_.slices;
     if (p.trace_slices_) record_slice(p, p.slice_begin_, now, WaitKind::none, nullptr);
     if (p.task_.done()) {

@@ -11,16 +11,17 @@
 //
 // Waking: a process that must wait parks itself by raising reader_waiting / writer_waiting and
 // re-checking the condition; the other side, after changing the state, clears the flag with an
-// atomic bit-reset and, if it won it, wakes the process through the scheduler. Exactly one
-// party wins, so every suspension is resumed exactly once. In the concurrent (TBB) executor a
-// wake may be deferred until the channel is half full (or half free), until a short time has
-// passed, or until the waking process parks itself, so that producer and consumer hand over in
-// batches instead of spawning a task per token.
+// exchange and, if it won it, wakes the process through the scheduler. Exactly one party wins,
+// so every suspension is resumed exactly once. In the concurrent (TBB) executor a wake may be
+// deferred until the channel is half full (or half free), until a short time has passed, or
+// until the waking process parks itself, so that producer and consumer hand over in batches
+// instead of spawning a task per token.
 //
-// Recording (RunOptions::record_service): the flag words carry a second bit, constant during a
-// run, that says the side testing the word records its operations. A push or a pop thus tests
-// one word whether or not anything is recorded, and a recorded operation takes the out-of-line
-// path of the wake: off, the recording adds no instruction to the hot path.
+// Recording (RunOptions::record_service): the flag bytes carry a second bit, constant during a
+// run, that says the side testing the byte records its operations. A push or a pop thus tests
+// one byte whether or not anything is recorded, and a recorded operation takes the out-of-line
+// path of the wake: off, the recording adds no instruction to the hot path and no field to the
+// channel or the process (the logs hang off the run's context).
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -50,12 +51,15 @@ class Scheduler {
   virtual void wake(Process& p) = 0;
 };
 
+struct ServiceLog;
+
 // What one run shares with every channel of the graph.
 struct RunContext {
   Scheduler* scheduler = nullptr;
   bool concurrent = false;  // channels are used from several threads: fences and deferred wakes
   std::atomic<bool> cancelled{false};
   Ticks max_defer_ticks = 0;  // longest a wake may be deferred
+  ServiceLog* service = nullptr;  // RunOptions::record_service: one log per process, by index
 };
 
 // Adds a pending wake of `ch` to the process that is running (the one changing the channel).
@@ -79,9 +83,6 @@ struct alignas(64) ServiceLog {
   std::size_t cap = 0;
   void op(Ticks now, int channel, std::uint8_t kind) noexcept;
 };
-
-// Appends an operation to the log of `p` (which records: Process::service_ is set).
-void record_op(Process& p, Ticks now, int channel, std::uint8_t kind) noexcept;
 
 }  // namespace detail
 
@@ -177,7 +178,7 @@ class ChannelBase {
       if (occ > high_water_) high_water_ = static_cast<std::size_t>(occ);
     }
     // One test for both the parked reader and the recording (kRecords, the producer records).
-    if (const std::uint32_t f = reader_waiting_.load(std::memory_order_seq_cst)) notify_reader(f, occ, now);
+    if (const std::uint8_t f = reader_waiting_.load(std::memory_order_seq_cst)) notify_reader(f, occ, now);
   }
   void after_pop(std::uint64_t h) noexcept {
     const Ticks now = now_ticks();
@@ -185,26 +186,28 @@ class ChannelBase {
     last_c_ = now;
     if (ctx_->concurrent) head_.store(h + 1, std::memory_order_seq_cst);
     else head_.store(h + 1, std::memory_order_release);
-    if (const std::uint32_t f = writer_waiting_.load(std::memory_order_seq_cst)) notify_writer(f, now);
+    if (const std::uint8_t f = writer_waiting_.load(std::memory_order_seq_cst)) notify_writer(f, now);
   }
-  // Out of line, called when the flag word is not zero: records the operation (kRecords), then
+  // Out of line, called when the flag byte is not zero: records the operation (kRecords), then
   // wakes the parked process (kParked) now or later.
-  void notify_reader(std::uint32_t flags, std::uint64_t occupancy, Ticks now) noexcept;
-  void notify_writer(std::uint32_t flags, Ticks now) noexcept;
+  void notify_reader(std::uint8_t flags, std::uint64_t occupancy, Ticks now) noexcept;
+  void notify_writer(std::uint8_t flags, Ticks now) noexcept;
   void record_end_of_stream() noexcept;
+  void record(const Process& p, Ticks now, std::uint8_t kind) noexcept;
 
   // The bits of reader_waiting_ / writer_waiting_.
-  static constexpr std::uint32_t kParked = 1;   // the reader (writer) is parked on this channel
-  static constexpr std::uint32_t kRecords = 2;  // the producer (consumer) records: record_service
+  using Flags = std::atomic<std::uint8_t>;
+  static constexpr std::uint8_t kParked = 1;   // the reader (writer) is parked on this channel
+  static constexpr std::uint8_t kRecords = 2;  // the producer (consumer) records: record_service
   // Parks: raises kParked (seq_cst, the Dekker handshake with after_push / after_pop).
-  static void raise_parked(std::atomic<std::uint32_t>& f) noexcept { f.fetch_or(kParked, std::memory_order_seq_cst); }
-  // Clears kParked; true for the one party that cleared it (and must wake the process).
-  static bool take_parked(std::atomic<std::uint32_t>& f) noexcept {
-    return (f.fetch_and(~kParked, std::memory_order_acq_rel) & kParked) != 0;
+  static void raise_parked(Flags& f) noexcept { f.fetch_or(kParked, std::memory_order_seq_cst); }
+  // Clears kParked; true for the one party that cleared it (and must wake the process). An
+  // exchange that writes kRecords back as it was: it does not change during a run.
+  static bool take_parked(Flags& f) noexcept {
+    const std::uint8_t keep = f.load(std::memory_order_relaxed) & kRecords;
+    return (f.exchange(keep, std::memory_order_acq_rel) & kParked) != 0;
   }
-  static bool is_parked(const std::atomic<std::uint32_t>& f, std::memory_order order) noexcept {
-    return (f.load(order) & kParked) != 0;
-  }
+  static bool is_parked(const Flags& f, std::memory_order order) noexcept { return (f.load(order) & kParked) != 0; }
 
   std::uint64_t mask_ = 0;
 
@@ -230,9 +233,10 @@ class ChannelBase {
   bool writer_wake_deferred_ = false;
 
   // Shared flags. reader_waiting_ is tested by the producer after every push, writer_waiting_
-  // by the consumer after every pop: kParked (the other side waits) | kRecords (this side records).
-  alignas(64) std::atomic<std::uint32_t> reader_waiting_{0};
-  std::atomic<std::uint32_t> writer_waiting_{0};
+  // by the consumer after every pop: kParked (the other side waits) | kRecords (the testing side
+  // records).
+  alignas(64) Flags reader_waiting_{0};
+  Flags writer_waiting_{0};
   std::atomic<bool> closed_{false};
 
   // Set at build time.

@@ -153,14 +153,12 @@ class Process {
   detail::RunContext* ctx_ = nullptr;
   std::vector<detail::TraceSlice>* trace_slices_ = nullptr;
   std::vector<detail::TraceCounter>* trace_counters_ = nullptr;
-  detail::ServiceLog* service_ = nullptr;  // RunOptions::record_service
 
   friend class PortBase;
   friend class GraphBuilder;
   friend class Graph;
   friend class detail::Engine;
   friend void detail::defer_wake(Process&, ChannelBase&);
-  friend void detail::record_op(Process&, Ticks, int, std::uint8_t) noexcept;
   template <class T>
   friend class In;
   template <class T>
