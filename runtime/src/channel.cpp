@@ -1,6 +1,5 @@
 #include "mcpl/runtime/channel.hpp"
 
-#include "engine.hpp"
 #include "mcpl/runtime/process.hpp"
 
 namespace mcpl {
@@ -62,7 +61,7 @@ void ChannelBase::notify_writer(std::uint8_t flags, Ticks now) noexcept {
 void ChannelBase::record_end_of_stream() noexcept { record(*consumer_, now_ticks(), 2); }
 
 void ChannelBase::record(const Process& p, Ticks now, std::uint8_t kind) noexcept {
-  static_cast<detail::Engine*>(ctx_->scheduler)->service_log(p).op(now, index_, kind);
+  ctx_->service[static_cast<std::size_t>(p.index())].op(now, index_, kind);
 }
 
 ChannelBase::Counters ChannelBase::counters(Ticks end) const noexcept {

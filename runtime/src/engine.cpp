@@ -38,6 +38,7 @@ RunResult Engine::run() {
       l.truncated = &service_truncated_;
       l.cap = options_.service_op_cap;
     }
+    ctx_.service = service_logs_.data();
   }
   for (auto& c : graph_.channels_) {
     c->ctx_ = &ctx_;
@@ -158,7 +159,7 @@ void Engine::run_slices(Process& p) {
     p.wait_channel_ = nullptr;
     p.wait_kind_ = WaitKind::none;
     p.slice_begin_ = now;
-    ServiceLog* const log = service_logs_.empty() ? nullptr : &service_log(p);
+    ServiceLog* const log = ctx_.service ? &ctx_.service[static_cast<std::size_t>(p.index())] : nullptr;
     if (log) log->mark = now;
     p.resume_point_.resume();
     now = now_ticks();

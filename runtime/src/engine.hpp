@@ -22,8 +22,6 @@ class Engine : public Scheduler {
 
   // Stamps the wake time and hands the process to the executor.
   void wake(Process& p) final;
-  // RunOptions::record_service: the log of p.
-  ServiceLog& service_log(const Process& p) noexcept { return service_logs_[static_cast<std::size_t>(p.index())]; }
 
  protected:
   virtual void enqueue(Process& p) = 0;

@@ -21,7 +21,7 @@
 // run, that says the side testing the byte records its operations. A push or a pop thus tests
 // one byte whether or not anything is recorded, and a recorded operation takes the out-of-line
 // path of the wake: off, the recording adds no instruction to the hot path and no field to the
-// channel, the process or the run context (the engine keeps the logs).
+// channel or the process (the logs hang off the run's context).
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -51,12 +51,15 @@ class Scheduler {
   virtual void wake(Process& p) = 0;
 };
 
+struct ServiceLog;
+
 // What one run shares with every channel of the graph.
 struct RunContext {
   Scheduler* scheduler = nullptr;
   bool concurrent = false;  // channels are used from several threads: fences and deferred wakes
   std::atomic<bool> cancelled{false};
   Ticks max_defer_ticks = 0;  // longest a wake may be deferred
+  ServiceLog* service = nullptr;  // RunOptions::record_service: one log per process, by index
 };
 
 // Adds a pending wake of `ch` to the process that is running (the one changing the channel).
