@@ -9,6 +9,7 @@ add_executable(mcpl
   mcpl/cmd_profile.cpp
   mcpl/cmd_fifo_size.cpp
   mcpl/cmd_balance.cpp
+  mcpl/design_args.cpp
   mcpl/output.cpp)
 target_include_directories(mcpl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mcpl PRIVATE mcpl::runtime mcpl::graph_example mcpl::datagen_tools mcpl::datagen_scenes mcpl::viz mcpl::pose opencv_imgcodecs CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,6 +1,16 @@
-# Shared by the end-to-end shell tests of mcpl: source it after setting $out (the folder for the
-# logs). check NAME EXIT PATTERN -- COMMAND... runs the command and wants that exit code and, if
-# PATTERN is not empty, a line of its output matching it; finish prints "N passed, N failed".
+# Shared by the end-to-end shell tests of mcpl: source it, then (for the usual arguments)
+# call cli_args "$@". check NAME EXIT PATTERN -- COMMAND... runs the command and wants that
+# exit code and, if PATTERN is not empty, a line of its output matching it; finish prints
+# "N passed, N failed".
+set -u
+# cli_args MCPL SOURCE_DIR OUTDIR (or MCPL OUTDIR): sets $mcpl, $src and $out, and empties $out
+# (the folder for the logs).
+cli_args() {
+  mcpl=$1
+  if [ $# -ge 3 ]; then src=$2; out=$3; else out=$2; fi
+  rm -rf "$out"
+  mkdir -p "$out"
+}
 pass=0
 fail=0
 ok() { echo "ok   $1"; pass=$((pass + 1)); }

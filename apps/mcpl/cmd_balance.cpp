@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "mcpl/commands.hpp"
+#include "mcpl/design_args.hpp"
 #include "mcpl/output.hpp"
 #include "mcpl/pose/config.hpp"
 #include "mcpl/pose/estimator.hpp"
@@ -20,17 +21,14 @@
 namespace mcpl::cli {
 
 namespace {
-struct BalanceCli {
-  std::string synth, runtime, scene, out, executor = "tbb", model = "dataflow";
+struct BalanceCli : DesignArgs {
+  std::string out, model = "dataflow";
   std::string budget = "raster_cores=16,pairwise_cores=4";
   double target_ms = 0;
   double min_gain = 0.03;
   int iterations = 10;
   int repeat = 2;
-  int threads = 0;
   std::size_t candidates = 3, max_runs = 40;
-  bool quiet = false;
-  std::vector<std::string> package_paths;
 };
 
 // "raster_cores=16,pairwise_cores=4[,raster_cores_total=64]": per synth.yaml key the most one
@@ -142,7 +140,7 @@ std::string balance_svg(const BalanceResult& r) {
 int run_balance(const BalanceCli& c) {
   namespace fs = std::filesystem;
   make_out_dir(c.out);
-  pose::Problem p = pose::make_problem(c.synth, c.runtime, c.scene, load_options(c.package_paths));
+  pose::Problem p = c.problem();
   p.design.runtime.iterations = c.iterations;
   const std::vector<pose::ReplicableStage> rstages = pose::replicable_stages(p);
   BalanceOptions o;
@@ -154,10 +152,10 @@ int run_balance(const BalanceCli& c) {
   o.max_runs = c.max_runs;
   o.repeat = c.repeat;
   std::vector<BalanceStage> stages;
-  std::map<std::string, int> global;  // stage -> the synth.yaml-wide count it falls back to
+  std::map<std::string, int> synth_wide;  // stage -> the synth.yaml-wide count it falls back to
   for (const auto& s : rstages) {
     stages.push_back({s.name, s.kind, static_cast<std::size_t>(s.replicas)});
-    global[s.name] = s.synth_key == "raster_cores" ? p.design.synth.raster_cores : std::max(1, p.design.synth.pairwise_cores);
+    synth_wide[s.name] = s.synth_wide;
   }
   const std::string algo = pose::to_string(p.design.synth.algorithm);
   if (!c.quiet)
@@ -168,7 +166,7 @@ int run_balance(const BalanceCli& c) {
   auto replicas_for = [&](const Replicas& reps) {
     std::map<std::string, int> out;
     for (const auto& [name, k] : reps)
-      if (static_cast<int>(k) != global[name]) out[name] = static_cast<int>(k);
+      if (static_cast<int>(k) != synth_wide[name]) out[name] = static_cast<int>(k);
     return out;
   };
   int runs = 0;
@@ -176,9 +174,7 @@ int run_balance(const BalanceCli& c) {
   std::map<Replicas, Profile> profiles;  // of every run, for the balanced design's coloured graph
   const BalanceMeasure measure = [&](const Replicas& reps, bool record) {
     p.design.synth.replicas = replicas_for(reps);
-    pose::GraphOptions go;
-    go.run.executor = parse_executor(c.executor);
-    go.run.threads = c.threads;
+    pose::GraphOptions go = c.graph_options();
     go.run.record_service = record;
     ++runs;
     if (!c.quiet && tty) std::cerr << "mcpl: run " << runs << " ...\r" << std::flush;  // overwritten by the next line
@@ -226,9 +222,7 @@ void add_balance(CLI::App& app, Command& selected) {
   CLI::App* s = app.add_subcommand("balance",
                                    "Balance a pose-estimation design: replicate its bottleneck stage, run again, repeat until the "
                                    "target, the budget or no gain; write the balanced synth.yaml and the steps");
-  s->add_option("--synth", c->synth, "synth.yaml")->required()->check(CLI::ExistingFile);
-  s->add_option("--runtime", c->runtime, "runtime.yaml")->required()->check(CLI::ExistingFile);
-  s->add_option("--scene", c->scene, "The frame: any of its files (rgb, depth, poses, labels) or its prefix")->required();
+  add_design_options(s, *c);
   s->add_option("--out", c->out, "Folder for synth.yaml (balanced), balance.txt/json/svg, graph.dot/svg")->required();
   s->add_option("--budget", c->budget,
                 "Most replicas per stage by synth.yaml key (raster_cores=16,pairwise_cores=4), and of all stages with _total "
@@ -249,12 +243,8 @@ void add_balance(CLI::App& app, Command& selected) {
   s->add_option("--repeat", c->repeat, "Runs per design; its fastest counts (a busy machine only slows runs down)")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
-  s->add_option("--candidates", c->candidates, "Stages tried per step before giving up")->check(CLI::Range(1, 100))->capture_default_str();
-  s->add_option("--max-runs", c->max_runs, "Trial runs at most")->check(CLI::Range(1, 10000))->capture_default_str();
-  s->add_option("--executor", c->executor, "tbb or sequential")->check(CLI::IsMember({"tbb", "sequential"}));
-  s->add_option("--threads", c->threads, "Worker threads (0: one per core)")->check(CLI::NonNegativeNumber);
-  s->add_flag("--quiet", c->quiet, "No progress lines");
-  s->add_option("--package-path", c->package_paths, "Where package:// URIs are looked up (repeatable)");
+  s->add_option("--candidates", c->candidates, "Moves (a stage, or a group of tied stages) tried per step before giving up")->check(CLI::Range(1, 100))->capture_default_str();
+  s->add_option("--max-runs", c->max_runs, "Trials at most (each runs --repeat times)")->check(CLI::Range(1, 10000))->capture_default_str();
   s->callback([c, &selected] { selected = [c] { return run_balance(*c); }; });
 }
 

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "mcpl/commands.hpp"
+#include "mcpl/design_args.hpp"
 #include "mcpl/output.hpp"
 #include "mcpl/pose/config.hpp"
 #include "mcpl/pose/estimator.hpp"
@@ -19,25 +20,20 @@
 namespace mcpl::cli {
 
 namespace {
-struct FifoSizeCli {
-  std::string synth, runtime, scene, out, executor = "tbb";
-  int threads = 0;
+struct FifoSizeCli : DesignArgs {
+  std::string out;
   double max_slowdown = 0.01;
   std::size_t op_cap = RunOptions{}.service_op_cap;
-  bool quiet = false;
-  std::vector<std::string> package_paths;
 };
 
 int run_fifo_size(const FifoSizeCli& c) {
   namespace fs = std::filesystem;
   make_out_dir(c.out);
 
-  pose::Problem p = pose::make_problem(c.synth, c.runtime, c.scene, load_options(c.package_paths));
+  pose::Problem p = c.problem();
   const std::string algo = pose::to_string(p.design.synth.algorithm);
   const pose::Progress progress = iteration_progress(p, c.quiet);
-  pose::GraphOptions go;
-  go.run.executor = parse_executor(c.executor);
-  go.run.threads = c.threads;
+  pose::GraphOptions go = c.graph_options();
   go.run.record_service = true;
   go.run.service_op_cap = c.op_cap;
   if (!c.quiet) std::cerr << "mcpl: recording " << algo << " on '" << p.frame.id << "' (" << p.particles() << " particles, " << p.iterations() << " iterations)\n";
@@ -107,17 +103,11 @@ void add_fifo_size(CLI::App& app, Command& selected) {
   CLI::App* s = app.add_subcommand("fifo-size",
                                    "Size every FIFO of a pose-estimation design: record one run, replay it under candidate "
                                    "depths, check with a real run, write synth.yaml (fifo_depths) and fifo_sizing.txt");
-  s->add_option("--synth", c->synth, "synth.yaml")->required()->check(CLI::ExistingFile);
-  s->add_option("--runtime", c->runtime, "runtime.yaml")->required()->check(CLI::ExistingFile);
-  s->add_option("--scene", c->scene, "The frame: any of its files (rgb, depth, poses, labels) or its prefix")->required();
+  add_design_options(s, *c);
   s->add_option("--out", c->out, "Folder for the files")->required();
-  s->add_option("--executor", c->executor, "tbb or sequential")->check(CLI::IsMember({"tbb", "sequential"}));
-  s->add_option("--threads", c->threads, "Worker threads (0: one per core)")->check(CLI::NonNegativeNumber);
   s->add_option("--max-slowdown", c->max_slowdown, "Largest slowdown a depth may cost against unbounded channels (0.01: 1 %)")
       ->check(CLI::Range(0.0, 10.0));
   s->add_option("--op-cap", c->op_cap, "Most channel operations the record keeps")->check(CLI::PositiveNumber);
-  s->add_flag("--quiet", c->quiet, "No progress lines");
-  s->add_option("--package-path", c->package_paths, "Where package:// URIs are looked up (repeatable)");
   s->callback([c, &selected] { selected = [c] { return run_fifo_size(*c); }; });
 }
 

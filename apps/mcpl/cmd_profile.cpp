@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "mcpl/commands.hpp"
+#include "mcpl/design_args.hpp"
 #include "mcpl/output.hpp"
 #include "mcpl/pose/estimator.hpp"
 #include "mcpl/pose/problem.hpp"
@@ -14,28 +15,23 @@
 namespace mcpl::cli {
 
 namespace {
-struct ProfileCli {
-  std::string synth, runtime, scene, out, executor = "tbb";
-  int threads = 0;
+struct ProfileCli : DesignArgs {
+  std::string out;
   std::size_t trace_cap = RunOptions{}.trace_event_cap;
-  bool quiet = false;
-  std::vector<std::string> package_paths;
 };
 
 int run_profile(const ProfileCli& c) {
   namespace fs = std::filesystem;
   make_out_dir(c.out);
 
-  pose::Problem p = pose::make_problem(c.synth, c.runtime, c.scene, load_options(c.package_paths));
+  pose::Problem p = c.problem();
   const std::string algo = pose::to_string(p.design.synth.algorithm);
   if (!c.quiet)
     std::cerr << "mcpl: profiling " << algo << " on '" << p.frame.id << "' (" << p.model.name() << ", " << p.nodes.size() << " nodes, "
               << p.streams.size() << " message streams, " << p.particles() << " particles, " << p.iterations() << " iterations, "
               << c.executor << ")\n";
   const pose::Progress progress = iteration_progress(p, c.quiet);
-  pose::GraphOptions go;
-  go.run.executor = parse_executor(c.executor);
-  go.run.threads = c.threads;
+  pose::GraphOptions go = c.graph_options();
   go.run.trace = true;
   go.run.trace_event_cap = c.trace_cap;
   const double cpu0 = process_cpu_ns();
@@ -77,15 +73,9 @@ void add_profile(CLI::App& app, Command& selected) {
   CLI::App* s = app.add_subcommand("profile",
                                    "Run a pose-estimation design as a graph and report its channels and its bottleneck "
                                    "(report.txt, report.json, profile.json, trace.json, graph.dot/svg, occupancy.svg)");
-  s->add_option("--synth", c->synth, "synth.yaml")->required()->check(CLI::ExistingFile);
-  s->add_option("--runtime", c->runtime, "runtime.yaml")->required()->check(CLI::ExistingFile);
-  s->add_option("--scene", c->scene, "The frame: any of its files (rgb, depth, poses, labels) or its prefix")->required();
+  add_design_options(s, *c);
   s->add_option("--out", c->out, "Folder for the files")->required();
-  s->add_option("--executor", c->executor, "tbb or sequential")->check(CLI::IsMember({"tbb", "sequential"}));
-  s->add_option("--threads", c->threads, "Worker threads (0: one per core)")->check(CLI::NonNegativeNumber);
   s->add_option("--trace-cap", c->trace_cap, "Most events the trace records")->check(CLI::PositiveNumber);
-  s->add_flag("--quiet", c->quiet, "No progress lines");
-  s->add_option("--package-path", c->package_paths, "Where package:// URIs are looked up (repeatable)");
   s->callback([c, &selected] { selected = [c] { return run_profile(*c); }; });
 }
 

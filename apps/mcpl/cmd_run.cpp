@@ -9,23 +9,21 @@
 #include <sstream>
 
 #include "mcpl/commands.hpp"
+#include "mcpl/design_args.hpp"
 #include "mcpl/output.hpp"
 #include "mcpl/pose/report.hpp"
 
 namespace mcpl::cli {
 
 namespace {
-struct RunCli {
-  std::string synth, runtime, scene, executor = "tbb";
-  int threads = 0;
+struct RunCli : DesignArgs {
   std::size_t trace_cap = RunOptions{}.trace_event_cap;
-  bool json = false, fused = false, quiet = false;
+  bool json = false, fused = false;
   std::string profile, trace, overlay, dot, svg;
-  std::vector<std::string> package_paths;
 };
 
 int run_run(const RunCli& c) {
-  pose::Problem p = pose::make_problem(c.synth, c.runtime, c.scene, load_options(c.package_paths));
+  pose::Problem p = c.problem();
   const bool progress_lines = !c.quiet;
   const pose::Progress progress = iteration_progress(p, c.quiet);
   if (progress_lines)
@@ -36,9 +34,7 @@ int run_run(const RunCli& c) {
   if (c.fused) {
     r = pose::estimate_fused(p, c.threads, progress);
   } else {
-    pose::GraphOptions go;
-    go.run.executor = parse_executor(c.executor);
-    go.run.threads = c.threads;
+    pose::GraphOptions go = c.graph_options();
     go.run.trace = !c.trace.empty();
     go.run.trace_event_cap = c.trace_cap;
     r = pose::estimate_graph(p, go, progress);
@@ -59,21 +55,15 @@ int run_run(const RunCli& c) {
 void add_run(CLI::App& app, Command& selected) {
   auto c = std::make_shared<RunCli>();
   CLI::App* s = app.add_subcommand("run", "Estimate an object's pose in one frame with a design made by 'mcpl configure'");
-  s->add_option("--synth", c->synth, "synth.yaml")->required()->check(CLI::ExistingFile);
-  s->add_option("--runtime", c->runtime, "runtime.yaml")->required()->check(CLI::ExistingFile);
-  s->add_option("--scene", c->scene, "The frame: any of its files (rgb, depth, poses, labels) or its prefix")->required();
-  s->add_option("--executor", c->executor, "tbb or sequential")->check(CLI::IsMember({"tbb", "sequential"}));
-  s->add_option("--threads", c->threads, "Worker threads (0: one per core)")->check(CLI::NonNegativeNumber);
+  add_design_options(s, *c);
   s->add_flag("--fused", c->fused, "Run the fused-loop baseline (the same kernels, no runtime) instead of the graph");
   s->add_flag("--json", c->json, "Print one JSON object");
-  s->add_flag("--quiet", c->quiet, "No progress lines");
   s->add_option("--profile", c->profile, "Write the graph's profile (JSON) to this file");
   s->add_option("--trace", c->trace, "Write a Chrome trace (Perfetto) to this file");
   s->add_option("--trace-cap", c->trace_cap, "Most events the trace records")->check(CLI::PositiveNumber);
   s->add_option("--dot", c->dot, "Write the graph, coloured by stall, as Graphviz");
   s->add_option("--svg", c->svg, "Render the coloured graph to SVG (needs Graphviz)");
   s->add_option("--overlay", c->overlay, "Draw the estimate over the image into this PNG");
-  s->add_option("--package-path", c->package_paths, "Where package:// URIs are looked up (repeatable)");
   s->callback([c, &selected] { selected = [c] { return run_run(*c); }; });
 }
 

@@ -4,13 +4,8 @@
 # the balanced synth.yaml runs with `mcpl run` and gives the same output hash, the desktop model
 # and the particle filters' graphs run, and bad input is refused naming what is wrong.
 # Usage: cli_balance_test.sh path/to/mcpl source_dir outdir
-set -u
-mcpl=$1
-src=$2
-out=$3
-rm -rf "$out"
-mkdir -p "$out"
 source "$(dirname "$0")/../cli_check.sh"
+cli_args "$@"
 scene="$src/data/scenes/annotations/clamp_0000000000_poses.yaml"
 hash_of() { grep -o '"output_hash": *"[0-9a-f]*"' "$1" | grep -o '[0-9a-f]\{16\}'; }
 

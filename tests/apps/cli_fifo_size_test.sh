@@ -2,13 +2,8 @@
 # End-to-end checks of mcpl fifo-size: the table, the check run, synth.yaml with fifo_depths
 # that a second run (mcpl run) accepts, the errors for bad input.
 # Usage: cli_fifo_size_test.sh path/to/mcpl source_dir outdir
-set -u
-mcpl=$1
-src=$2
-out=$3
-rm -rf "$out"
-mkdir -p "$out"
 source "$(dirname "$0")/../cli_check.sh"
+cli_args "$@"
 scene="$src/data/scenes/annotations/clamp_0000000000_poses.yaml"
 
 check configure 0 "synth.yaml" -- "$mcpl" configure --urdf "$src/data/objects/clamp/clamp.urdf" --particles 16 --iterations 2 \

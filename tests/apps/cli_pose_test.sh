@@ -2,13 +2,8 @@
 # End-to-end checks of the pose commands: mcpl configure, run and eval as a user types them, on
 # the committed scenes with small designs; their outputs, files and errors.
 # Usage: cli_pose_test.sh path/to/mcpl source_dir outdir
-set -u
-mcpl=$1
-src=$2
-out=$3
-rm -rf "$out"
-mkdir -p "$out"
 source "$(dirname "$0")/../cli_check.sh"
+cli_args "$@"
 scene="$src/data/scenes/annotations/clamp_0000000000_poses.yaml"
 
 check configure 0 "synth.yaml" -- "$mcpl" configure --urdf "$src/data/objects/clamp/clamp.urdf" --algorithm nbp \

@@ -1,11 +1,7 @@
 #!/usr/bin/env bash
 # Usage: cli_test.sh path/to/mcpl outdir
-set -u
-mcpl=$1
-out=$2
-rm -rf "$out"
-mkdir -p "$out"
 source "$(dirname "$0")/../cli_check.sh"
+cli_args "$@"
 
 check help 0 "Subcommands:" -- "$mcpl" --help
 check version 0 "^mcpl [0-9]+\.[0-9]+\.[0-9]+" -- "$mcpl" version

@@ -285,12 +285,12 @@ std::vector<ReplicableStage> replicable_stages(const Problem& p) {
   std::vector<ReplicableStage> out;
   const SynthConfig& sy = p.design.synth;
   for (const Stream& s : p.streams) {
-    out.push_back({s.name + "/belief_unary", "raster_core", "raster_cores", sy.raster_cores});
-    if (s.pairwise) out.push_back({s.name + "/message_unary", "raster_core", "raster_cores", sy.raster_cores});
-    if (!s.neighbours.empty()) out.push_back({s.name + "/pairwise_core", "pairwise_core", "pairwise_cores", std::max(1, sy.pairwise_cores)});
+    const int pairwise = std::max(1, sy.pairwise_cores);
+    out.push_back({s.name + "/belief_unary", "raster_core", "raster_cores", sy.raster_cores, sy.raster_cores});
+    if (s.pairwise) out.push_back({s.name + "/message_unary", "raster_core", "raster_cores", sy.raster_cores, sy.raster_cores});
+    if (!s.neighbours.empty()) out.push_back({s.name + "/pairwise_core", "pairwise_core", "pairwise_cores", pairwise, pairwise});
   }
-  for (ReplicableStage& st : out)
-    if (auto it = sy.replicas.find(st.name); it != sy.replicas.end()) st.replicas = it->second;
+  for (ReplicableStage& st : out) st.replicas = stage_replicas(p, st.name, st.synth_wide);
   return out;
 }
 

@@ -90,9 +90,11 @@ Problem make_problem(const Design& design, const std::filesystem::path& design_d
                      const model::LoadOptions& load = {});
 
 // A stage the design may replicate: its name (as the graph names it), the kind of its cores,
-// the synth.yaml key that sets it for every stage, and its count in this design.
+// the synth.yaml key that sets it for every stage and that key's count, and its count in this
+// design (synth.yaml's replicas for it, else the key's).
 struct ReplicableStage {
   std::string name, kind, synth_key;
+  int synth_wide = 1;
   int replicas = 1;
 };
 // "<stream>/belief_unary" and "<stream>/message_unary" (raster cores), "<stream>/pairwise_core"
