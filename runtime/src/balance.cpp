@@ -61,10 +61,11 @@ BalancePoint evaluate(const BalanceRun& br, const Replicas& replicas, const std:
   if (br.run.service) {
     const ServiceRecord& rec = *br.run.service;
     if (rec.truncated) throw std::runtime_error("the service record reached its cap; the dataflow model needs the whole run (raise the op cap)");
-    std::vector<std::size_t> depths;
-    for (const auto& c : rec.channels) depths.push_back(c.depth);
+    // Unbounded channels: balancing matches rates; what shallow FIFOs cost on top (stalls
+    // where equal rates jitter) is FIFO sizing's to find, with the balanced design.
+    const std::vector<std::size_t> depths(rec.channels.size(), kUnboundedDepth);
     const ReplayResult rr = replay(rec, depths, o.model == BalanceModel::dataflow);
-    if (rr.deadlocked) throw std::runtime_error("the replay of the run at its own depths deadlocked:\n" + rr.message);
+    if (rr.deadlocked) throw std::runtime_error("the replay of the run with unbounded channels deadlocked:\n" + rr.message);
     const double makespan = static_cast<double>(std::max<std::uint64_t>(1, rr.makespan_ns));
     pt.dataflow_ms_per_iteration = makespan / 1e6 / iterations;
     if (o.model == BalanceModel::dataflow) {
@@ -253,8 +254,11 @@ BalanceResult balance(const std::vector<BalanceStage>& stages, const BalanceMeas
       const std::size_t k = replicas_in(reps, u.stage), cap = cap_for(reps, u.stage);
       if (k >= cap) return 0;
       std::size_t to = k + 1;
+      // Loads within `tie` of each other count as level (as for the group), so a stage measured
+      // at 3.04 times the next goes to 3 replicas, not 4: overshooting would make the others
+      // the bottleneck and the next step scale them.
       if (o.model == BalanceModel::dataflow && below > 0)
-        to = std::max(to, static_cast<std::size_t>(std::ceil(static_cast<double>(k) * u.load / below - 1e-9)));
+        to = std::max(to, static_cast<std::size_t>(std::ceil(static_cast<double>(k) * u.load / below / (1.0 + o.tie) - 1e-9)));
       return std::min(to, cap);
     };
     std::vector<std::vector<StageChange>> moves;
@@ -368,7 +372,7 @@ std::string BalanceResult::to_text() const {
   std::ostringstream o;
   o << "model: " << to_string(model)
     << (model == BalanceModel::dataflow ? " (every process its own processor, as on the FPGA: each run's service record replayed "
-                                          "at its depths)\n"
+                                          "with unbounded channels)\n"
                                         : " (wall time on this machine's threads)\n");
   o << "a step is kept if it saves at least " << fmt(100.0 * min_gain) << "% of the time per iteration";
   if (repeat > 1) o << "; each design runs " << repeat << " times, its fastest run counts";

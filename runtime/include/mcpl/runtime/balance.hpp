@@ -8,12 +8,15 @@
 //   desktop   the measured wall time on this machine's threads; the bottleneck is analyse()'s.
 //             Replicas beyond the thread count cannot help here.
 //   dataflow  every process its own processor, as in the hardware: the run's service record
-//             (RunOptions::record_service) replayed at the depths as built (fifo_sizing.hpp).
+//             (RunOptions::record_service) replayed with unbounded channels (fifo_sizing.hpp):
+//             balancing matches rates, and the depths that keep the balanced rates are FIFO
+//             sizing's to find (shallow FIFOs between equal rates stall on jitter, which more
+//             replicas would only paper over).
 //             A unit's load is its busiest member's work over the replayed makespan; the
 //             bottleneck is the unit with the most work on the replay's critical path.
 // A step replicates the bottleneck stage — dataflow: the replicable stage with the most work
-// on the critical path, taken to enough replicas to bring its load down to the next unit's (at
-// least one more); desktop: analyse()'s bottleneck, one more replica. Units tied with it
+// on the critical path, taken to enough replicas to bring its load down to the next unit's,
+// within `tie` (at least one more); desktop: analyse()'s bottleneck, one more replica. Units tied with it
 // (within `tie` of its load) bound the run with it, so the first move tried replicates the
 // whole tied group; then single stages (by critical-path work, then load). A move is kept if
 // it shortens the time per iteration by
