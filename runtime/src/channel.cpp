@@ -60,7 +60,7 @@ void ChannelBase::notify_writer(std::uint8_t flags, Ticks now) noexcept {
   }
 }
 
-void ChannelBase::record_end_of_stream() noexcept { record(*consumer_, now_ticks(), 2); }
+void ChannelBase::record_end_of_stream() noexcept { record(*consumer_, ctx_->now(), 2); }
 
 void ChannelBase::record(const Process& p, Ticks now, std::uint8_t kind) noexcept {
   ctx_->service[static_cast<std::size_t>(p.index())].op(now, index_, kind);

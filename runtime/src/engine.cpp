@@ -10,8 +10,13 @@ Engine::Engine(Graph& g, const RunOptions& options, bool concurrent, std::string
     : graph_(g), options_(options), executor_name_(std::move(executor_name)), threads_(threads) {
   ctx_.scheduler = this;
   ctx_.concurrent = concurrent;
-  ctx_.max_defer_ticks = static_cast<Ticks>(options.max_defer_us * 1000.0 / ns_per_tick());
+  ctx_.virtual_time = options.clock == ClockKind::virtual_time;
+  ns_per_tick_ = ctx_.virtual_time ? 1.0 : ns_per_tick();
+  ctx_.max_defer_ticks = static_cast<Ticks>(options.max_defer_us * 1000.0 / ns_per_tick_);
 }
+
+WaitKind Engine::suspended_on(const Process& p) noexcept { return p.wait_kind_; }
+bool Engine::finished(const Process& p) noexcept { return p.done_; }
 
 Engine::~Engine() {
   // Whatever is still suspended (a deadlock) is unwound here at the latest.
@@ -19,7 +24,7 @@ Engine::~Engine() {
 }
 
 void Engine::wake(Process& p) {
-  p.woken_at_.store(now_ticks(), std::memory_order_release);
+  p.woken_at_.store(clock(), std::memory_order_release);
   enqueue(p);
 }
 
@@ -33,7 +38,8 @@ RunResult Engine::run() {
   }
   if (options_.record_service) {
     service_logs_ = std::vector<ServiceLog>(n);
-    const bool cpu = options_.service_clock == RunOptions::ServiceClock::thread_cpu;
+    // Virtual time records its own clock: the declared work, exactly.
+    const bool cpu = options_.service_clock == RunOptions::ServiceClock::thread_cpu && !ctx_.virtual_time;
     Ticks cost = 0;
     if (cpu) {  // the least of a few back-to-back reads: the clock's own share of a stretch
       cost = ~Ticks{0};
@@ -81,7 +87,7 @@ RunResult Engine::run() {
   std::optional<DeadlockReport> deadlock;
   Ticks end = 0;
   within([&] {
-    start_ = now_ticks();
+    start_ = clock();
     for (auto& c : graph_.channels_) c->last_p_ = c->last_c_ = start_;
     for (auto& p : graph_.processes_) wake(*p);
     for (;;) {
@@ -91,7 +97,7 @@ RunResult Engine::run() {
       deadlock = diagnose();
       break;
     }
-    end = now_ticks();
+    end = clock();
   });
 
   // Parked processes (deadlock or failure) close their last wait at the end of the run.
@@ -160,7 +166,7 @@ void Engine::run_slices(Process& p) {
   // and parks again, then the waker's exchange clears the new flag. The woken process checks
   // its own condition and, if it does not hold, simply parks again.
   if (p.started_ && !can_resume(p) && !park(p, woke)) return;
-  Ticks now = now_ticks();
+  Ticks now = clock();
   // Clocks of two cores may differ by a few ticks: never let a wait end after the resume.
   const Ticks woke_at = woke < now ? woke : now;
   if (p.started_) account_wait(p, woke_at);
@@ -174,7 +180,7 @@ void Engine::run_slices(Process& p) {
     if (log) [[unlikely]]
       log->mark = log->clock(now);
     p.resume_point_.resume();
-    now = now_ticks();
+    now = clock();
     p.stats_.work += now - p.slice_begin_;
     if (log) [[unlikely]]
       log->acc += log->stretch(log->clock(now));
@@ -190,6 +196,11 @@ void Engine::run_slices(Process& p) {
     if (p.wait_kind_ == WaitKind::yield) {
       p.woken_at_.store(now, std::memory_order_release);
       enqueue_yield(p);  // to the back of the queue
+      return;
+    }
+    if (p.wait_kind_ == WaitKind::timed) {  // virtual time: working on, from its own time
+      p.woken_at_.store(now, std::memory_order_release);
+      enqueue_timed(p);
       return;
     }
     if (!park(p, now)) return;  // from here on p belongs to whoever wakes it
@@ -360,7 +371,7 @@ void Engine::record_counters(Process& p, Ticks at) {
 }
 
 std::uint64_t Engine::ns_since_start(Ticks t) const {
-  return t > start_ ? static_cast<std::uint64_t>(ticks_to_ns(static_cast<double>(t - start_))) : 0;
+  return t > start_ ? static_cast<std::uint64_t>(to_ns(static_cast<double>(t - start_))) : 0;
 }
 
 Profile Engine::make_profile(Ticks end) const {
@@ -369,7 +380,7 @@ Profile Engine::make_profile(Ticks end) const {
   prof.executor = executor_name_;
   prof.threads = threads_;
   const double wall_ticks = static_cast<double>(end - start_);
-  prof.wall_ns = ticks_to_ns(wall_ticks);
+  prof.wall_ns = to_ns(wall_ticks);
   const double wall = prof.wall_ns > 0 ? prof.wall_ns : 1.0;
   for (const auto& c : graph_.channels_) {
     const auto k = c->counters(end);
@@ -383,8 +394,8 @@ Profile Engine::make_profile(Ticks end) const {
     cp.tokens = k.tokens;
     cp.high_water = k.high_water;
     cp.mean_occupancy = wall_ticks > 0 ? k.occupancy_area / wall_ticks : 0.0;
-    cp.full_wait_ns = ticks_to_ns(static_cast<double>(k.full_wait));
-    cp.empty_wait_ns = ticks_to_ns(static_cast<double>(k.empty_wait));
+    cp.full_wait_ns = to_ns(static_cast<double>(k.full_wait));
+    cp.empty_wait_ns = to_ns(static_cast<double>(k.empty_wait));
     cp.full_waits = k.full_waits;
     cp.empty_waits = k.empty_waits;
     cp.full_share = cp.full_wait_ns / wall;
@@ -395,10 +406,10 @@ Profile Engine::make_profile(Ticks end) const {
     ProcessProfile pp;
     pp.name = p->name();
     pp.kind = p->kind();
-    pp.work_ns = ticks_to_ns(static_cast<double>(p->stats_.work));
-    pp.wait_in_ns = ticks_to_ns(static_cast<double>(p->stats_.wait_in));
-    pp.wait_out_ns = ticks_to_ns(static_cast<double>(p->stats_.wait_out));
-    pp.ready_ns = ticks_to_ns(static_cast<double>(p->stats_.ready));
+    pp.work_ns = to_ns(static_cast<double>(p->stats_.work));
+    pp.wait_in_ns = to_ns(static_cast<double>(p->stats_.wait_in));
+    pp.wait_out_ns = to_ns(static_cast<double>(p->stats_.wait_out));
+    pp.ready_ns = to_ns(static_cast<double>(p->stats_.ready));
     pp.slices = p->stats_.slices;
     pp.work_share = pp.work_ns / wall;
     pp.wait_in_share = pp.wait_in_ns / wall;
@@ -440,14 +451,14 @@ ServiceRecord Engine::make_service(bool completed) const {
     ci.high_water = c->counters(start_).high_water;
     r.channels.push_back(std::move(ci));
   }
-  const auto ns = [](Ticks t) { return static_cast<std::uint64_t>(ticks_to_ns(static_cast<double>(t))); };
+  const auto ns = [this](Ticks t) { return static_cast<std::uint64_t>(to_ns(static_cast<double>(t))); };
   for (const auto& l : service_logs_) {
     std::vector<ServiceRecord::Op> ops;
     ops.reserve(l.ops.size());
-    const auto to_ns = [&](Ticks t) { return l.cpu_clock ? static_cast<std::uint64_t>(t) : ns(t); };
-    for (const auto& o : l.ops) ops.push_back({to_ns(o.work), o.channel, static_cast<ServiceRecord::OpKind>(o.kind)});
+    const auto op_ns = [&](Ticks t) { return l.cpu_clock ? static_cast<std::uint64_t>(t) : ns(t); };
+    for (const auto& o : l.ops) ops.push_back({op_ns(o.work), o.channel, static_cast<ServiceRecord::OpKind>(o.kind)});
     r.ops.push_back(std::move(ops));
-    r.tail_ns.push_back(to_ns(l.acc));
+    r.tail_ns.push_back(op_ns(l.acc));
   }
   return r;
 }

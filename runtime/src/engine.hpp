@@ -27,6 +27,15 @@ class Engine : public Scheduler {
   virtual void enqueue(Process& p) = 0;
   // Re-queues a process that gave up the processor; by default like a wake.
   virtual void enqueue_yield(Process& p) { enqueue(p); }
+  // Re-queues a process whose virtual clock ran past another's event (WaitKind::timed): it
+  // resumes at its own time. Only the virtual-time engine sees these.
+  virtual void enqueue_timed(Process& p) { enqueue(p); }
+  // The engine's clock: the cycle counter, or the virtual time.
+  Ticks clock() const noexcept { return ctx_.now(); }
+  RunContext& context() noexcept { return ctx_; }
+  // The kind of a process's last suspension, and whether it has finished (for the executor).
+  static WaitKind suspended_on(const Process& p) noexcept;
+  static bool finished(const Process& p) noexcept;
   // Runs runnable processes until none is left (quiescence).
   virtual void drive() = 0;
   // Runs fn in the executor's context (the TBB arena).
@@ -53,12 +62,14 @@ class Engine : public Scheduler {
   Trace make_trace() const;
   ServiceRecord make_service(bool completed) const;
   std::uint64_t ns_since_start(Ticks t) const;
+  double to_ns(double ticks) const noexcept { return ticks * ns_per_tick_; }
 
   Graph& graph_;
   RunOptions options_;
   RunContext ctx_;
   std::string executor_name_;
   int threads_;
+  double ns_per_tick_ = 1.0;  // 1 in virtual time: its ticks are nanoseconds
   Ticks start_ = 0;
   std::atomic<int> live_{0};
   std::mutex error_mutex_;
@@ -74,5 +85,8 @@ class Engine : public Scheduler {
   std::atomic<bool> service_truncated_{false};
   std::atomic<std::uint64_t> slices_done_{0};
 };
+
+// The virtual-time executor (virtual_engine.cpp).
+RunResult run_virtual(Graph& g, const RunOptions& options);
 
 }  // namespace mcpl::detail

@@ -123,7 +123,16 @@ ExecutorKind parse_executor(const std::string& s) {
   throw std::invalid_argument("unknown executor '" + s + "' (expected tbb or sequential)");
 }
 
+std::string to_string(ClockKind k) { return k == ClockKind::virtual_time ? "virtual" : "wall"; }
+
+ClockKind parse_clock(const std::string& s) {
+  if (s == "wall") return ClockKind::wall;
+  if (s == "virtual") return ClockKind::virtual_time;
+  throw std::invalid_argument("unknown clock '" + s + "' (expected wall or virtual)");
+}
+
 RunResult run(Graph& g, const RunOptions& options) {
+  if (options.clock == ClockKind::virtual_time) return detail::run_virtual(g, options);
   if (options.executor == ExecutorKind::tbb) {
     const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
     TbbEngine e(g, options, threads);

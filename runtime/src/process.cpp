@@ -13,6 +13,19 @@ void Process::check_cancelled() const {
   if (ctx_ != nullptr && ctx_->cancelled.load(std::memory_order_relaxed)) throw GraphCancelled{};
 }
 
+bool Process::WorkAwaiter::await_ready() {
+  p->check_cancelled();
+  if (d.count() <= 0) return true;
+  if (p->ctx_ != nullptr && p->ctx_->virtual_time) {
+    p->ctx_->virtual_now += static_cast<Ticks>(d.count());
+    return !p->ctx_->scheduler->has_event_before(p->ctx_->virtual_now);
+  }
+  const Ticks until = detail::ServiceLog::thread_cpu_ns() + static_cast<Ticks>(d.count());
+  while (detail::ServiceLog::thread_cpu_ns() < until) {
+  }
+  return true;
+}
+
 Task FnProcess::run() { return body_(); }
 
 }  // namespace mcpl

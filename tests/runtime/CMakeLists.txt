@@ -3,7 +3,8 @@ mcpl_test(runtime_tests
   builder_test.cpp
   determinism_test.cpp
   deadlock_test.cpp
-  failure_test.cpp)
+  failure_test.cpp
+  virtual_time_test.cpp)
 target_link_libraries(runtime_tests PRIVATE mcpl::runtime)
 
 # The profile tests check stall shares against a known rate mismatch: they run alone.

@@ -58,7 +58,7 @@ struct Join : Process {
       if (!a) break;
       auto b = co_await shorter.read();
       if (!b || *a != *b) throw std::runtime_error("join out of step");
-      if (per_token.count() > 0) spin_for(per_token);
+      co_await work_for(per_token);
       got->push_back(*a);
     }
   }

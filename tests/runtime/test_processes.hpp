@@ -10,12 +10,15 @@
 
 namespace mcpl::test {
 
-// Busy-waits (does not sleep): the process keeps its thread, as real work would.
+// Busy-waits on the wall clock, inside a stretch that must not suspend.
 inline void spin_for(std::chrono::nanoseconds d) {
   const auto until = std::chrono::steady_clock::now() + d;
   while (std::chrono::steady_clock::now() < until) {
   }
 }
+
+// The processes declare their cost with `co_await work_for(d)`: d of virtual time under the
+// virtual clock (exact), d of busy CPU time on the wall clock.
 
 template <class T = std::int64_t>
 struct Counter : Process {
@@ -25,7 +28,7 @@ struct Counter : Process {
   explicit Counter(std::int64_t count, std::chrono::nanoseconds cost = {}) : n(count), per_token(cost) {}
   Task run() override {
     for (std::int64_t i = 0; i < n; ++i) {
-      if (per_token.count() > 0) spin_for(per_token);
+      co_await work_for(per_token);
       co_await out.write(static_cast<T>(i));
     }
   }
@@ -39,7 +42,7 @@ struct Collector : Process {
   explicit Collector(std::vector<T>* s, std::chrono::nanoseconds cost = {}) : sink(s), per_token(cost) {}
   Task run() override {
     while (auto v = co_await in.read()) {
-      if (per_token.count() > 0) spin_for(per_token);
+      co_await work_for(per_token);
       sink->push_back(*v);
     }
   }
@@ -64,7 +67,7 @@ struct Work : Process {
   std::string kind() const override { return "work"; }
   Task run() override {
     while (auto v = co_await in.read()) {
-      spin_for(per_token);
+      co_await work_for(per_token);
       std::int64_t x = *v;
       co_await out.write(std::move(x));
     }
@@ -75,16 +78,27 @@ struct Work : Process {
 struct ExecCase {
   ExecutorKind kind;
   int threads;
-  std::string label() const { return kind == ExecutorKind::sequential ? "sequential" : "tbb" + std::to_string(threads); }
+  std::string label() const {
+    if (clock == ClockKind::virtual_time) return "virtual";
+    return kind == ExecutorKind::sequential ? "sequential" : "tbb" + std::to_string(threads);
+  }
   RunOptions options() const {
     RunOptions o;
     o.executor = kind;
     o.threads = threads;
+    o.clock = clock;
     return o;
   }
+  ClockKind clock = ClockKind::wall;
 };
 inline std::vector<ExecCase> all_executors() {
   return {{ExecutorKind::sequential, 1}, {ExecutorKind::tbb, 1}, {ExecutorKind::tbb, 2}, {ExecutorKind::tbb, 4}};
+}
+// The same, and the sequential executor in virtual time.
+inline std::vector<ExecCase> all_executors_and_virtual() {
+  auto v = all_executors();
+  v.push_back({ExecutorKind::sequential, 1, ClockKind::virtual_time});
+  return v;
 }
 inline std::string exec_name(const testing::TestParamInfo<ExecCase>& i) { return i.param.label(); }
 

@@ -49,6 +49,9 @@ class Scheduler {
   virtual ~Scheduler() = default;
   // Makes a parked process runnable. Called by the party that won the waiting flag.
   virtual void wake(Process& p) = 0;
+  // Virtual time: whether another process has something to do before time t (then the running
+  // process, whose clock has reached t, must let it go first).
+  virtual bool has_event_before(Ticks) const { return false; }
 };
 
 struct ServiceLog;
@@ -60,6 +63,11 @@ struct RunContext {
   std::atomic<bool> cancelled{false};
   Ticks max_defer_ticks = 0;  // longest a wake may be deferred
   ServiceLog* service = nullptr;  // RunOptions::record_service: one log per process, by index
+  // The injected clock: the cycle counter, or (ClockKind::virtual_time) the engine's virtual
+  // time in nanoseconds, the running process's own time.
+  bool virtual_time = false;
+  Ticks virtual_now = 0;
+  Ticks now() const noexcept { return virtual_time ? virtual_now : now_ticks(); }
 };
 
 // Adds a pending wake of `ch` to the process that is running (the one changing the channel).
@@ -94,7 +102,10 @@ struct alignas(64) ServiceLog {
 
 }  // namespace detail
 
-enum class WaitKind : std::uint8_t { none, read, write, yield };
+// none: working; read / write: parked on a channel; yield: gave up the processor; timed: in
+// virtual time, its clock ran past another process's next event (work_for), and it resumes at
+// its own time, still holding its processor.
+enum class WaitKind : std::uint8_t { none, read, write, yield, timed };
 
 class ChannelBase {
  public:
@@ -171,7 +182,7 @@ class ChannelBase {
 
   // Producer-side bookkeeping after the token is in the slot at position t.
   void after_push(std::uint64_t t) noexcept {
-    const Ticks now = now_ticks();
+    const Ticks now = ctx_->now();
     area_p_ += static_cast<double>(t) * static_cast<double>(now - last_p_);
     last_p_ = now;
     // The seq_cst store and the seq_cst load of the flag below pair with park()'s seq_cst flag
@@ -189,7 +200,7 @@ class ChannelBase {
     if (const std::uint8_t f = reader_waiting_.load(std::memory_order_seq_cst)) notify_reader(f, occ, now);
   }
   void after_pop(std::uint64_t h) noexcept {
-    const Ticks now = now_ticks();
+    const Ticks now = ctx_->now();
     area_c_ += static_cast<double>(h) * static_cast<double>(now - last_c_);
     last_c_ = now;
     if (ctx_->concurrent) head_.store(h + 1, std::memory_order_seq_cst);

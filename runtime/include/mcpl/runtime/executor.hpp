@@ -2,6 +2,15 @@
 // Running a graph. Two executors, one semantics (Kahn's): a deterministic single-thread
 // executor and a oneTBB executor that schedules every process as a node of a tbb::flow::graph.
 // For any graph both give the same outputs, bit for bit, at any thread count.
+//
+// Two clocks. The wall clock (the cycle counter) measures the run as this machine ran it. The
+// virtual clock (sequential executor only) is a discrete-event simulation: a process's work
+// is what it declares with `co_await work_for(d)` (Process), time is advanced by the engine,
+// and every channel operation happens in time order, so the profile, the trace and the service
+// record are exact and the same on any machine, however busy: the slow side of a rate mismatch
+// shows exactly the waits the arithmetic gives. By default every process has its own processor
+// (the FPGA's view); `virtual_cores` models a desktop of that many cores (a woken process
+// waits, "ready", until one is free).
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -16,10 +25,18 @@ enum class ExecutorKind { sequential, tbb };
 std::string to_string(ExecutorKind k);
 ExecutorKind parse_executor(const std::string& s);  // "sequential" | "tbb"; throws otherwise
 
+enum class ClockKind { wall, virtual_time };
+std::string to_string(ClockKind k);
+ClockKind parse_clock(const std::string& s);  // "wall" | "virtual"; throws otherwise
+
 struct RunOptions {
   ExecutorKind executor = ExecutorKind::sequential;
   int threads = 0;  // TBB worker threads; 0 = one per core
   std::uint64_t seed = 0;
+  // What time is (see above). virtual_time needs the sequential executor (run() refuses the
+  // TBB one). virtual_cores: 0 = every process its own processor; N = N cores shared by all.
+  ClockKind clock = ClockKind::wall;
+  int virtual_cores = 0;
   // Parks' bounded scheduling: on an artificial deadlock (some write blocked on a full channel)
   // grow the smallest such channel by one and go on; report the depth each channel needed.
   bool grow_full_channels = false;

@@ -14,6 +14,7 @@
 // `read()` yields std::nullopt once the stream is closed and drained. The body never sees the
 // scheduler: a blocking read or write suspends the coroutine and the executor resumes it when
 // the channel changes state.
+#include <chrono>
 #include <coroutine>
 #include <cstdint>
 #include <functional>
@@ -116,6 +117,20 @@ class Process {
     void await_resume() const { p->check_cancelled(); }
   };
   YieldAwaiter yield() noexcept { return YieldAwaiter{this}; }
+
+  // Work of a known cost, `co_await work_for(d)`: the way a process declares what it costs, so
+  // that the same body runs on both clocks (RunOptions::clock). In virtual time the engine's
+  // clock advances by d and no CPU time is spent (the process lets any process with an earlier
+  // event go first); on the wall clock the thread busy-works until it has had d of CPU time,
+  // so preemption on a busy machine delays the work but does not shorten it.
+  struct WorkAwaiter {
+    Process* p;
+    std::chrono::nanoseconds d;
+    bool await_ready();
+    void await_suspend(std::coroutine_handle<> h) noexcept { p->suspend_on(h, nullptr, WaitKind::timed); }
+    void await_resume() const { p->check_cancelled(); }
+  };
+  [[nodiscard]] WorkAwaiter work_for(std::chrono::nanoseconds d) noexcept { return WorkAwaiter{this, d}; }
 
   // Used by the awaiters of the ports.
   void suspend_on(std::coroutine_handle<> h, ChannelBase* ch, WaitKind kind) noexcept {
