@@ -26,46 +26,21 @@ RunOptions tbb2(bool trace = false) {
   return o;
 }
 
-// CPU time of this process (all threads), in seconds.
-double process_cpu_s() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+// The timing properties are checked in virtual time on two cores (a desktop with two threads,
+// simulated): every share is the graph's arithmetic, the same on a busy machine as on an idle
+// one, so the checks are tight and nothing is retried or skipped.
+RunOptions two_virtual_cores(bool trace = false) {
+  RunOptions o;
+  o.clock = ClockKind::virtual_time;
+  o.virtual_cores = 2;
+  o.trace = trace;
+  return o;
 }
 
-// Timing properties on a shared machine: each must hold on one of three runs (as in
-// profile_test.cpp); the last run's explanation is printed when it never does. A run in which
-// the machine did not give the graph the CPUs its busy-work needs (`cpus`: the spinning
-// processes' demand, in cores) says nothing about the analysis: when every run is starved
-// so, the test is skipped, saying how many cores it got.
-void holds_on_one_of_three(double cpus, const std::function<RunResult()>& make,
-                           const std::function<std::string(const RunResult&)>& check) {
-#if defined(__SANITIZE_THREAD__)
-  // ThreadSanitizer slows the runtime's own code several times over: shares measured under it
-  // are its instrumentation's. The Release and ASan builds run these; TSan runs the rest.
-  GTEST_SKIP() << "timing shares are not measured under ThreadSanitizer";
-#endif
-  std::string why;
-  double got_cpus = 0;
-  int starved = 0;
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    const double cpu0 = process_cpu_s();
-    RunResult r = make();
-    const double used = process_cpu_s() - cpu0;
-    got_cpus = r.profile.wall_ns > 0 ? used / (r.profile.wall_ns * 1e-9) : 0.0;
-    if (!r.ok()) {
-      why = "run deadlocked";
-      continue;
-    }
-    why = check(r);
-    if (why.empty()) return;
-    if (got_cpus < 0.95 * cpus) ++starved;  // a run that lost even a twentieth of its cores measured the machine
-  }
-  if (starved == 3)
-    GTEST_SKIP() << "the machine is busy: the graph needs " << cpus << " cores and got " << got_cpus
-                 << "; the stall shares cannot be measured (last run:\n"
-                 << why << ")";
-  ADD_FAILURE() << why << "\n(cores used: " << got_cpus << " of the " << cpus << " the graph needs)";
+void holds(const std::function<RunResult()>& make, const std::function<std::string(const RunResult&)>& check) {
+  const RunResult r = make();
+  ASSERT_TRUE(r.ok()) << r.deadlock->message;
+  EXPECT_EQ(check(r), "");
 }
 
 RunResult pair(microseconds produce, microseconds consume, bool trace = false) {
@@ -75,7 +50,7 @@ RunResult pair(microseconds produce, microseconds consume, bool trace = false) {
   auto& dst = b.add<Collector<>>("consumer", &got, consume);
   b.connect(src.out, dst.in, 4);
   Graph g = std::move(b).build();
-  return run(g, tbb2(trace));
+  return run(g, two_virtual_cores(trace));
 }
 
 const ChannelReport& channel_of(const ProfileReport& r, const std::string& name) {
@@ -98,41 +73,61 @@ std::string shares(const ProfileReport& r) {
 }
 
 // Consumer three times slower: it works all the time, the producer waits on FULL 2/3 of it, and
-// the report names the consumer with the full channel before it.
+// the report names the consumer with the full channel before it. In virtual time the shares
+// are the arithmetic's: 1000 tokens, 20 us to make the first, 60 us each to consume; the
+// producer writes its last, token 999, when token 995 is read (depth 4): at 20 + 60 x 995 us.
 TEST(Analysis, SlowConsumerIsTheBottleneckBehindAFullChannel) {
-  holds_on_one_of_three(4.0 / 3.0, [] { return pair(microseconds(20), microseconds(60)); },
-                        [](const RunResult& run) -> std::string {
-                          const ProfileReport r = analyse(run.profile);
-                          const auto& ch = channel_of(r, "producer.out -> consumer.in");
-                          const UnitReport* p = unit_of(r, "producer");
-                          const UnitReport* c = unit_of(r, "consumer");
-                          if (!p || !c) return "units missing";
-                          // Waiting 2/3 of the run = parked on FULL + woken, waiting for its thread.
-                          const bool ok = std::abs(c->work_share - 1.0) < 0.05 && std::abs(p->wait_out_share - 2.0 / 3.0) < 0.06 &&
-                                          std::abs(p->wait_out_share + p->ready_share - 2.0 / 3.0) < 0.04 &&
-                                          std::abs(ch.full_share - 2.0 / 3.0) < 0.06 && ch.empty_share < 0.03 && ch.state == "full" &&
-                                          r.bottleneck.unit == "consumer" && lists(r.bottleneck.upstream, ch.name) &&
-                                          r.bottleneck.downstream.empty() && !p->candidate;
-                          return ok ? "" : shares(r);
-                        });
+  holds([] { return pair(microseconds(20), microseconds(60)); }, [](const RunResult& run) -> std::string {
+    const ProfileReport r = analyse(run.profile);
+    const auto& ch = channel_of(r, "producer.out -> consumer.in");
+    const UnitReport* p = unit_of(r, "producer");
+    const UnitReport* c = unit_of(r, "consumer");
+    if (!p || !c) return "units missing";
+    const double wall = 20 + 60 * 1000.0, producer_end = 20 + 60 * 995.0;
+    const bool ok = std::abs(c->work_share - 60 * 1000.0 / wall) < 1e-12 &&
+                    std::abs(p->wait_out_share - (producer_end - 20 * 1000.0) / wall) < 1e-12 && p->ready_share == 0 &&
+                    std::abs(ch.full_share - p->wait_out_share) < 1e-12 && std::abs(ch.empty_share - 20 / wall) < 1e-12 &&
+                    ch.state == "full" && r.bottleneck.unit == "consumer" && lists(r.bottleneck.upstream, ch.name) &&
+                    r.bottleneck.downstream.empty() && !p->candidate;
+    return ok ? "" : shares(r);
+  });
 }
 
-// Producer three times slower: the consumer starves on EMPTY 2/3 of the run; the producer is it.
+// Producer three times slower: the consumer starves on EMPTY 40 us of every 60; the producer is it.
 TEST(Analysis, SlowProducerIsTheBottleneckBeforeAnEmptyChannel) {
-  holds_on_one_of_three(4.0 / 3.0, [] { return pair(microseconds(60), microseconds(20)); },
-                        [](const RunResult& run) -> std::string {
-                          const ProfileReport r = analyse(run.profile);
-                          const auto& ch = channel_of(r, "producer.out -> consumer.in");
-                          const UnitReport* p = unit_of(r, "producer");
-                          const UnitReport* c = unit_of(r, "consumer");
-                          if (!p || !c) return "units missing";
-                          const bool ok = std::abs(p->work_share - 1.0) < 0.05 && std::abs(c->wait_in_share - 2.0 / 3.0) < 0.06 &&
-                                          std::abs(c->wait_in_share + c->ready_share - 2.0 / 3.0) < 0.04 &&
-                                          std::abs(ch.empty_share - 2.0 / 3.0) < 0.06 && ch.full_share < 0.03 && ch.state == "empty" &&
-                                          r.bottleneck.unit == "producer" && lists(r.bottleneck.downstream, ch.name) &&
-                                          r.bottleneck.upstream.empty();
-                          return ok ? "" : shares(r);
-                        });
+  holds([] { return pair(microseconds(60), microseconds(20)); }, [](const RunResult& run) -> std::string {
+    const ProfileReport r = analyse(run.profile);
+    const auto& ch = channel_of(r, "producer.out -> consumer.in");
+    const UnitReport* p = unit_of(r, "producer");
+    const UnitReport* c = unit_of(r, "consumer");
+    if (!p || !c) return "units missing";
+    const double wall = 60 * 1000.0 + 20;
+    const bool ok = std::abs(p->work_share - 60 * 1000.0 / wall) < 1e-12 &&
+                    std::abs(c->wait_in_share - (60 + 40 * 999.0) / wall) < 1e-12 && c->ready_share == 0 &&
+                    std::abs(ch.empty_share - c->wait_in_share) < 1e-12 && ch.full_share == 0 && ch.state == "empty" &&
+                    r.bottleneck.unit == "producer" && lists(r.bottleneck.downstream, ch.name) && r.bottleneck.upstream.empty();
+    return ok ? "" : shares(r);
+  });
+}
+
+// The same pair on the desktop's threads (the wall clock): what no load can change — the
+// waits seen from both ends of the channel are the same waits, every token arrives, the
+// analysis names one of the two.
+TEST(Analysis, OnTheWallClockTheChannelsTwoEndsAgree) {
+  GraphBuilder b("pair");
+  std::vector<std::int64_t> got;
+  auto& src = b.add<Counter<>>("producer", 300, microseconds(5));
+  auto& dst = b.add<Collector<>>("consumer", &got, microseconds(15));
+  b.connect(src.out, dst.in, 4);
+  Graph g = std::move(b).build();
+  const RunResult run_result = run(g, tbb2());
+  ASSERT_TRUE(run_result.ok());
+  EXPECT_EQ(got.size(), 300u);
+  const ProfileReport r = analyse(run_result.profile);
+  const auto& ch = channel_of(r, "producer.out -> consumer.in");
+  EXPECT_DOUBLE_EQ(ch.full_share, run_result.profile.process("producer").wait_out_share);
+  EXPECT_DOUBLE_EQ(ch.empty_share, run_result.profile.process("consumer").wait_in_share);
+  EXPECT_TRUE(r.bottleneck.unit == "producer" || r.bottleneck.unit == "consumer") << r.bottleneck.unit;
 }
 
 // source -> stage1 -> stage2 -> stage3 -> stage4 -> sink, one stage 8x slower than the others:
@@ -152,10 +147,10 @@ TEST_P(SlowStage, IsNamedWithFullChannelsBeforeAndEmptyOnesAfter) {
     for (int i = 0; i < 3; ++i) b.connect(st[static_cast<std::size_t>(i)]->out, st[static_cast<std::size_t>(i) + 1]->in, 4);
     b.connect(st[3]->out, dst.in, 4);
     Graph g = std::move(b).build();
-    return run(g, tbb2());
+    return run(g, two_virtual_cores());
   };
   const std::vector<std::string> chain = {"source", "stage1", "stage2", "stage3", "stage4", "sink"};
-  holds_on_one_of_three(1.5, make, [&](const RunResult& run) -> std::string {
+  holds(make, [&](const RunResult& run) -> std::string {
     const ProfileReport r = analyse(run.profile);
     bool ok = r.bottleneck.unit == "stage" + std::to_string(slow);
     for (std::size_t i = 0; i + 1 < chain.size(); ++i) {
@@ -184,9 +179,9 @@ TEST(Analysis, ReplicatedSlowStageIsReportedAsOneStage) {
     b.connect(src.out, slow.in, 4);
     b.connect(slow.out, dst.in, 4);
     Graph g = std::move(b).build();
-    return run(g, tbb2());
+    return run(g, two_virtual_cores());
   };
-  holds_on_one_of_three(2.0, make, [](const RunResult& run) -> std::string {
+  holds(make, [](const RunResult& run) -> std::string {
     const ProfileReport r = analyse(run.profile);
     const UnitReport* u = unit_of(r, "slow");
     if (!u) return "no unit 'slow'\n" + r.to_text();

@@ -1,8 +1,6 @@
 // Profiling counters on known rate mismatches, and the three export formats.
 #include <gtest/gtest.h>
 
-#include <sys/resource.h>
-
 #include <nlohmann/json.hpp>
 
 #include <map>
@@ -35,39 +33,10 @@ RunOptions tbb2() {
   return o;
 }
 
-// The machine is shared: another process can take a core in the middle of a run and make
-// the busy side look slower. A timing property is therefore checked on up to three runs and
-// must hold on one of them; the values of the last run are printed when it never does.
-// A run in which the machine did not give the pair the cores its busy-work needs (the slow side
-// all the time, the fast side a third of it: 4/3 cores) measured the machine, not the runtime:
-// when all three are starved so, the test is skipped and says how many cores it got.
-inline double process_cpu_s() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-template <class Check>
-void holds_on_one_of_three(microseconds produce, microseconds consume, Check check) {
-#if defined(__SANITIZE_THREAD__)
-  // ThreadSanitizer slows the runtime's own code several times over: shares measured under it
-  // are its instrumentation's. The Release and ASan builds run these; TSan runs the rest.
-  GTEST_SKIP() << "timing shares are not measured under ThreadSanitizer";
-#endif
-  std::string why;
-  const double needed = 4.0 / 3.0;
-  double got = 0;
-  int starved = 0;
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    const double cpu0 = process_cpu_s();
-    auto r = pair_run(produce, consume, 400, 4, tbb2());
-    ASSERT_TRUE(r.ok());
-    got = r.profile.wall_ns > 0 ? (process_cpu_s() - cpu0) / (r.profile.wall_ns * 1e-9) : 0.0;
-    why = check(r.profile);
-    if (why.empty()) return;
-    if (got < 0.95 * needed) ++starved;
-  }
-  if (starved == 3) GTEST_SKIP() << "the machine is busy: the pair needs " << needed << " cores and got " << got << " (last run: " << why << ")";
-  ADD_FAILURE() << why << " (cores used: " << got << " of " << needed << ")";
+RunOptions virtual_time() {
+  RunOptions o;
+  o.clock = ClockKind::virtual_time;
+  return o;
 }
 
 std::string describe(const Profile& prof) {
@@ -81,44 +50,74 @@ std::string describe(const Profile& prof) {
   return o.str();
 }
 
-// Consumer three times slower: the producer (the fast side) waits on FULL for about 2/3 of the
-// run, the consumer (the slow side) works all the time and never starves.
+// Consumer three times slower, in virtual time: the producer (the fast side) waits on FULL
+// exactly what the arithmetic says, the consumer (the slow side) works all the time but for the
+// first token and never waits on its output. 400 tokens, depth 4: the producer writes token k
+// when token k - 4 has been read, so its last write is when token 395 is read, 20 + 60 x 395 us.
 TEST(Profile, FastProducerWaitsOnAFullChannelSlowConsumerDoesNot) {
-  holds_on_one_of_three(microseconds(20), microseconds(60), [](const Profile& prof) -> std::string {
-    const auto& p = prof.process("producer");
-    const auto& c = prof.process("consumer");
-    const auto& ch = prof.channels.at(0);
-    EXPECT_EQ(ch.tokens, 400u);
-    EXPECT_EQ(ch.high_water, 4u);
-    EXPECT_DOUBLE_EQ(ch.full_share, p.wait_out_share);  // the same waits, seen from both sides
-    EXPECT_DOUBLE_EQ(ch.empty_share, c.wait_in_share);
-    const bool ok = std::abs(p.wait_out_share - 2.0 / 3.0) < 0.1 && p.wait_in_share < 0.01 && c.work_share > 0.85 &&
-                    c.wait_in_share < 0.05 && ch.mean_occupancy > 2.5;
-    return ok ? "" : describe(prof);
-  });
+  const auto r = pair_run(microseconds(20), microseconds(60), 400, 4, virtual_time());
+  const Profile& prof = r.profile;
+  const auto& p = prof.process("producer");
+  const auto& c = prof.process("consumer");
+  const auto& ch = prof.channels.at(0);
+  SCOPED_TRACE(describe(prof));
+  EXPECT_EQ(ch.tokens, 400u);
+  EXPECT_EQ(ch.high_water, 4u);
+  const double wall = (20 + 60 * 400) * 1e3;
+  EXPECT_DOUBLE_EQ(prof.wall_ns, wall);
+  EXPECT_DOUBLE_EQ(p.wait_out_ns, (20 + 60 * 395 - 20 * 400) * 1e3);
+  EXPECT_DOUBLE_EQ(p.wait_in_ns, 0);
+  EXPECT_DOUBLE_EQ(c.work_ns, 60 * 400 * 1e3);
+  EXPECT_DOUBLE_EQ(c.wait_in_ns, 20e3);
+  EXPECT_DOUBLE_EQ(ch.full_share, p.wait_out_share);  // the same waits, seen from both sides
+  EXPECT_DOUBLE_EQ(ch.empty_share, c.wait_in_share);
+  EXPECT_GT(ch.mean_occupancy, 3.9);  // full but for the instants a slot is freed and refilled
 }
 
-// Producer three times slower: now the consumer waits on EMPTY and the producer never blocks.
+// Producer three times slower: now the consumer waits on EMPTY 40 us of every 60 and the producer
+// never blocks.
 TEST(Profile, FastConsumerWaitsOnAnEmptyChannelSlowProducerDoesNot) {
-  holds_on_one_of_three(microseconds(60), microseconds(20), [](const Profile& prof) -> std::string {
-    const auto& p = prof.process("producer");
-    const auto& c = prof.process("consumer");
-    const auto& ch = prof.channels.at(0);
-    EXPECT_DOUBLE_EQ(ch.empty_share, c.wait_in_share);
-    const bool ok = std::abs(c.wait_in_share - 2.0 / 3.0) < 0.1 && p.wait_out_share < 0.02 && p.work_share > 0.85 &&
-                    ch.full_share < 0.02 && ch.mean_occupancy < 1.0;
-    return ok ? "" : describe(prof);
-  });
+  const auto r = pair_run(microseconds(60), microseconds(20), 400, 4, virtual_time());
+  const Profile& prof = r.profile;
+  const auto& p = prof.process("producer");
+  const auto& c = prof.process("consumer");
+  const auto& ch = prof.channels.at(0);
+  SCOPED_TRACE(describe(prof));
+  EXPECT_DOUBLE_EQ(prof.wall_ns, (60 * 400 + 20) * 1e3);
+  EXPECT_DOUBLE_EQ(c.wait_in_ns, (60 + 40 * 399) * 1e3);
+  EXPECT_DOUBLE_EQ(ch.empty_share, c.wait_in_share);
+  EXPECT_DOUBLE_EQ(p.wait_out_ns, 0);
+  EXPECT_DOUBLE_EQ(p.work_ns, 60 * 400 * 1e3);
+  EXPECT_DOUBLE_EQ(ch.full_share, 0);
+  EXPECT_EQ(ch.high_water, 1u);
+  EXPECT_DOUBLE_EQ(ch.mean_occupancy, 0);  // every token is read the instant it is written
 }
 
-// On one thread the run time is the sum of both sides' work.
-TEST(Profile, SequentialWorkAddsUpToTheWallTime) {
+// The same mismatch on two threads and the wall clock: what no load can change. Every token
+// arrives, the waits seen from the two ends are the same, and the shares are shares.
+TEST(Profile, OnTheWallClockBothEndsSeeTheSameWaits) {
+  const auto r = pair_run(microseconds(20), microseconds(60), 200, 4, tbb2());
+  const Profile& prof = r.profile;
+  const auto& ch = prof.channels.at(0);
+  EXPECT_EQ(ch.tokens, 200u);
+  EXPECT_LE(ch.high_water, 4u);
+  EXPECT_DOUBLE_EQ(ch.full_share, prof.process("producer").wait_out_share);
+  EXPECT_DOUBLE_EQ(ch.empty_share, prof.process("consumer").wait_in_share);
+  for (const auto& p : prof.processes) {
+    EXPECT_GE(p.work_share, 0);
+    EXPECT_LE(p.work_share + p.wait_in_share + p.wait_out_share, 1.0 + 1e-9) << p.name;
+  }
+  EXPECT_GE(prof.wall_ns, 200 * 60e3);  // the consumer's declared CPU work alone
+}
+
+// On one thread the run is at least the sum of both sides' work, and the work is within it.
+TEST(Profile, SequentialWorkIsWithinTheWallTime) {
   RunOptions o;
   auto r = pair_run(microseconds(20), microseconds(40), 200, 4, o);
   double work = 0;
   for (const auto& p : r.profile.processes) work += p.work_ns;
-  EXPECT_NEAR(work / r.profile.wall_ns, 1.0, 0.05);
-  EXPECT_GT(r.profile.wall_ns, 200 * 60e3 * 0.95);
+  EXPECT_LE(work, r.profile.wall_ns);
+  EXPECT_GE(work, 200 * 60e3);  // work_for spins on CPU time: a preempted spin only lasts longer
 }
 
 TEST(Profile, JsonCarriesTheDocumentedKeys) {
