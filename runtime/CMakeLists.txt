@@ -10,7 +10,8 @@ add_library(mcpl_runtime
   src/analysis.cpp
   src/fifo_sizing.cpp
   src/balance.cpp
-  src/virtual_engine.cpp)
+  src/virtual_engine.cpp
+  src/record_replicas.cpp)
 add_library(mcpl::runtime ALIAS mcpl_runtime)
 target_include_directories(mcpl_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mcpl_runtime PUBLIC TBB::tbb Threads::Threads PRIVATE nlohmann_json::nlohmann_json)

@@ -53,41 +53,56 @@ std::size_t replicas_in(const Replicas& r, const std::string& stage) {
   return it == r.end() ? 1 : it->second;
 }
 
+// The dataflow model's view of a record: its replay with unbounded channels (balancing matches
+// rates; what shallow FIFOs cost on top, stalls where equal rates jitter, is FIFO sizing's to
+// find with the balanced design), the units' loads and their work on the critical path.
+void evaluate_record(const ServiceRecord& rec, int iterations, const Replicas& replicas, const std::vector<BalanceStage>& stages,
+                     bool dataflow, BalancePoint& pt) {
+  if (rec.truncated) throw std::runtime_error("the service record reached its cap; the dataflow model needs the whole run (raise the op cap)");
+  const std::vector<std::size_t> depths(rec.channels.size(), kUnboundedDepth);
+  const ReplayResult rr = replay(rec, depths, dataflow);
+  if (rr.deadlocked) throw std::runtime_error("the replay of the run with unbounded channels deadlocked:\n" + rr.message);
+  const double makespan = static_cast<double>(std::max<std::uint64_t>(1, rr.makespan_ns));
+  pt.dataflow_ms_per_iteration = makespan / 1e6 / std::max(1, iterations);
+  if (!dataflow) return;
+  std::map<std::string, UnitLoad> units;
+  for (std::size_t i = 0; i < rec.processes.size(); ++i) {
+    double work = static_cast<double>(i < rec.tail_ns.size() ? rec.tail_ns[i] : 0);
+    for (const auto& op : rec.ops[i]) work += static_cast<double>(op.work_ns);
+    const std::string stage = stage_of(rec.processes[i], stages);
+    const std::string unit = stage.empty() ? rec.processes[i] : stage;
+    UnitLoad& u = units[unit];
+    u.unit = unit;
+    u.stage = stage;
+    u.replicas = stage.empty() ? 1 : replicas_in(replicas, stage);
+    u.load = std::max(u.load, work / makespan);
+    u.work += work;
+    u.critical = u.critical.value_or(0.0) + static_cast<double>(rr.critical_ns[i]) / makespan;
+  }
+  for (auto& [n, u] : units) pt.loads.push_back(u);
+}
+
+// Orders the loads and names the bottleneck.
+void rank(BalancePoint& pt, const std::vector<BalanceStage>& stages) {
+  std::stable_sort(pt.loads.begin(), pt.loads.end(), [](const UnitLoad& a, const UnitLoad& b) { return a.load > b.load; });
+  if (pt.bottleneck.empty() && !pt.loads.empty()) {
+    // The dataflow model: the unit with the most work on the critical path.
+    const UnitLoad* best = &pt.loads.front();
+    for (const UnitLoad& u : pt.loads)
+      if (u.critical.value_or(0) > best->critical.value_or(0)) best = &u;
+    pt.bottleneck = best->unit;
+  }
+  // A stage that is one process (k == 1, or a numbered single core) reports its own name.
+  if (const std::string s = stage_of(pt.bottleneck, stages); !s.empty()) pt.bottleneck = s;
+}
+
 BalancePoint evaluate(const BalanceRun& br, const Replicas& replicas, const std::vector<BalanceStage>& stages, const BalanceOptions& o) {
   BalancePoint pt;
   pt.replicas = replicas;
   pt.wall_ms_per_iteration = br.wall_ms_per_iteration;
-  const int iterations = std::max(1, br.iterations);
-  if (br.run.service) {
-    const ServiceRecord& rec = *br.run.service;
-    if (rec.truncated) throw std::runtime_error("the service record reached its cap; the dataflow model needs the whole run (raise the op cap)");
-    // Unbounded channels: balancing matches rates; what shallow FIFOs cost on top (stalls
-    // where equal rates jitter) is FIFO sizing's to find, with the balanced design.
-    const std::vector<std::size_t> depths(rec.channels.size(), kUnboundedDepth);
-    const ReplayResult rr = replay(rec, depths, o.model == BalanceModel::dataflow);
-    if (rr.deadlocked) throw std::runtime_error("the replay of the run with unbounded channels deadlocked:\n" + rr.message);
-    const double makespan = static_cast<double>(std::max<std::uint64_t>(1, rr.makespan_ns));
-    pt.dataflow_ms_per_iteration = makespan / 1e6 / iterations;
-    if (o.model == BalanceModel::dataflow) {
-      std::map<std::string, UnitLoad> units;
-      for (std::size_t i = 0; i < rec.processes.size(); ++i) {
-        double work = static_cast<double>(i < rec.tail_ns.size() ? rec.tail_ns[i] : 0);
-        for (const auto& op : rec.ops[i]) work += static_cast<double>(op.work_ns);
-        const std::string stage = stage_of(rec.processes[i], stages);
-        const std::string unit = stage.empty() ? rec.processes[i] : stage;
-        UnitLoad& u = units[unit];
-        u.unit = unit;
-        u.stage = stage;
-        u.replicas = stage.empty() ? 1 : replicas_in(replicas, stage);
-        u.load = std::max(u.load, work / makespan);
-        u.work += work;
-        u.critical = u.critical.value_or(0.0) + static_cast<double>(rr.critical_ns[i]) / makespan;
-      }
-      for (auto& [n, u] : units) pt.loads.push_back(u);
-    }
-  } else if (o.model == BalanceModel::dataflow) {
-    throw std::runtime_error("the dataflow model needs each run's service record (the measure did not record it)");
-  }
+  const bool dataflow = o.model == BalanceModel::dataflow;
+  if (br.run.service) evaluate_record(*br.run.service, br.iterations, replicas, stages, dataflow, pt);
+  else if (dataflow) throw std::runtime_error("the dataflow model needs each run's service record (the measure did not record it)");
   if (o.model == BalanceModel::desktop) {
     const ProfileReport rep = analyse(br.run.profile, nullptr, o.analysis);
     for (const UnitReport& u : rep.units) {
@@ -99,16 +114,7 @@ BalancePoint evaluate(const BalanceRun& br, const Replicas& replicas, const std:
   } else {
     pt.ms_per_iteration = *pt.dataflow_ms_per_iteration;
   }
-  std::stable_sort(pt.loads.begin(), pt.loads.end(), [](const UnitLoad& a, const UnitLoad& b) { return a.load > b.load; });
-  if (pt.bottleneck.empty() && !pt.loads.empty()) {
-    // The dataflow model: the unit with the most work on the critical path.
-    const UnitLoad* best = &pt.loads.front();
-    for (const UnitLoad& u : pt.loads)
-      if (u.critical.value_or(0) > best->critical.value_or(0)) best = &u;
-    pt.bottleneck = best->unit;
-  }
-  // A stage that is one process (k == 1, or a numbered single core) reports its own name.
-  if (const std::string s = stage_of(pt.bottleneck, stages); !s.empty()) pt.bottleneck = s;
+  rank(pt, stages);
   return pt;
 }
 
@@ -118,10 +124,10 @@ std::size_t cap_of(const std::map<std::string, std::size_t>& m, const std::strin
 }
 
 std::string describe(const BalancePoint& p) {
-  std::string s = fmt(p.ms_per_iteration) + " ms/iteration";
+  std::string s = fmt(p.ms_per_iteration) + " ms/iteration" + (p.predicted ? " predicted" : "");
   if (p.dataflow_ms_per_iteration && std::abs(*p.dataflow_ms_per_iteration - p.ms_per_iteration) > 1e-12)
     s += " (dataflow " + fmt(*p.dataflow_ms_per_iteration) + " ms)";
-  else if (p.dataflow_ms_per_iteration)
+  else if (p.dataflow_ms_per_iteration && !p.predicted)
     s += " (desktop " + fmt(p.wall_ms_per_iteration) + " ms)";
   return s + ", bottleneck '" + p.bottleneck + "'";
 }
@@ -176,23 +182,53 @@ BalanceResult balance(const std::vector<BalanceStage>& stages, const BalanceMeas
   // A design measured `repeat` times: its fastest run (noise on a shared machine only ever
   // slows a run down). Every run's results must agree.
   std::optional<std::uint64_t> hash;
-  auto measured = [&](const Replicas& reps, const std::string& what) {
+  std::optional<ServiceRecord> base_record;  // the dataflow model: the starting point's, every prediction's source
+  int base_iterations = 1;
+  auto measured = [&](const Replicas& reps, const std::string& what, bool keep_record) {
     std::optional<BalancePoint> best;
     for (int k = 0; k < std::max(1, o.repeat); ++k) {
-      const BalanceRun br = measure(reps, record);
+      BalanceRun br = measure(reps, record);
+      ++res.runs;
       if (hash && br.output_hash != *hash)
         throw std::runtime_error(what + " changed the results (output hash " + hex(*hash) + " -> " + hex(br.output_hash) +
                                  "): a replicated stage is not a per-token map, or the graph is not deterministic");
       hash = br.output_hash;
       BalancePoint pt = evaluate(br, reps, stages, o);
-      if (!best || pt.ms_per_iteration < best->ms_per_iteration) best = std::move(pt);
+      if (!best || pt.ms_per_iteration < best->ms_per_iteration) {
+        best = std::move(pt);
+        if (keep_record && br.run.service) {
+          base_record = std::move(*br.run.service);
+          base_iterations = br.iterations;
+        }
+      }
     }
     return *best;
   };
-  res.initial = measured(current, "running the design again");
+  // The dataflow model: a design's point predicted from the starting point's record, each
+  // stage whose count differs rewritten for its new count.
+  auto predicted = [&](const Replicas& reps, const std::string& what) {
+    ServiceRecord rec = *base_record;
+    try {
+      for (const BalanceStage& st : stages) {
+        const std::size_t from = replicas_in(res.initial.replicas, st.name), to = replicas_in(reps, st.name);
+        if (from != to) rec = with_replicas(rec, st.name, st.shape, to);
+      }
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error("cannot predict " + what + " from the record: " + e.what());
+    }
+    BalancePoint pt;
+    pt.replicas = reps;
+    pt.predicted = true;
+    evaluate_record(rec, base_iterations, reps, stages, true, pt);
+    pt.ms_per_iteration = *pt.dataflow_ms_per_iteration;
+    rank(pt, stages);
+    return pt;
+  };
+  const bool predict = o.model == BalanceModel::dataflow;
+  res.initial = measured(current, "running the design again", predict);
   res.output_hash = *hash;
   BalancePoint cur = res.initial;
-  say("start: " + describe(cur));
+  say("start: " + describe(cur) + (predict ? "; every trial is predicted from this run's record" : ""));
 
   int trial = 0;
   for (;;) {
@@ -201,7 +237,7 @@ BalanceResult balance(const std::vector<BalanceStage>& stages, const BalanceMeas
       break;
     }
     if (static_cast<std::size_t>(trial) >= o.max_runs) {
-      res.stop_reason = "run limit reached (" + std::to_string(o.max_runs) + " trial runs)";
+      res.stop_reason = "trial limit reached (" + std::to_string(o.max_runs) + " trials)";
       break;
     }
     // The budget left to a stage: its per-stage cap, and what its kind's total leaves.
@@ -317,7 +353,7 @@ BalanceResult balance(const std::vector<BalanceStage>& stages, const BalanceMeas
       BalanceStep st;
       st.trial = trial;
       st.changes = move;
-      st.point = measured(next, "replicating " + st.label());
+      st.point = predict ? predicted(next, "replicating " + st.label()) : measured(next, "replicating " + st.label(), false);
       st.gain = (cur.ms_per_iteration - st.point.ms_per_iteration) / cur.ms_per_iteration;
       st.accepted = st.gain >= o.min_gain;
       st.note = st.accepted ? "kept" : "dropped: gain " + pct(st.gain) + " < " + fmt(100.0 * o.min_gain) + "%";
@@ -333,7 +369,7 @@ BalanceResult balance(const std::vector<BalanceStage>& stages, const BalanceMeas
     }
     if (!kept) {
       if (static_cast<std::size_t>(trial) >= o.max_runs) {
-        res.stop_reason = "run limit reached (" + std::to_string(o.max_runs) + " trial runs)";
+        res.stop_reason = "trial limit reached (" + std::to_string(o.max_runs) + " trials)";
         break;
       }
       const std::string bn_stage = stage_of(cur.bottleneck, stages);
@@ -350,6 +386,13 @@ BalanceResult balance(const std::vector<BalanceStage>& stages, const BalanceMeas
   }
   res.final = cur;
   say("stop: " + res.stop_reason);
+  // The prediction decided; a real run of the balanced design confirms its results (the same
+  // output hash, or balance() throws) and measures its time.
+  if (predict && res.final.replicas != res.initial.replicas) {
+    res.confirmed = measured(res.final.replicas, "the balanced design", false);
+    say("confirmed: the balanced design ran: " + describe(*res.confirmed) + " (predicted " + fmt(res.final.ms_per_iteration) +
+        " ms), the same output hash");
+  }
   return res;
 }
 
@@ -371,11 +414,12 @@ std::map<std::string, std::pair<std::size_t, std::size_t>> BalanceResult::change
 std::string BalanceResult::to_text() const {
   std::ostringstream o;
   o << "model: " << to_string(model)
-    << (model == BalanceModel::dataflow ? " (every process its own processor, as on the FPGA: each run's service record replayed "
-                                          "with unbounded channels)\n"
-                                        : " (wall time on this machine's threads)\n");
+    << (model == BalanceModel::dataflow ? " (every process its own processor, as on the FPGA: the starting design's service record "
+                                          "replayed with unbounded channels; each trial predicted by rewriting that record for "
+                                          "its replicas; the balanced design run to confirm)\n"
+                                        : " (wall time on this machine's threads, a run per trial)\n");
   o << "a step is kept if it saves at least " << fmt(100.0 * min_gain) << "% of the time per iteration";
-  if (repeat > 1) o << "; each design runs " << repeat << " times, its fastest run counts";
+  if (repeat > 1) o << "; each run is made " << repeat << " times, its fastest counts";
   if (target_ms) o << "; target " << fmt(*target_ms) << " ms per iteration";
   o << "\n\nstart: " << describe(initial) << "\n";
   o << loads_text(initial) << "\n";
@@ -394,7 +438,8 @@ std::string BalanceResult::to_text() const {
         o << "\n";
         continue;
       }
-      o << std::right << std::setw(10) << fmt(s.point.ms_per_iteration) << std::setw(10) << fmt(s.point.wall_ms_per_iteration)
+      o << std::right << std::setw(10) << fmt(s.point.ms_per_iteration) << std::setw(10)
+        << (s.point.predicted ? std::string("-") : fmt(s.point.wall_ms_per_iteration))
         << std::setw(10) << (s.point.dataflow_ms_per_iteration ? fmt(*s.point.dataflow_ms_per_iteration) : std::string("-"))
         << std::setw(9) << pct(-s.gain) << "  " << std::left << std::setw(6) << (s.accepted ? "yes" : "no") << s.point.bottleneck << "\n";
     }
@@ -407,15 +452,20 @@ std::string BalanceResult::to_text() const {
   const auto ch = changes();
   if (ch.empty()) o << "no stage changed\n";
   for (const auto& [n, fr] : ch) o << "  " << n << ": " << fr.first << " -> " << fr.second << " replicas\n";
-  o << "output hash " << hex(output_hash) << " in every run (" << (steps.size() + 1) * static_cast<std::size_t>(repeat)
-    << " runs): the results did not change\n";
+  if (confirmed)
+    o << "confirmed: the balanced design ran at " << fmt(confirmed->ms_per_iteration) << " ms per iteration (predicted "
+      << fmt(final.ms_per_iteration) << " ms; desktop " << fmt(confirmed->wall_ms_per_iteration) << " ms), "
+      << fmt(initial.ms_per_iteration / std::max(1e-12, confirmed->ms_per_iteration), 2) << "x the start\n";
+  o << "output hash " << hex(output_hash) << " in every run (" << runs << (runs == 1 ? " run" : " runs")
+    << "): the results did not change\n";
   return o.str();
 }
 
 std::string BalanceResult::to_json() const {
   using nlohmann::json;
   auto point = [](const BalancePoint& p) {
-    json j{{"ms_per_iteration", p.ms_per_iteration}, {"wall_ms_per_iteration", p.wall_ms_per_iteration}, {"bottleneck", p.bottleneck}};
+    json j{{"ms_per_iteration", p.ms_per_iteration}, {"predicted", p.predicted}, {"bottleneck", p.bottleneck}};
+    j["wall_ms_per_iteration"] = p.predicted ? json(nullptr) : json(p.wall_ms_per_iteration);
     j["dataflow_ms_per_iteration"] = p.dataflow_ms_per_iteration ? json(*p.dataflow_ms_per_iteration) : json(nullptr);
     j["replicas"] = p.replicas;
     json loads = json::array();
@@ -436,6 +486,8 @@ std::string BalanceResult::to_json() const {
   j["target_ms"] = target_ms ? json(*target_ms) : json(nullptr);
   j["initial"] = point(initial);
   j["final"] = point(final);
+  j["confirmed"] = confirmed ? point(*confirmed) : json(nullptr);
+  j["runs"] = runs;
   json st = json::array();
   for (const auto& s : steps)
   {
@@ -451,6 +503,7 @@ std::string BalanceResult::to_json() const {
   j["stop_reason"] = stop_reason;
   j["output_hash"] = hex(output_hash);
   j["speedup"] = initial.ms_per_iteration / std::max(1e-12, final.ms_per_iteration);
+  j["confirmed_speedup"] = confirmed ? json(initial.ms_per_iteration / std::max(1e-12, confirmed->ms_per_iteration)) : json(nullptr);
   return j.dump(2) + "\n";
 }
 

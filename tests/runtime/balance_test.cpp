@@ -1,8 +1,10 @@
 // Stream balancing on a graph whose answer is known: a pipeline source -> a -> b -> c -> sink in
 // which b does three (dataflow) or eight (desktop) times the work of a and c. Balancing must
 // replicate b, and no other stage, keep the results bit-identical, and stop when no step helps;
-// the budget and the target must stop it too. The search logic itself is also checked on a
-// timing-free measure (a model of the pipeline's time) so the rules are tested exactly.
+// a balanced pipeline must be left alone; the budget and the target must stop it too. The
+// pipelines run in virtual time, so every figure is the arithmetic's and the answers are exact
+// on any machine; one run on the wall clock checks only what load cannot change. The search
+// rules are also checked on a timing-free measure (a model of the pipeline's time).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -19,8 +21,7 @@ namespace {
 
 using std::chrono::microseconds;
 
-// Spins until this thread has had `d` of CPU time: a fixed amount of work however often the
-// machine preempts the thread (the dataflow model measures work as thread CPU time).
+// Spins until this thread has had `d` of CPU time, in a stretch that must not suspend.
 void spin_cpu_for(std::chrono::nanoseconds d) {
   auto cpu_ns = [] {
     timespec ts{};
@@ -32,39 +33,21 @@ void spin_cpu_for(std::chrono::nanoseconds d) {
   }
 }
 
-struct CpuWork : Process {
-  In<std::int64_t> in{this, "in"};
-  Out<std::int64_t> out{this, "out"};
-  std::chrono::nanoseconds per_token;
-  bool cpu;
-  CpuWork(std::chrono::nanoseconds cost, bool cpu_time) : per_token(cost), cpu(cpu_time) {}
-  std::string kind() const override { return "work"; }
-  Task run() override {
-    while (auto v = co_await in.read()) {
-      if (cpu)
-        spin_cpu_for(per_token);
-      else
-        spin_for(per_token);
-      std::int64_t x = *v;
-      co_await out.write(std::move(x));
-    }
-  }
-};
-
 struct Pipeline {
   microseconds a, b, c;
   std::int64_t tokens = 300;
-  ExecutorKind executor = ExecutorKind::tbb;
-  int threads = 2;
-  bool cpu_work = true;  // the dataflow model: fixed CPU work; the desktop model: fixed wall time
+  ExecutorKind executor = ExecutorKind::sequential;
+  int threads = 1;
+  ClockKind clock = ClockKind::virtual_time;
+  int virtual_cores = 0;  // 0: every process its own processor
 
   BalanceRun operator()(const Replicas& reps, bool record) const {
     GraphBuilder g("pipeline");
     std::vector<std::int64_t> got;
     auto& src = g.add<Counter<>>("source", tokens);
-    auto ra = replicate<CpuWork>(g, "a", reps.at("a"), 4, a, cpu_work);
-    auto rb = replicate<CpuWork>(g, "b", reps.at("b"), 4, b, cpu_work);
-    auto rc = replicate<CpuWork>(g, "c", reps.at("c"), 4, c, cpu_work);
+    auto ra = replicate<Work>(g, "a", reps.at("a"), 4, std::chrono::nanoseconds(a));
+    auto rb = replicate<Work>(g, "b", reps.at("b"), 4, std::chrono::nanoseconds(b));
+    auto rc = replicate<Work>(g, "c", reps.at("c"), 4, std::chrono::nanoseconds(c));
     auto& dst = g.add<Collector<>>("sink", &got);
     g.connect(src.out, ra.in, 4);
     g.connect(ra.out, rb.in, 4);
@@ -74,6 +57,8 @@ struct Pipeline {
     RunOptions o;
     o.executor = executor;
     o.threads = threads;
+    o.clock = clock;
+    o.virtual_cores = virtual_cores;
     o.record_service = record;
     BalanceRun br;
     br.run = run(graph, o);
@@ -139,13 +124,10 @@ TEST(Balance, StageOfNamesReplicasAndGlue) {
 }
 
 // The dataflow model (every process its own processor, the run's record replayed): b's load is
-// three times the others', so one step takes it to 3 replicas; then no step helps.
+// three times the others', so one step takes it to exactly 3 replicas; then a, b and c are
+// level, a balanced group, and nothing else is replicated. Every trial is predicted from the
+// first run's record; the balanced design's one real run gives the predicted time exactly.
 TEST(Balance, DataflowReplicatesTheSlowStageAndNoOther) {
-#if defined(__SANITIZE_THREAD__)
-  // ThreadSanitizer adds microseconds of its own to every channel operation, which the record
-  // counts as the stages' work: a and c stop being light. The Release and ASan builds run this.
-  GTEST_SKIP() << "recorded work is ThreadSanitizer's instrumentation under TSan";
-#endif
   const Pipeline pipe{microseconds(20), microseconds(60), microseconds(20)};
   BalanceOptions o;
   o.model = BalanceModel::dataflow;
@@ -154,62 +136,113 @@ TEST(Balance, DataflowReplicatesTheSlowStageAndNoOther) {
   const BalanceResult r = balance(abc(), pipe, o);
   SCOPED_TRACE(r.to_text());
   EXPECT_EQ(r.initial.bottleneck, "b");
+  EXPECT_FALSE(r.initial.predicted);
   EXPECT_EQ(r.final.replicas.at("a"), 1u);
+  EXPECT_EQ(r.final.replicas.at("b"), 3u);
   EXPECT_EQ(r.final.replicas.at("c"), 1u);
-  EXPECT_GE(r.final.replicas.at("b"), 3u);
-  ASSERT_FALSE(r.steps.empty());
-  ASSERT_EQ(r.steps.front().changes.size(), 1u);
-  EXPECT_EQ(r.steps.front().changes.front().stage, "b");
-  EXPECT_TRUE(r.steps.front().accepted);
-  for (const auto& s : r.steps)
-    if (s.changes.size() != 1 || s.changes.front().stage != "b") {
-      EXPECT_FALSE(s.accepted) << s.label();
-    }
-  // 60 us -> 20 us per token at the bottleneck.
-  EXPECT_LT(r.final.ms_per_iteration, 0.55 * r.initial.ms_per_iteration);
-  // Then a, b and c are level: either every further move fails or the three are seen as one
-  // balanced group.
-  EXPECT_TRUE(r.stop_reason.find("no step helps") != std::string::npos || r.stop_reason.find("balanced") == 0) << r.stop_reason;
-  ASSERT_TRUE(r.initial.dataflow_ms_per_iteration.has_value());
+  ASSERT_EQ(r.steps.size(), 1u);
+  EXPECT_EQ(r.steps[0].label(), "b 1->3");
+  EXPECT_TRUE(r.steps[0].accepted);
+  EXPECT_TRUE(r.steps[0].point.predicted);
+  // 300 tokens: 60 us each at the bottleneck, then 20 us (plus the pipeline's fill).
+  EXPECT_DOUBLE_EQ(r.initial.ms_per_iteration, (20 + 300 * 60 + 20) / 1e3);
+  EXPECT_DOUBLE_EQ(r.final.ms_per_iteration, (20 + 300 * 20 + 40 + 20) / 1e3);
+  EXPECT_EQ(r.stop_reason.find("balanced"), 0u) << r.stop_reason;
+  ASSERT_TRUE(r.confirmed);
+  EXPECT_FALSE(r.confirmed->predicted);
+  EXPECT_DOUBLE_EQ(r.confirmed->ms_per_iteration, r.final.ms_per_iteration);
+  EXPECT_EQ(r.runs, 2);  // the start and the confirmation: no trial ran the graph
   const auto ch = r.changes();
   ASSERT_EQ(ch.size(), 1u);
   EXPECT_EQ(ch.begin()->first, "b");
   const auto j = nlohmann::json::parse(r.to_json());
   EXPECT_EQ(j["schema"], "mcpl.balance/1");
   EXPECT_EQ(j["changes"].size(), 1u);
-  EXPECT_EQ(j["final"]["replicas"]["b"], r.final.replicas.at("b"));
+  EXPECT_EQ(j["final"]["replicas"]["b"], 3u);
+  EXPECT_TRUE(j["final"]["predicted"].get<bool>());
+  EXPECT_TRUE(j["final"]["wall_ms_per_iteration"].is_null());
+  EXPECT_DOUBLE_EQ(j["confirmed"]["ms_per_iteration"].get<double>(), r.final.ms_per_iteration);
+  EXPECT_EQ(j["runs"], 2);
 }
 
-// The desktop model on 2 threads: b alone bounds the run (80 us per token against 50 us of
-// work per thread); with 2 replicas the threads bound it; a third replica, or a or c, cannot
-// help on 2 cores. Timing-dependent: skipped when the machine does not give the run its cores.
-TEST(Balance, DesktopReplicatesTheSlowStageUpToTheThreads) {
-#if defined(__SANITIZE_THREAD__)
-  GTEST_SKIP() << "wall-time balancing is not measured under ThreadSanitizer";
-#endif
+// A balanced pipeline is never replicated further: no trial, no change, one run.
+TEST(Balance, ABalancedPipelineIsLeftAlone) {
+  const Pipeline pipe{microseconds(20), microseconds(20), microseconds(20)};
+  BalanceOptions o;
+  o.model = BalanceModel::dataflow;
+  o.budget.per_stage["work"] = 8;
+  const BalanceResult r = balance(abc(), pipe, o);
+  SCOPED_TRACE(r.to_text());
+  EXPECT_TRUE(r.changes().empty());
+  EXPECT_TRUE(r.steps.empty());
+  EXPECT_EQ(r.stop_reason.find("balanced"), 0u) << r.stop_reason;
+  EXPECT_FALSE(r.confirmed);
+  EXPECT_EQ(r.runs, 1);
+}
+
+// Two slow stages of different loads and a target: b (60 us) first, to 2 replicas (30 us, the
+// next load within the tie), then c to 2 (20 us), b to 3 (20 us); then b and c together, to 6
+// and 4, where every stage takes 10 us a token; a never moves.
+TEST(Balance, DataflowTakesEachStageToItsOwnCount) {
+  const Pipeline pipe{microseconds(10), microseconds(60), microseconds(40)};
+  BalanceOptions o;
+  o.model = BalanceModel::dataflow;
+  o.budget.per_stage["work"] = 8;
+  // Every stage at 10 us a token: the last token leaves a at 3 ms, b and c take 100 us more.
+  o.target_ms = 3.2;
+  const BalanceResult r = balance(abc(), pipe, o);
+  SCOPED_TRACE(r.to_text());
+  EXPECT_EQ(r.final.replicas.at("a"), 1u);
+  EXPECT_EQ(r.final.replicas.at("b"), 6u);
+  EXPECT_EQ(r.final.replicas.at("c"), 4u);
+  EXPECT_NE(r.stop_reason.find("target met"), std::string::npos) << r.stop_reason;
+  ASSERT_TRUE(r.confirmed);
+  EXPECT_DOUBLE_EQ(r.confirmed->ms_per_iteration, r.final.ms_per_iteration);
+}
+
+// The same pipeline on the wall clock and oneTBB's threads, where the record is this machine's
+// CPU time: only what load cannot change is checked — b (three times the work) is the
+// bottleneck and the first stage replicated, the balanced design gives the same results, and
+// a run of it confirms the prediction (its time is printed, not judged).
+TEST(Balance, OnTheWallClockTheSlowStageIsReplicatedFirst) {
+  Pipeline pipe{microseconds(20), microseconds(60), microseconds(20)};
+  pipe.executor = ExecutorKind::tbb;
+  pipe.threads = 2;
+  pipe.clock = ClockKind::wall;
+  pipe.tokens = 200;
+  BalanceOptions o;
+  o.model = BalanceModel::dataflow;
+  o.budget.per_stage["work"] = 8;
+  o.min_gain = 0.1;
+  const BalanceResult r = balance(abc(), pipe, o);
+  SCOPED_TRACE(r.to_text());
+  EXPECT_EQ(r.initial.bottleneck, "b");
+  ASSERT_FALSE(r.steps.empty());
+  EXPECT_EQ(r.steps.front().changes.front().stage, "b");
+  EXPECT_GE(r.final.replicas.at("b"), 2u);
+  ASSERT_TRUE(r.confirmed);
+}
+
+// The desktop model on 2 cores (simulated: virtual time, two virtual cores): b alone bounds the
+// run (80 us per token against 50 us of work per core); with 2 replicas the cores bound it; a
+// third replica, or a or c, cannot help on 2 cores. Exact: the same answer on any machine.
+TEST(Balance, DesktopReplicatesTheSlowStageUpToTheCores) {
   Pipeline pipe{microseconds(10), microseconds(80), microseconds(10)};
-  pipe.cpu_work = false;
+  pipe.virtual_cores = 2;
   BalanceOptions o;
   o.model = BalanceModel::desktop;
   o.budget.per_stage["work"] = 6;
   o.min_gain = 0.15;
-  std::string why;
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    const BalanceResult r = balance(abc(), pipe, o);
-    const double wall_s = r.final.wall_ms_per_iteration * 1e-3;
-    std::ostringstream w;
-    if (r.final.replicas.at("b") < 2) w << "b has " << r.final.replicas.at("b") << " replicas; ";
-    if (r.final.replicas.at("a") != 1 || r.final.replicas.at("c") != 1) w << "a or c was replicated; ";
-    if (r.final.ms_per_iteration > 0.8 * r.initial.ms_per_iteration) w << "no speed-up; ";
-    why = w.str();
-    if (why.empty()) return;
-    // The balanced run needs both cores; a run that got less measured the machine.
-    const double need = 100 * 300e-6 / 2;  // (10 + 80 + 10) us x 300 tokens over 2 threads
-    if (wall_s < 1.2 * need) break;         // the machine gave the cores: a real failure
-    why += "(machine busy: the balanced run took " + std::to_string(wall_s) + " s, " + std::to_string(need) + " s on 2 free cores)";
-    if (attempt == 2) GTEST_SKIP() << why << "\n" << r.to_text();
-  }
-  ADD_FAILURE() << why;
+  const BalanceResult r = balance(abc(), pipe, o);
+  SCOPED_TRACE(r.to_text());
+  EXPECT_EQ(r.initial.bottleneck, "b");
+  EXPECT_EQ(r.final.replicas.at("b"), 2u);
+  EXPECT_EQ(r.final.replicas.at("a"), 1u);
+  EXPECT_EQ(r.final.replicas.at("c"), 1u);
+  EXPECT_LT(r.final.ms_per_iteration, 0.7 * r.initial.ms_per_iteration);
+  EXPECT_GE(r.final.ms_per_iteration, 300 * 100e-3 / 2);  // the cores' bound: 100 us of work a token on 2
+  EXPECT_NE(r.stop_reason.find("no step helps"), std::string::npos) << r.stop_reason;
+  EXPECT_FALSE(r.confirmed);  // the desktop model runs every trial
 }
 
 // The search rules on a timing-free measure: a model of the pipeline's time (the slowest
@@ -314,7 +347,7 @@ TEST(Balance, RepeatKeepsTheFastestRun) {
   EXPECT_DOUBLE_EQ(r.initial.ms_per_iteration, 4.0);
   EXPECT_DOUBLE_EQ(r.final.ms_per_iteration, 2.0);
   EXPECT_EQ(calls % 2, 0);
-  EXPECT_NE(r.to_text().find("runs 2 times"), std::string::npos);
+  EXPECT_NE(r.to_text().find("each run is made 2 times"), std::string::npos);
 }
 
 TEST(Balance, ChangedResultsAreAnError) {

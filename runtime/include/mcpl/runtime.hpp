@@ -8,6 +8,7 @@
 #include "mcpl/runtime/fifo_sizing.hpp"
 #include "mcpl/runtime/graph.hpp"
 #include "mcpl/runtime/process.hpp"
+#include "mcpl/runtime/record_replicas.hpp"
 #include "mcpl/runtime/profile.hpp"
 #include "mcpl/runtime/replicate.hpp"
 #include "mcpl/runtime/rng.hpp"

@@ -1,29 +1,36 @@
 #pragma once
-// Stream balancing: find the bottleneck, replicate it, run again, and repeat until the time per
-// iteration meets a target, the budget is spent, or no step helps. Generic over any graph whose
+// Stream balancing: find the bottleneck, replicate it, and repeat until the time per iteration
+// meets a target, the budget is spent, or no step helps. Generic over any graph whose
 // replicable stages the caller names and can rebuild at any replica count (replicate() makes
 // such stages; a stage's replicas are "name/0".."name/k-1", or "name" alone when k == 1).
 //
 // Two models of time, because a desktop and an FPGA disagree about what replication buys:
-//   desktop   the measured wall time on this machine's threads; the bottleneck is analyse()'s.
-//             Replicas beyond the thread count cannot help here.
-//   dataflow  every process its own processor, as in the hardware: the run's service record
-//             (RunOptions::record_service) replayed with unbounded channels (fifo_sizing.hpp):
-//             balancing matches rates, and the depths that keep the balanced rates are FIFO
-//             sizing's to find (shallow FIFOs between equal rates stall on jitter, which more
-//             replicas would only paper over).
-//             A unit's load is its busiest member's work over the replayed makespan; the
-//             bottleneck is the unit with the most work on the replay's critical path.
+//   dataflow  every process its own processor, as in the hardware. The design is run once,
+//             recording every process's work (RunOptions::record_service), and every decision
+//             is taken on that record: the effect of a move is predicted by rewriting the record
+//             for the new replica counts (record_replicas.hpp: each token's work goes to the
+//             replica that would take it) and replaying it with unbounded channels
+//             (fifo_sizing.hpp). Balancing matches rates; the depths that keep the balanced
+//             rates are FIFO sizing's to find. A unit's load is its busiest member's work over
+//             the replayed makespan; the bottleneck is the unit with the most work on the
+//             replay's critical path. The balanced design is then run for real: that run
+//             confirms its output hash and measures its time (BalanceResult::confirmed), it does
+//             not decide. The same record always gives the same design, and a record measured on a
+//             busy machine (in thread CPU time) differs from a quiet one's by a few percent of
+//             each stage's work, far less than the steps it decides between.
+//   desktop   the measured wall time on this machine's threads, one run per trial; the
+//             bottleneck is analyse()'s. Replicas beyond the thread count cannot help here. Its
+//             decisions are only as steady as the machine (run it in virtual time, with
+//             RunOptions::virtual_cores, for a machine-independent answer).
 // A step replicates the bottleneck stage — dataflow: the replicable stage with the most work
 // on the critical path, taken to enough replicas to bring its load down to the next unit's,
 // within `tie` (at least one more); desktop: analyse()'s bottleneck, one more replica. Units tied with it
 // (within `tie` of its load) bound the run with it, so the first move tried replicates the
 // whole tied group; then single stages (by critical-path work, then load). A move is kept if
-// it shortens the time per iteration by
-// at least min_gain; otherwise the next is tried, up to `candidates` per step. Each design is
-// run `repeat` times and its fastest run counts (a shared machine only ever slows a run).
-// Every run must give the same output hash: replication changes speed, never results, and
-// balance() throws if it does not.
+// it shortens the time per iteration by at least min_gain; otherwise the next is tried, up to
+// `candidates` per step. Each run is made `repeat` times and its fastest counts (a shared
+// machine only ever slows a run). Every run must give the same output hash: replication
+// changes speed, never results, and balance() throws if it does not.
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -33,6 +40,7 @@
 
 #include "mcpl/runtime/analysis.hpp"
 #include "mcpl/runtime/executor.hpp"
+#include "mcpl/runtime/record_replicas.hpp"
 
 namespace mcpl {
 
@@ -44,6 +52,7 @@ struct BalanceStage {
   std::string name;  // as the graph names it
   std::string kind;  // the budget it draws on, e.g. "raster_core"
   std::size_t replicas = 1;
+  StageShape shape = StageShape::round_robin;  // how its replicas share the work (record_replicas.hpp)
 };
 
 struct BalanceBudget {
@@ -75,7 +84,7 @@ struct BalanceOptions {
   // design is balanced (without a target, balance stops there).
   double tie = 0.1;
   std::size_t max_runs = 64;        // trials at most (the starting point not counted)
-  int repeat = 1;                   // runs per design; its fastest counts
+  int repeat = 1;                   // runs per measured design; its fastest counts
   AnalysisOptions analysis;
 };
 
@@ -90,11 +99,12 @@ struct UnitLoad {
   std::optional<double> critical;
 };
 
-// One measured design: the starting point or a trial.
+// One design: the starting point, a trial, or the confirmation run.
 struct BalancePoint {
   Replicas replicas;
+  bool predicted = false;       // from the starting point's record (dataflow), not run
   double ms_per_iteration = 0;  // in the model's time
-  double wall_ms_per_iteration = 0;
+  double wall_ms_per_iteration = 0;  // 0 when predicted
   std::optional<double> dataflow_ms_per_iteration;  // when the run was recorded
   std::string bottleneck;                           // the unit
   std::vector<UnitLoad> loads;                      // largest first
@@ -122,9 +132,12 @@ struct BalanceResult {
   std::optional<double> target_ms;
   std::vector<BalanceStage> stages;  // as given
   BalancePoint initial, final;
+  // The dataflow model: the balanced design as it ran (when it differs from the start).
+  std::optional<BalancePoint> confirmed;
   std::vector<BalanceStep> steps;
   std::string stop_reason;
   std::uint64_t output_hash = 0;
+  int runs = 0;  // of the graph, in all
 
   // The stages whose replicas changed: name -> (from, to).
   std::map<std::string, std::pair<std::size_t, std::size_t>> changes() const;
