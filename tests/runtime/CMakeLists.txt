@@ -4,7 +4,8 @@ mcpl_test(runtime_tests
   determinism_test.cpp
   deadlock_test.cpp
   failure_test.cpp
-  virtual_time_test.cpp)
+  virtual_time_test.cpp
+  record_replicas_test.cpp)
 target_link_libraries(runtime_tests PRIVATE mcpl::runtime)
 
 # The profile tests check stall shares against a known rate mismatch: they run alone.
