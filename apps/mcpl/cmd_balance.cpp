@@ -1,6 +1,8 @@
 // mcpl balance: replicate a pose-estimation design's bottleneck stage (raster cores, pairwise
-// cores), run again, and repeat until the target is met, the budget is spent or no step helps
-// (runtime/include/mcpl/runtime/balance.hpp); print each step and write the balanced synth.yaml.
+// cores) and repeat until the target is met, the budget is spent or no step helps
+// (runtime/include/mcpl/runtime/balance.hpp: the dataflow model predicts every trial from one
+// recorded run and runs the balanced design to confirm it; the desktop model runs each trial);
+// print each step and write the balanced synth.yaml.
 #include <unistd.h>
 
 #include <algorithm>
@@ -22,7 +24,7 @@ namespace mcpl::cli {
 
 namespace {
 struct BalanceCli : DesignArgs {
-  std::string out, model = "dataflow";
+  std::string out, model = "dataflow", work = "declared";
   std::string budget = "raster_cores=16,pairwise_cores=4";
   double target_ms = 0;
   double min_gain = 0.03;
@@ -154,7 +156,7 @@ int run_balance(const BalanceCli& c) {
   std::vector<BalanceStage> stages;
   std::map<std::string, int> synth_wide;  // stage -> the synth.yaml-wide count it falls back to
   for (const auto& s : rstages) {
-    stages.push_back({s.name, s.kind, static_cast<std::size_t>(s.replicas)});
+    stages.push_back({s.name, s.kind, static_cast<std::size_t>(s.replicas), s.split ? StageShape::split : StageShape::round_robin});
     synth_wide[s.name] = s.synth_wide;
   }
   const std::string algo = pose::to_string(p.design.synth.algorithm);
@@ -176,6 +178,7 @@ int run_balance(const BalanceCli& c) {
     p.design.synth.replicas = replicas_for(reps);
     pose::GraphOptions go = c.graph_options();
     go.run.record_service = record;
+    go.run.service_clock = c.work == "cpu" ? RunOptions::ServiceClock::thread_cpu : RunOptions::ServiceClock::declared;
     ++runs;
     if (!c.quiet && tty) std::cerr << "mcpl: run " << runs << " ...\r" << std::flush;  // overwritten by the next line
     pose::EstimateResult r = pose::estimate_graph(p, go, {});
@@ -220,8 +223,9 @@ int run_balance(const BalanceCli& c) {
 void add_balance(CLI::App& app, Command& selected) {
   auto c = std::make_shared<BalanceCli>();
   CLI::App* s = app.add_subcommand("balance",
-                                   "Balance a pose-estimation design: replicate its bottleneck stage, run again, repeat until the "
-                                   "target, the budget or no gain; write the balanced synth.yaml and the steps");
+                                   "Balance a pose-estimation design: replicate its bottleneck stage, repeat until the target, the "
+                                   "budget or no gain (dataflow: every trial predicted from one recorded run, the result run to "
+                                   "confirm); write the balanced synth.yaml and the steps");
   add_design_options(s, *c);
   s->add_option("--out", c->out, "Folder for synth.yaml (balanced), balance.txt/json/svg, graph.dot/svg")->required();
   s->add_option("--budget", c->budget,
@@ -230,9 +234,14 @@ void add_balance(CLI::App& app, Command& selected) {
       ->capture_default_str();
   s->add_option("--target-ms", c->target_ms, "Stop when the time per iteration is at most this")->check(CLI::PositiveNumber);
   s->add_option("--model", c->model,
-                "dataflow: every process its own processor, as on the FPGA (each run's record replayed); desktop: wall time on "
-                "this machine's threads")
+                "dataflow: every process its own processor, as on the FPGA (trials predicted from one run's record, replayed); "
+                "desktop: wall time on this machine's threads (a run per trial)")
       ->check(CLI::IsMember({"dataflow", "desktop"}))
+      ->capture_default_str();
+  s->add_option("--work", c->work,
+                "What the dataflow model's record counts as work: declared (the raster and pairwise cores' cost models, "
+                "the same on any machine and load; the other processes' CPU time) or cpu (every process's thread CPU time)")
+      ->check(CLI::IsMember({"declared", "cpu"}))
       ->capture_default_str();
   s->add_option("--min-gain", c->min_gain, "A step is kept if it saves at least this share of the time per iteration")
       ->check(CLI::Range(0.0, 0.9))
@@ -240,11 +249,11 @@ void add_balance(CLI::App& app, Command& selected) {
   s->add_option("--iterations", c->iterations, "Iterations per run (the design's own count is for accuracy, not needed here)")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  s->add_option("--repeat", c->repeat, "Runs per design; its fastest counts (a busy machine only slows runs down)")
+  s->add_option("--repeat", c->repeat, "Runs per measured design; its fastest counts (a busy machine only slows runs down)")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
   s->add_option("--candidates", c->candidates, "Moves (a stage, or a group of tied stages) tried per step before giving up")->check(CLI::Range(1, 100))->capture_default_str();
-  s->add_option("--max-runs", c->max_runs, "Trials at most (each runs --repeat times)")->check(CLI::Range(1, 10000))->capture_default_str();
+  s->add_option("--max-runs", c->max_runs, "Trials at most (desktop: each runs --repeat times; dataflow: each is a replay)")->check(CLI::Range(1, 10000))->capture_default_str();
   s->callback([c, &selected] { selected = [c] { return run_balance(*c); }; });
 }
 

@@ -93,7 +93,7 @@ void ServiceLog::op(Ticks now, int channel, std::uint8_t kind) noexcept {
     return;
   }
   const Ticks t = clock(now);
-  ops.push_back({acc + stretch(t), static_cast<std::int32_t>(channel), kind});
+  ops.push_back({take_work(acc + stretch(t)), static_cast<std::int32_t>(channel), kind});
   acc = 0;
   mark = t;
 }

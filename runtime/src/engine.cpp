@@ -39,7 +39,8 @@ RunResult Engine::run() {
   if (options_.record_service) {
     service_logs_ = std::vector<ServiceLog>(n);
     // Virtual time records its own clock: the declared work, exactly.
-    const bool cpu = options_.service_clock == RunOptions::ServiceClock::thread_cpu && !ctx_.virtual_time;
+    const bool declared = options_.service_clock == RunOptions::ServiceClock::declared && !ctx_.virtual_time;
+    const bool cpu = (options_.service_clock == RunOptions::ServiceClock::thread_cpu || declared) && !ctx_.virtual_time;
     Ticks cost = 0;
     if (cpu) {  // the least of a few back-to-back reads: the clock's own share of a stretch
       cost = ~Ticks{0};
@@ -53,6 +54,7 @@ RunResult Engine::run() {
       l.truncated = &service_truncated_;
       l.cap = options_.service_op_cap;
       l.cpu_clock = cpu;
+      l.declared_mode = declared;
       l.clock_cost = cost;
     }
     ctx_.service = service_logs_.data();
@@ -458,7 +460,7 @@ ServiceRecord Engine::make_service(bool completed) const {
     const auto op_ns = [&](Ticks t) { return l.cpu_clock ? static_cast<std::uint64_t>(t) : ns(t); };
     for (const auto& o : l.ops) ops.push_back({op_ns(o.work), o.channel, static_cast<ServiceRecord::OpKind>(o.kind)});
     r.ops.push_back(std::move(ops));
-    r.tail_ns.push_back(op_ns(l.acc));
+    r.tail_ns.push_back(l.declared_mode ? l.declared : op_ns(l.acc));
   }
   return r;
 }

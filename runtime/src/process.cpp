@@ -1,5 +1,7 @@
 #include "mcpl/runtime/process.hpp"
 
+#include <algorithm>
+
 namespace mcpl {
 
 PortBase::PortBase(Process* owner, std::string name, bool is_input, std::type_index type, std::string type_name)
@@ -24,6 +26,13 @@ bool Process::WorkAwaiter::await_ready() {
   while (detail::ServiceLog::thread_cpu_ns() < until) {
   }
   return true;
+}
+
+void Process::declare_work(std::chrono::nanoseconds d) noexcept {
+  if (ctx_ == nullptr || ctx_->service == nullptr) return;
+  detail::ServiceLog& log = ctx_->service[static_cast<std::size_t>(index_)];
+  if (!log.declared_mode) return;
+  log.declared += static_cast<Ticks>(std::max<std::int64_t>(0, d.count()));
 }
 
 Task FnProcess::run() { return body_(); }

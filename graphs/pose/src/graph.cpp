@@ -158,6 +158,13 @@ class NeighbourFetch final : public Process {
   const Problem& p_;
 };
 
+// The pairwise core's work as its cost model prices it (the service record's `declared` clock):
+// a constant per job and a price per psi evaluation, fitted to its measured CPU time on the
+// clamp (15,360 jobs of 128 and 256 pairs: 17.5 and 32.1 us; docs/profiling.md).
+std::chrono::nanoseconds pairwise_work(std::size_t pairs) {
+  return std::chrono::nanoseconds(2'900 + static_cast<std::int64_t>(114.2 * static_cast<double>(pairs)));
+}
+
 // One pairwise-potential core: w_ut^(j) psi(mu_ts, mu_ut^(j)) over its partition of j.
 class PairwiseCore final : public Process {
  public:
@@ -172,13 +179,16 @@ class PairwiseCore final : public Process {
     while (auto job = co_await in.read()) {
       PairTerms t;
       t.index = job->index;
+      std::size_t pairs = 0;
       for (const auto& m : *job->neighbours) {
         const std::size_t n = m->particles.size();
         const nbp::Partition part = nbp::partition(n, static_cast<std::size_t>(core_), static_cast<std::size_t>(cores_));
         slots.assign(n, 0.0);
         nbp::pairwise_core<double>(s.joint, s.s_is_parent, job->mu, m->particles, m->weights, part, pw.rotation_weight, pw.beta, slots);
         t.terms.insert(t.terms.end(), slots.begin() + static_cast<std::ptrdiff_t>(part.begin), slots.begin() + static_cast<std::ptrdiff_t>(part.end));
+        pairs += part.end - part.begin;
       }
+      declare_work(pairwise_work(pairs));
       co_await out.write(std::move(t));
     }
   }

@@ -288,7 +288,8 @@ std::vector<ReplicableStage> replicable_stages(const Problem& p) {
     const int pairwise = std::max(1, sy.pairwise_cores);
     out.push_back({s.name + "/belief_unary", "raster_core", "raster_cores", sy.raster_cores, sy.raster_cores});
     if (s.pairwise) out.push_back({s.name + "/message_unary", "raster_core", "raster_cores", sy.raster_cores, sy.raster_cores});
-    if (!s.neighbours.empty()) out.push_back({s.name + "/pairwise_core", "pairwise_core", "pairwise_cores", pairwise, pairwise});
+    if (!s.neighbours.empty())
+      out.push_back({s.name + "/pairwise_core", "pairwise_core", "pairwise_cores", pairwise, pairwise, /*split=*/true});
   }
   for (ReplicableStage& st : out) st.replicas = stage_replicas(p, st.name, st.synth_wide);
   return out;

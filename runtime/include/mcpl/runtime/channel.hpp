@@ -87,12 +87,21 @@ struct alignas(64) ServiceLog {
   Ticks mark = 0;  // start of the current stretch of work
   Ticks acc = 0;   // work since the last operation in earlier slices
   bool cpu_clock = false;
+  bool declared_mode = false;  // ServiceClock::declared: the process's declarations count
+  Ticks declared = 0;          // declared since the last operation (ns)
   Ticks clock_cost = 0;  // what one read of the CPU clock adds to a measured stretch
   bool full = false;
   std::atomic<std::size_t>* used = nullptr;  // shared budget of operations
   std::atomic<bool>* truncated = nullptr;
   std::size_t cap = 0;
   void op(Ticks now, int channel, std::uint8_t kind) noexcept;
+  // The work since the last operation: what was declared (declared_mode), else the clock's
+  // stretches; resets.
+  Ticks take_work(Ticks measured) noexcept {
+    const Ticks w = declared_mode ? declared : measured;
+    declared = 0;
+    return w;
+  }
   // The clock the stretches are measured with: `now` (ticks), or the thread's CPU time.
   Ticks clock(Ticks now) const noexcept { return cpu_clock ? thread_cpu_ns() : now; }
   // A stretch from mark to t, less the clock's own cost.

@@ -54,7 +54,11 @@ struct RunOptions {
   // the process (CLOCK_THREAD_CPUTIME_ID, ~0.2 us a read, its own cost subtracted): time the
   // operating system gave another program is not the process's work, which is what a replay
   // needs on a shared machine. wall: the cycle counter, cheaper, but preemption counts as work.
-  enum class ServiceClock { thread_cpu, wall };
+  // declared: only the work processes declare (Process::declare_work: a kernel's count of what
+  // it did, priced by its cost model), the same on every machine and under any load; a process
+  // without a cost model is free, as a streaming unit at a token a cycle is next to the kernels.
+  // (In virtual time the record is the virtual clock's, whatever this says.)
+  enum class ServiceClock { thread_cpu, wall, declared };
   ServiceClock service_clock = ServiceClock::thread_cpu;
 };
 

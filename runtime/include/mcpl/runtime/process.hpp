@@ -132,6 +132,13 @@ class Process {
   };
   [[nodiscard]] WorkAwaiter work_for(std::chrono::nanoseconds d) noexcept { return WorkAwaiter{this, d}; }
 
+  // The work a kernel just did, priced by its cost model (its own count of what it did: the
+  // vertices, triangles and fragments of a raster core), for the service record's `declared`
+  // clock (RunOptions::service_clock): the same on every machine and under any load, where a
+  // clock measures the machine too. Does not take time or change the schedule; one test when
+  // the run records nothing.
+  void declare_work(std::chrono::nanoseconds d) noexcept;
+
   // Used by the awaiters of the ports.
   void suspend_on(std::coroutine_handle<> h, ChannelBase* ch, WaitKind kind) noexcept {
     resume_point_ = h;

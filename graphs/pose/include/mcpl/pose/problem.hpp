@@ -96,6 +96,9 @@ struct ReplicableStage {
   std::string name, kind, synth_key;
   int synth_wide = 1;
   int replicas = 1;
+  // The pairwise cores each take every job and do 1/P of it (split); the raster cores take
+  // the particles in turn (replicate()'s round robin).
+  bool split = false;
 };
 // "<stream>/belief_unary" and "<stream>/message_unary" (raster cores), "<stream>/pairwise_core"
 // (pairwise cores), with synth.yaml's per-stage replicas applied.

@@ -36,6 +36,10 @@ struct RasterCounts {
   std::uint32_t overlap_inliers = 0;  // ... of those, inliers
   std::uint32_t overlap_missing = 0;  // ... of those, with no observed depth
   Window window;               // the window the core used (clipped to the image)
+  // What the core did, for its cost model (raster::raster_work): the triangles it rasterised
+  // (those that can cover a pixel of the window) and the fragments it shaded (overdraw included).
+  std::uint32_t triangles = 0;
+  std::uint32_t fragments = 0;
 };
 
 namespace detail {
@@ -149,7 +153,9 @@ RasterCounts raster_core(const Intrinsics<S>& k, std::span<const Vertex3<S>> ver
   const std::size_t stride = static_cast<std::size_t>(obs.width);
   const double thr = static_cast<double>(threshold);
   std::uint32_t rendered = 0, inliers = 0, occluded = 0, missing = 0, overlap = 0, overlap_inliers = 0, overlap_missing = 0;
+  std::uint32_t fragments = 0;
   auto frag = [&](int u, int vv, S z) {
+    ++fragments;
     const std::size_t cell = static_cast<std::size_t>((vv - win.y0) * w + (u - win.x0));
     if (stamp[cell] == gen) {
       if (!(z < zbuf[cell])) return;  // behind what the cell already holds
@@ -232,6 +238,8 @@ RasterCounts raster_core(const Intrinsics<S>& k, std::span<const Vertex3<S>> ver
   c.overlap = overlap;
   c.overlap_inliers = overlap_inliers;
   c.overlap_missing = overlap_missing;
+  c.triangles = static_cast<std::uint32_t>(n);
+  c.fragments = fragments;
   return c;
 }
 

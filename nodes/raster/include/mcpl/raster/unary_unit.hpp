@@ -2,6 +2,7 @@
 // The unary unit as processes: a raster-core process (one core, a stage that replicate() turns
 // into R cores behind an order-preserving distribute/collect, as the FPGA replicates raster cores
 // per unary unit) that turns each particle token into its unary likelihood.
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -60,6 +61,18 @@ inline UnaryToken evaluate_unary(const UnarySetup& s, const ParticleToken& p, Ra
   return out;
 }
 
+// The raster core's work as its cost model prices it, for the service record's `declared` clock
+// (what stream balancing decides on): a constant per particle, then per vertex posed, per
+// triangle rasterised and per fragment shaded. The prices are a least-squares fit of the
+// kernel's measured CPU time per particle (clamp, screwdriver, flashlight; 25,600 particles;
+// docs/profiling.md): median error 12 % per particle, within 15 % over each part's particles.
+// A count of what the core did, so the same on every machine and under any load.
+inline std::chrono::nanoseconds raster_work(std::size_t vertices, const RasterCounts& c) {
+  constexpr double per_particle = 21'550, per_vertex = 17.6, per_triangle = 22.8, per_fragment = 24.8;  // ns
+  const double ns = per_particle + per_vertex * static_cast<double>(vertices) + per_triangle * c.triangles + per_fragment * c.fragments;
+  return std::chrono::nanoseconds(static_cast<std::int64_t>(ns));
+}
+
 // One raster core: reads particles, writes their unary likelihoods, in order.
 class RasterCoreProcess final : public Process {
  public:
@@ -68,7 +81,11 @@ class RasterCoreProcess final : public Process {
   explicit RasterCoreProcess(std::shared_ptr<const UnarySetup> setup) : setup_(std::move(setup)), mem_(setup_->window) {}
   std::string kind() const override { return "raster_core"; }
   Task run() override {
-    while (auto p = co_await in.read()) co_await out.write(evaluate_unary(*setup_, *p, mem_));
+    while (auto p = co_await in.read()) {
+      UnaryToken t = evaluate_unary(*setup_, *p, mem_);  // named: GCC 12 and temporaries in co_await
+      declare_work(raster_work(setup_->vertices.size(), t.counts));
+      co_await out.write(std::move(t));
+    }
   }
 
  private:
