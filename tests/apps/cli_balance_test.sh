@@ -26,6 +26,15 @@ if echo "$replicas" | grep -Eq '_unary"?: ([5-9]|[1-9][0-9]+)$|pairwise_core"?: 
 else ok "within the budget"; fi
 speedup=$(grep -o '"speedup": *[0-9.e+-]*' "$out/b/balance.json" | grep -o '[0-9.e+-]*$')
 if awk -v s="$speedup" 'BEGIN { exit !(s > 1.2) }'; then ok "time per iteration falls ($speedup x)"; else bad "speedup $speedup"; fi
+if grep -q "^confirmed: the balanced design ran at" "$out/b/balance.txt"; then ok "a real run confirms the balanced design"
+else bad "no confirmation run"; fi
+# The decisions are taken on the kernels' declared work: a second run gives the same design.
+check balance_again 0 "^balanced: " -- "$mcpl" balance --synth "$out/d/synth.yaml" --runtime "$out/d/runtime.yaml" --scene "$scene" \
+  --out "$out/b2" --iterations 3 --threads 2 --budget raster_cores=4,pairwise_cores=2 --quiet
+if cmp -s "$out/b/synth.yaml" "$out/b2/synth.yaml"; then ok "the same balanced design twice"
+else bad "two runs gave different designs"; diff "$out/b/synth.yaml" "$out/b2/synth.yaml" | sed 's/^/    /'; fi
+check balance_cpu 0 "^balanced: " -- "$mcpl" balance --synth "$out/d/synth.yaml" --runtime "$out/d/runtime.yaml" --scene "$scene" \
+  --out "$out/bc" --iterations 2 --work cpu --max-runs 3 --quiet
 # The balanced design runs and its results are bit-identical to the unbalanced one's.
 check run_unbalanced 0 "" -- "$mcpl" run --synth "$out/d/synth.yaml" --runtime "$out/d/runtime.yaml" --scene "$scene" --threads 2 --json --quiet
 cp "$out/run_unbalanced.log" "$out/u.json"
@@ -47,6 +56,8 @@ check bad_budget_key 1 "unknown key 'dsp_cores'" -- "$mcpl" balance --synth "$ou
   --scene "$scene" --out "$out/x" --budget dsp_cores=3 --quiet
 check bad_budget_count 1 "whole number" -- "$mcpl" balance --synth "$out/d/synth.yaml" --runtime "$out/d/runtime.yaml" \
   --scene "$scene" --out "$out/x" --budget raster_cores=0 --quiet
+check bad_work 2 "work" -- "$mcpl" balance --synth "$out/d/synth.yaml" --runtime "$out/d/runtime.yaml" \
+  --scene "$scene" --out "$out/x" --work wall
 check bad_model 2 "model" -- "$mcpl" balance --synth "$out/d/synth.yaml" --runtime "$out/d/runtime.yaml" \
   --scene "$scene" --out "$out/x" --model fpga
 sed 's|^fifo_depths:|replicas:\n  nowhere/belief_unary: 2\nfifo_depths:|' "$out/d/synth.yaml" >"$out/bad_stage.yaml"

@@ -112,6 +112,44 @@ TEST(Balance, RecordedWorkIsTheThreadsCpuTime) {
   }
 }
 
+// The declared clock records exactly what a process declares, whatever the thread did meanwhile,
+// and nothing for a process that declares nothing.
+struct Declaring : Process {
+  Out<std::int64_t> out{this, "out"};
+  Task run() override {
+    for (std::int64_t i = 0; i < 4; ++i) {
+      spin_cpu_for(microseconds(50));  // real work the model prices otherwise
+      declare_work(microseconds(7 + i));
+      declare_work(microseconds(1));
+      co_await out.write(std::move(i));
+    }
+    declare_work(microseconds(3));  // after the last operation: the tail
+  }
+};
+TEST(Balance, DeclaredWorkIsRecordedExactly) {
+  for (const auto exec : {ExecutorKind::sequential, ExecutorKind::tbb}) {
+    GraphBuilder g("declaring");
+    std::vector<std::int64_t> got;
+    auto& d = g.add<Declaring>("declaring");
+    auto& c = g.add<Collector<>>("sink", &got, microseconds(20));
+    g.connect(d.out, c.in, 2);
+    Graph graph = std::move(g).build();
+    RunOptions o;
+    o.executor = exec;
+    o.threads = 2;
+    o.record_service = true;
+    o.service_clock = RunOptions::ServiceClock::declared;
+    const RunResult r = run(graph, o);
+    ASSERT_TRUE(r.service.has_value());
+    const auto& ops = r.service->ops[0];
+    ASSERT_EQ(ops.size(), 4u);
+    for (std::size_t i = 0; i < ops.size(); ++i) EXPECT_EQ(ops[i].work_ns, (8 + i) * 1000) << i;
+    EXPECT_EQ(r.service->tail_ns[0], 3000u);
+    for (const auto& op : r.service->ops[1]) EXPECT_EQ(op.work_ns, 0u);  // the sink declares nothing
+    EXPECT_EQ(r.service->tail_ns[1], 0u);
+  }
+}
+
 TEST(Balance, StageOfNamesReplicasAndGlue) {
   const std::vector<BalanceStage> s = {{"x->y/belief_unary", "raster_core", 2}, {"x->y/pairwise_core", "pairwise_core", 1}};
   EXPECT_EQ(stage_of("x->y/belief_unary", s), "x->y/belief_unary");
