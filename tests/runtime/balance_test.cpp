@@ -73,6 +73,15 @@ struct Pipeline {
 
 std::vector<BalanceStage> abc() { return {{"a", "work", 1}, {"b", "work", 1}, {"c", "work", 1}}; }
 
+// The dataflow model with 8 replicas a stage at most.
+BalanceOptions dataflow(double min_gain = 0.03) {
+  BalanceOptions o;
+  o.model = BalanceModel::dataflow;
+  o.budget.per_stage["work"] = 8;
+  o.min_gain = min_gain;
+  return o;
+}
+
 // The dataflow model replays recorded work; the recording measures it as the thread's CPU time,
 // so time the thread does not run (here a sleep, on a busy machine a preemption) is not work.
 struct Sleeper : Process {
@@ -167,10 +176,7 @@ TEST(Balance, StageOfNamesReplicasAndGlue) {
 // first run's record; the balanced design's one real run gives the predicted time exactly.
 TEST(Balance, DataflowReplicatesTheSlowStageAndNoOther) {
   const Pipeline pipe{microseconds(20), microseconds(60), microseconds(20)};
-  BalanceOptions o;
-  o.model = BalanceModel::dataflow;
-  o.budget.per_stage["work"] = 8;
-  o.min_gain = 0.1;
+  BalanceOptions o = dataflow(0.1);
   const BalanceResult r = balance(abc(), pipe, o);
   SCOPED_TRACE(r.to_text());
   EXPECT_EQ(r.initial.bottleneck, "b");
@@ -206,9 +212,7 @@ TEST(Balance, DataflowReplicatesTheSlowStageAndNoOther) {
 // A balanced pipeline is never replicated further: no trial, no change, one run.
 TEST(Balance, ABalancedPipelineIsLeftAlone) {
   const Pipeline pipe{microseconds(20), microseconds(20), microseconds(20)};
-  BalanceOptions o;
-  o.model = BalanceModel::dataflow;
-  o.budget.per_stage["work"] = 8;
+  BalanceOptions o = dataflow();
   const BalanceResult r = balance(abc(), pipe, o);
   SCOPED_TRACE(r.to_text());
   EXPECT_TRUE(r.changes().empty());
@@ -223,9 +227,7 @@ TEST(Balance, ABalancedPipelineIsLeftAlone) {
 // and 4, where every stage takes 10 us a token; a never moves.
 TEST(Balance, DataflowTakesEachStageToItsOwnCount) {
   const Pipeline pipe{microseconds(10), microseconds(60), microseconds(40)};
-  BalanceOptions o;
-  o.model = BalanceModel::dataflow;
-  o.budget.per_stage["work"] = 8;
+  BalanceOptions o = dataflow();
   // Every stage at 10 us a token: the last token leaves a at 3 ms, b and c take 100 us more.
   o.target_ms = 3.2;
   const BalanceResult r = balance(abc(), pipe, o);
@@ -248,10 +250,7 @@ TEST(Balance, OnTheWallClockTheSlowStageIsReplicatedFirst) {
   pipe.threads = 2;
   pipe.clock = ClockKind::wall;
   pipe.tokens = 200;
-  BalanceOptions o;
-  o.model = BalanceModel::dataflow;
-  o.budget.per_stage["work"] = 8;
-  o.min_gain = 0.1;
+  BalanceOptions o = dataflow(0.1);
   const BalanceResult r = balance(abc(), pipe, o);
   SCOPED_TRACE(r.to_text());
   EXPECT_EQ(r.initial.bottleneck, "b");

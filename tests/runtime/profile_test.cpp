@@ -14,18 +14,6 @@ namespace {
 
 using std::chrono::microseconds;
 
-RunResult pair_run(microseconds produce, microseconds consume, int n, std::size_t depth, RunOptions o) {
-  GraphBuilder b("pair");
-  std::vector<std::int64_t> got;
-  auto& src = b.add<Counter<>>("producer", n, produce);
-  auto& dst = b.add<Collector<>>("consumer", &got, consume);
-  b.connect(src.out, dst.in, depth);
-  Graph g = std::move(b).build();
-  auto r = run(g, o);
-  EXPECT_EQ(got.size(), static_cast<std::size_t>(n));
-  return r;
-}
-
 RunOptions tbb2() {
   RunOptions o;
   o.executor = ExecutorKind::tbb;

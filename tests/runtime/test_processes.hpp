@@ -74,6 +74,21 @@ struct Work : Process {
   }
 };
 
+// producer -> consumer, each busy `produce` / `consume` per token, n tokens through a channel of
+// `depth`; checks every token arrived.
+inline RunResult pair_run(std::chrono::nanoseconds produce, std::chrono::nanoseconds consume, int n, std::size_t depth,
+                          const RunOptions& o) {
+  GraphBuilder b("pair");
+  std::vector<std::int64_t> got;
+  auto& src = b.add<Counter<>>("producer", n, produce);
+  auto& dst = b.add<Collector<>>("consumer", &got, consume);
+  b.connect(src.out, dst.in, depth);
+  Graph g = std::move(b).build();
+  RunResult r = run(g, o);
+  EXPECT_EQ(got.size(), static_cast<std::size_t>(n));
+  return r;
+}
+
 // The executors every behaviour is checked on.
 struct ExecCase {
   ExecutorKind kind;

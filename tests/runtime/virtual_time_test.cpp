@@ -22,16 +22,8 @@ RunOptions virtual_clock(int cores = 0) {
   return o;
 }
 
-RunResult pair(microseconds produce, microseconds consume, int n, std::size_t depth, RunOptions o) {
-  GraphBuilder b("pair");
-  std::vector<std::int64_t> got;
-  auto& src = b.add<Counter<>>("producer", n, produce);
-  auto& dst = b.add<Collector<>>("consumer", &got, consume);
-  b.connect(src.out, dst.in, depth);
-  Graph g = std::move(b).build();
-  RunResult r = run(g, o);
-  EXPECT_EQ(got.size(), static_cast<std::size_t>(n));
-  return r;
+RunResult pair(microseconds produce, microseconds consume, int n, std::size_t depth, const RunOptions& o) {
+  return pair_run(produce, consume, n, depth, o);
 }
 
 // The pair's timeline by hand. The consumer reads token i at read[i] (when it is written, or when
