@@ -14,13 +14,16 @@ namespace {
 
 class Deadlock : public testing::TestWithParam<ExecCase> {};
 
-TEST_P(Deadlock, AShallowBranchIsDiagnosedWithTheCycleWithinASecond) {
+// Diagnosed at quiescence, not by a timeout: the run returns as soon as no process can run
+// (ctest's timeout would catch a hang). In virtual time that is exactly the instant the last
+// process parked: here, with no work, time 0.
+TEST_P(Deadlock, AShallowBranchIsDiagnosedWithTheCycleAtQuiescence) {
   std::vector<int> got;
   Graph g = reconvergent({K - 1, 1, 1}, &got);
-  const auto t0 = std::chrono::steady_clock::now();
   auto r = run(g, GetParam().options());
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(seconds, 1.0);
+  if (GetParam().clock == ClockKind::virtual_time) {
+    EXPECT_EQ(r.profile.wall_ns, 0.0);
+  }
   ASSERT_EQ(r.status, RunStatus::deadlocked);
   ASSERT_TRUE(r.deadlock);
   const DeadlockReport& d = *r.deadlock;
@@ -116,7 +119,7 @@ TEST_P(Deadlock, AWriterBlockedOnAFinishedConsumerIsNamed) {
   EXPECT_HAS(r.deadlock->message, "'src' waits to write channel 'src.out -> quitter.in' (FULL, depth 2), but 'quitter' has finished");
 }
 
-INSTANTIATE_TEST_SUITE_P(Executors, Deadlock, testing::ValuesIn(all_executors()), exec_name);
+INSTANTIATE_TEST_SUITE_P(Executors, Deadlock, testing::ValuesIn(all_executors_and_virtual()), exec_name);
 
 }  // namespace
 }  // namespace mcpl::test

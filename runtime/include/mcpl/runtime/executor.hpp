@@ -98,7 +98,7 @@ struct [[nodiscard]] RunResult {
 };
 
 // Runs the graph to completion (every process returned) or to a deadlock, which is reported
-// within a second. A process that throws stops the whole graph: every other process is unwound
+// as soon as no process can run (at quiescence: no timeout). A process that throws stops the whole graph: every other process is unwound
 // and run() throws ProcessFailure naming it. A graph runs once.
 RunResult run(Graph& g, const RunOptions& options = {});
 
