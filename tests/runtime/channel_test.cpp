@@ -102,18 +102,23 @@ TEST_P(ChannelTest, NonBlockingCallsReportFullAndEmpty) {
   std::vector<int> got;
   auto& w = b.add<FnProcess>("w");
   auto& out = w.output<int>("out");
+  auto& go = w.output<int>("go");
   auto& r = b.add<FnProcess>("r");
   auto& in = r.input<int>("in");
+  auto& go_in = r.input<int>("go");
   auto& ack = r.output<int>("ack");
   auto& ack_in = w.input<int>("ack");
   w.body([&]() -> Task {
-    // Depth 2: the third non-blocking write must be refused, nobody has read yet.
+    // Depth 2: the third non-blocking write must be refused. The reader starts only on "go", so
+    // on a parallel executor it cannot drain a slot between the writes.
     for (int i = 0; i < 3; ++i) (out.write_nb(i) ? accepted : rejected)++;
     EXPECT_TRUE(out.full());
+    co_await go.write(1);
     co_await ack_in.read();  // the reader has drained
     EXPECT_FALSE(out.full());
   });
   r.body([&]() -> Task {
+    co_await go_in.read();
     while (got.size() < 2) {
       if (auto v = in.read_nb()) got.push_back(*v);
       else co_await r.yield();
@@ -123,6 +128,7 @@ TEST_P(ChannelTest, NonBlockingCallsReportFullAndEmpty) {
     EXPECT_FALSE(co_await in.read());  // closed when w returns
   });
   b.connect(out, in, 2);
+  b.connect(go, go_in, 1);
   b.connect(ack, ack_in, 1);
   Graph g = std::move(b).build();
   ASSERT_TRUE(run(g, GetParam().options()).ok());
