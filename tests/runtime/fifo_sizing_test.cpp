@@ -327,8 +327,9 @@ TEST_P(RecordingWhileParking, KeepsEveryOperationInProgramOrder) {
   EXPECT_TRUE(s.completed);
   // On one thread the fork must find fork.long full and park. On two or more, the batch may
   // pop the token before the fork's re-check every time, so a park cannot be required there.
-  if (GetParam().threads == 1 || GetParam().kind == ExecutorKind::sequential)
+  if (GetParam().threads == 1 || GetParam().kind == ExecutorKind::sequential) {
     EXPECT_GT(r.profile.channel("fork.long -> batch.in").full_waits, 0u);
+  }
   const auto seq = op_sequences(s);
   // fork: short, long, short, long, ...
   ASSERT_EQ(seq[0].size(), static_cast<std::size_t>(2 * N));
