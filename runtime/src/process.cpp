@@ -22,6 +22,7 @@ bool Process::WorkAwaiter::await_ready() {
     p->ctx_->virtual_now += static_cast<Ticks>(d.count());
     return !p->ctx_->scheduler->has_event_before(p->ctx_->virtual_now);
   }
+  p->declare_work(d);  // what it costs, for the declared service clock; then it is spent
   const Ticks until = detail::ServiceLog::thread_cpu_ns() + static_cast<Ticks>(d.count());
   while (detail::ServiceLog::thread_cpu_ns() < until) {
   }

@@ -40,6 +40,7 @@ struct Pipeline {
   int threads = 1;
   ClockKind clock = ClockKind::virtual_time;
   int virtual_cores = 0;  // 0: every process its own processor
+  RunOptions::ServiceClock service_clock = RunOptions::ServiceClock::thread_cpu;
 
   BalanceRun operator()(const Replicas& reps, bool record) const {
     GraphBuilder g("pipeline");
@@ -60,6 +61,7 @@ struct Pipeline {
     o.clock = clock;
     o.virtual_cores = virtual_cores;
     o.record_service = record;
+    o.service_clock = service_clock;
     BalanceRun br;
     br.run = run(graph, o);
     br.iterations = 1;
@@ -154,7 +156,9 @@ TEST(Balance, DeclaredWorkIsRecordedExactly) {
     ASSERT_EQ(ops.size(), 4u);
     for (std::size_t i = 0; i < ops.size(); ++i) EXPECT_EQ(ops[i].work_ns, (8 + i) * 1000) << i;
     EXPECT_EQ(r.service->tail_ns[0], 3000u);
-    for (const auto& op : r.service->ops[1]) EXPECT_EQ(op.work_ns, 0u);  // the sink declares nothing
+    // The sink's work_for(20 us) after each token counts as declared: before each read but the first.
+    const auto& sink = r.service->ops[1];
+    for (std::size_t i = 0; i < sink.size(); ++i) EXPECT_EQ(sink[i].work_ns, i == 0 ? 0u : 20000u) << i;
     EXPECT_EQ(r.service->tail_ns[1], 0u);
   }
 }
@@ -240,15 +244,18 @@ TEST(Balance, DataflowTakesEachStageToItsOwnCount) {
   EXPECT_DOUBLE_EQ(r.confirmed->ms_per_iteration, r.final.ms_per_iteration);
 }
 
-// The same pipeline on the wall clock and oneTBB's threads, where the record is this machine's
-// CPU time: only what load cannot change is checked — b (three times the work) is the
-// bottleneck and the first stage replicated, the balanced design gives the same results, and
-// a run of it confirms the prediction (its time is printed, not judged).
+// The same pipeline on the wall clock and oneTBB's threads, the stages busy-working their 20,
+// 60 and 20 us, recorded by the work they declare (mcpl balance's default, --work declared):
+// b is the bottleneck and the first stage replicated, the balanced design gives the same
+// results, and a run of it confirms the prediction (its time is printed, not judged). With the
+// thread's CPU time as the record instead, a TSan build on a busy machine once measured c above
+// b (docs/testing.md): that record is a measurement, not a fact a test can rely on.
 TEST(Balance, OnTheWallClockTheSlowStageIsReplicatedFirst) {
   Pipeline pipe{microseconds(20), microseconds(60), microseconds(20)};
   pipe.executor = ExecutorKind::tbb;
   pipe.threads = 2;
   pipe.clock = ClockKind::wall;
+  pipe.service_clock = RunOptions::ServiceClock::declared;
   pipe.tokens = 200;
   BalanceOptions o = dataflow(0.1);
   const BalanceResult r = balance(abc(), pipe, o);

@@ -122,7 +122,8 @@ class Process {
   // that the same body runs on both clocks (RunOptions::clock). In virtual time the engine's
   // clock advances by d and no CPU time is spent (the process lets any process with an earlier
   // event go first); on the wall clock the thread busy-works until it has had d of CPU time,
-  // so preemption on a busy machine delays the work but does not shorten it.
+  // so preemption on a busy machine delays the work but does not shorten it, and d counts as
+  // declared work (declare_work) for the service record's `declared` clock.
   struct WorkAwaiter {
     Process* p;
     std::chrono::nanoseconds d;
