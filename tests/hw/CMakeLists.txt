@@ -1,0 +1,16 @@
+# The fixed-point types against integer arithmetic and against SystemC's sc_fix (Debian's
+# libsystemc-dev), whose quantisation and overflow modes are the ones Vitis implements.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMC REQUIRED IMPORTED_TARGET systemc)
+mcpl_test(hw_fixed_tests ap_int_test.cpp ap_fixed_test.cpp systemc_main.cpp)
+target_link_libraries(hw_fixed_tests PRIVATE mcpl::hls PkgConfig::SYSTEMC)
+# Debian builds libsystemc as C++17; its headers check that the program says the same.
+target_compile_definitions(hw_fixed_tests PRIVATE SC_CPLUSPLUS=201703L)
+
+# The headers as an HLS tool sees them: C++14, no exceptions, no RTTI.
+add_executable(hls_headers_cxx14 cxx14_check.cpp)
+set_target_properties(hls_headers_cxx14 PROPERTIES CXX_STANDARD 14 CXX_EXTENSIONS OFF)
+target_compile_options(hls_headers_cxx14 PRIVATE -fno-exceptions -fno-rtti -pedantic)
+target_link_libraries(hls_headers_cxx14 PRIVATE mcpl::hls)
+mcpl_warnings(hls_headers_cxx14)
+add_test(NAME HlsHeaders.CompileAsCxx14WithoutExceptions COMMAND hls_headers_cxx14)
