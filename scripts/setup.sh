@@ -9,6 +9,7 @@ MCPL_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
   graphviz
+  libsystemc-dev
 )
 
 mcpl_missing_packages() {

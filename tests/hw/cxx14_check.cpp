@@ -5,6 +5,7 @@
 
 #include "ap_fixed.h"
 #include "ap_int.h"
+#include "mcpl/numeric/traits.hpp"
 
 namespace {
 
@@ -35,6 +36,10 @@ int main() {
   expect((counter + 1).to_uint() == 4096 && ap_uint<12>(counter + 1) == 0, "widening and wrap");
   const ap_int<33> s = ap_int<8>(-100) * 3;
   expect(s.to_int() == -300, "native operand");
+  typedef ap_fixed<16, 4, AP_RND, AP_SAT> P;
+  expect(mcpl::numeric::exp(P(0)).to_double() == 1.0 && mcpl::numeric::sqrt(P(2.25)).to_double() == 1.5,
+         "fixed-point maths through the traits");
+  expect(mcpl::numeric::sqrt(2.25) == 1.5, "double maths through the traits");
   if (failures == 0) printf("ok: the HLS headers compile and compute as C++14 without exceptions or RTTI\n");
   return failures ? 1 : 0;
 }

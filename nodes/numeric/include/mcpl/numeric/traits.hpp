@@ -1,0 +1,104 @@
+#pragma once
+// The one number-type layer of the kernels: float, double and ap_[u]fixed plug in here.
+//
+// A kernel is a template on its number type T and calls only these functions on it (besides
+// + - * / and comparisons): numeric::sqrt(x), numeric::exp(x), numeric::lit<T>(0.5), ... For
+// float and double they are <cmath>'s; for ap_[u]fixed they are ours (fixed_math.hpp), so the
+// CPU build and an HLS build compute the same bits and nothing depends on a vendor library.
+// C++14, header-only: an HLS front end takes it as it is.
+#include <math.h>
+
+#include "ap_fixed.h"
+#include "mcpl/numeric/fixed_math.hpp"
+
+namespace mcpl {
+namespace numeric {
+
+template <class T, class Enable = void>
+struct traits;
+
+template <class F>
+struct float_traits {
+  static F from_double(double v) { return F(v); }
+  static double to_double(F v) { return double(v); }
+  static F sqrt(F v) { return ::sqrt(v); }
+  static F exp(F v) { return ::exp(v); }
+  static F log(F v) { return ::log(v); }
+  static F sin(F v) { return ::sin(v); }
+  static F cos(F v) { return ::cos(v); }
+  static F atan2(F y, F x) { return ::atan2(y, x); }
+  static F acos(F v) { return ::acos(v); }
+  static F abs(F v) { return v < 0 ? -v : v; }
+  static F floor(F v) { return ::floor(v); }
+  static long to_int(F v) { return long(v); }               // toward zero, as a C cast
+  static long round_to_int(F v) { return ::lround(v); }     // nearest, ties away from zero
+  static bool isfinite(F v) { return v - v == 0; }
+  // Below this a norm or an angle counts as zero when a kernel chooses between a formula and
+  // its limit (small-angle ScLERP, a zero-length axis).
+  static F tiny() { return sizeof(F) <= 4 ? F(1e-6) : F(1e-12); }
+};
+template <>
+struct traits<double> : float_traits<double> {};
+template <>
+struct traits<float> : float_traits<float> {
+  static float sqrt(float v) { return ::sqrtf(v); }
+  static float exp(float v) { return ::expf(v); }
+  static float log(float v) { return ::logf(v); }
+  static float sin(float v) { return ::sinf(v); }
+  static float cos(float v) { return ::cosf(v); }
+  static float atan2(float y, float x) { return ::atan2f(y, x); }
+  static float acos(float v) { return ::acosf(v); }
+  static float floor(float v) { return ::floorf(v); }
+  static long round_to_int(float v) { return ::lroundf(v); }
+};
+
+template <class X>
+struct fixed_traits {
+  static const int F = X::width - X::iwidth;
+  static const int I = X::iwidth;
+  static X from_double(double v) { return X(v); }
+  static double to_double(const X& v) { return v.to_double(); }
+  static X sqrt(const X& v) { return fixed_sqrt(v); }
+  static X exp(const X& v) { return fixed_exp(v); }
+  static X log(const X& v) { return fixed_log(v); }
+  static X sin(const X& v) { return fixed_sin(v); }
+  static X cos(const X& v) { return fixed_cos(v); }
+  static X atan2(const X& y, const X& x) { return fixed_atan2(y, x); }
+  static X acos(const X& v) { return fixed_acos(v); }
+  static X abs(const X& v) { return v < 0 ? X(-v) : v; }
+  static X floor(const X& v) { return X(ap_fixed_base<(I > 0 ? I : 1) + 1, (I > 0 ? I : 1) + 1, true, AP_TRN, AP_WRAP, 0>(v)); }
+  static long to_int(const X& v) { return v.to_long(); }
+  static long round_to_int(const X& v) { return ap_fixed_base<(I > 0 ? I : 1) + 2, (I > 0 ? I : 1) + 2, true, AP_RND_INF, AP_SAT, 0>(v).to_long(); }
+  static bool isfinite(const X&) { return true; }
+  // Four units in the last place: a fixed-point zero test must allow for rounding.
+  static X tiny() { return X(X(1) >> (F > 2 ? F - 2 : 0)); }
+};
+template <int W, int I, bool S, ap_q_mode Q, ap_o_mode O, int N>
+struct traits<ap_fixed_base<W, I, S, Q, O, N> > : fixed_traits<ap_fixed_base<W, I, S, Q, O, N> > {};
+template <int W, int I, ap_q_mode Q, ap_o_mode O, int N>
+struct traits<ap_fixed<W, I, Q, O, N> > : fixed_traits<ap_fixed<W, I, Q, O, N> > {};
+template <int W, int I, ap_q_mode Q, ap_o_mode O, int N>
+struct traits<ap_ufixed<W, I, Q, O, N> > : fixed_traits<ap_ufixed<W, I, Q, O, N> > {};
+
+// What kernels call.
+template <class T> T lit(double v) { return traits<T>::from_double(v); }
+template <class T> double to_double(const T& v) { return traits<T>::to_double(v); }
+template <class T> T sqrt(const T& v) { return traits<T>::sqrt(v); }
+template <class T> T exp(const T& v) { return traits<T>::exp(v); }
+template <class T> T log(const T& v) { return traits<T>::log(v); }
+template <class T> T sin(const T& v) { return traits<T>::sin(v); }
+template <class T> T cos(const T& v) { return traits<T>::cos(v); }
+template <class T> T atan2(const T& y, const T& x) { return traits<T>::atan2(y, x); }
+template <class T> T acos(const T& v) { return traits<T>::acos(v); }
+template <class T> T abs(const T& v) { return traits<T>::abs(v); }
+template <class T> T floor(const T& v) { return traits<T>::floor(v); }
+template <class T> long to_int(const T& v) { return traits<T>::to_int(v); }
+template <class T> long round_to_int(const T& v) { return traits<T>::round_to_int(v); }
+template <class T> bool isfinite(const T& v) { return traits<T>::isfinite(v); }
+template <class T> T tiny() { return traits<T>::tiny(); }
+template <class T> T min(const T& a, const T& b) { return b < a ? b : a; }
+template <class T> T max(const T& a, const T& b) { return a < b ? b : a; }
+template <class T> T clamp(const T& v, const T& lo, const T& hi) { return v < lo ? lo : (hi < v ? hi : v); }
+
+}  // namespace numeric
+}  // namespace mcpl
