@@ -3,3 +3,10 @@
 add_library(mcpl_hls INTERFACE)
 add_library(mcpl::hls ALIAS mcpl_hls)
 target_include_directories(mcpl_hls INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+# The simulation runtime of our hls_stream.h (both modes, the deadlock check): what a
+# C-simulated project links besides its own sources.
+add_library(mcpl_hls_sim STATIC sim/hls_sim.cpp)
+add_library(mcpl::hls_sim ALIAS mcpl_hls_sim)
+target_link_libraries(mcpl_hls_sim PUBLIC mcpl_hls Threads::Threads)
+mcpl_warnings(mcpl_hls_sim)

@@ -69,12 +69,8 @@ struct ap_fixed_base {
   typedef ap_detail::words<NW> rep_t;
   rep_t V;
 
+  // Copies are the implicit ones: the type stays trivially copyable (a stream token).
   ap_fixed_base() : V(ap_detail::zero_words<NW>()) {}
-  ap_fixed_base(const ap_fixed_base& o) : V(o.V) {}
-  ap_fixed_base& operator=(const ap_fixed_base& o) {
-    V = o.V;
-    return *this;
-  }
   template <int W2, int I2, bool S2, ap_q_mode Q2, ap_o_mode O2, int N2>
   ap_fixed_base(const ap_fixed_base<W2, I2, S2, Q2, O2, N2>& o) {
     set_from<W2, S2, W2 - I2>(o.V);

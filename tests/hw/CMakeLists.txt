@@ -14,3 +14,8 @@ target_compile_options(hls_headers_cxx14 PRIVATE -fno-exceptions -fno-rtti -peda
 target_link_libraries(hls_headers_cxx14 PRIVATE mcpl::hls mcpl::numeric)
 mcpl_warnings(hls_headers_cxx14)
 add_test(NAME HlsHeaders.CompileAsCxx14WithoutExceptions COMMAND hls_headers_cxx14)
+
+# Our hls_stream.h: C simulation and the concurrent simulation with its deadlock check.
+mcpl_test(hw_stream_tests hls_stream_test.cpp)
+target_link_libraries(hw_stream_tests PRIVATE mcpl::hls_sim)
+target_compile_options(hw_stream_tests PRIVATE -Wno-unknown-pragmas)
