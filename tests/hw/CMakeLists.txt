@@ -6,6 +6,12 @@ mcpl_test(hw_fixed_tests ap_int_test.cpp ap_fixed_test.cpp systemc_main.cpp)
 target_link_libraries(hw_fixed_tests PRIVATE mcpl::hls PkgConfig::SYSTEMC)
 # Debian builds libsystemc as C++17; its headers check that the program says the same.
 target_compile_definitions(hw_fixed_tests PRIVATE SC_CPLUSPLUS=201703L)
+if(MCPL_SANITIZE OR MCPL_TSAN)
+  # Thousands of template instantiations: without debug information and with fewer target
+  # formats, the sanitizer tree builds this in a fraction of the time.
+  target_compile_definitions(hw_fixed_tests PRIVATE MCPL_HW_FEWER_FORMATS)
+  target_compile_options(hw_fixed_tests PRIVATE -g0)
+endif()
 
 # The headers as an HLS tool sees them: C++14, no exceptions, no RTTI.
 add_executable(hls_headers_cxx14 cxx14_check.cpp)

@@ -88,15 +88,19 @@ void every_mode() {
 }  // namespace
 
 // Target formats around the sources' ranges: narrower, wider, I > W, I < 0, one bit.
+// The sanitizer trees build a subset (MCPL_HW_FEWER_FORMATS): every instantiation is a few
+// hundred functions, and the conversions are plain integer code that the Release tree tests.
 TEST(FixedConversion, Signed_4_2) { every_mode<4, 2, true>(); }
-TEST(FixedConversion, Signed_5_0) { every_mode<5, 0, true>(); }
 TEST(FixedConversion, Signed_3_5) { every_mode<3, 5, true>(); }
-TEST(FixedConversion, Signed_6_m2) { every_mode<6, -2, true>(); }
 TEST(FixedConversion, Signed_1_1) { every_mode<1, 1, true>(); }
-TEST(FixedConversion, Signed_12_6) { every_mode<12, 6, true>(); }
 TEST(FixedConversion, Unsigned_4_2) { every_mode<4, 2, false>(); }
+#ifndef MCPL_HW_FEWER_FORMATS
+TEST(FixedConversion, Signed_5_0) { every_mode<5, 0, true>(); }
+TEST(FixedConversion, Signed_6_m2) { every_mode<6, -2, true>(); }
+TEST(FixedConversion, Signed_12_6) { every_mode<12, 6, true>(); }
 TEST(FixedConversion, Unsigned_5_7) { every_mode<5, 7, false>(); }
 TEST(FixedConversion, Unsigned_2_m3) { every_mode<2, -3, false>(); }
+#endif
 
 namespace {
 
@@ -146,10 +150,12 @@ void doubles_in_every_mode() {
 
 // The paper's formats (16-bit pose, 12-bit depth), a 24-bit one, and wider than a word.
 TEST(FixedFromDouble, Pose_16_4) { doubles_in_every_mode<16, 4, true>(); }
+TEST(FixedFromDouble, Signed_70_30_TwoWords) { doubles_in_every_mode<70, 30, true>(); }
+#ifndef MCPL_HW_FEWER_FORMATS
 TEST(FixedFromDouble, Depth_12_2_Unsigned) { doubles_in_every_mode<12, 2, false>(); }
 TEST(FixedFromDouble, Signed_24_8) { doubles_in_every_mode<24, 8, true>(); }
-TEST(FixedFromDouble, Signed_70_30_TwoWords) { doubles_in_every_mode<70, 30, true>(); }
 TEST(FixedFromDouble, Unsigned_100_20_TwoWords) { doubles_in_every_mode<100, 20, false>(); }
+#endif
 
 TEST(FixedFromDouble, InfinitySaturatesOrWrapsAndNanIsZero) {
   EXPECT_EQ((ap_fixed<8, 4, AP_TRN, AP_SAT>(INFINITY).to_double()), 7.9375);

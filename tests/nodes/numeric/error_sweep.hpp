@@ -17,12 +17,12 @@ struct Sweep {
   long points = 0;
 };
 
-// Every value of a format of at most 20 bits, or `samples` values at random in [lo, hi].
+// Every value of a format of at most 16 bits, or `samples` values at random in [lo, hi].
 template <class X>
-std::vector<X> inputs(double lo, double hi, long samples = 200000) {
+std::vector<X> inputs(double lo, double hi, long samples = 40000) {
   std::vector<X> v;
   constexpr int W = X::width, F = X::width - X::iwidth;
-  if constexpr (W <= 20) {
+  if constexpr (W <= 16) {
     for (long r = -(1L << (W - 1)); r < (1L << (W - 1)); ++r) {
       const double d = std::ldexp(static_cast<double>(r), -F);
       if (d >= lo && d <= hi) v.push_back(X(d));

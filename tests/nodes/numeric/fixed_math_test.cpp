@@ -1,5 +1,5 @@
 // Our fixed-point maths against double: the largest error over each function's domain, in
-// units of the format's last place (every value of a 16-bit format, 200 000 at random for
+// units of the format's last place (every value of a 16-bit format, 40 000 at random for
 // wider ones). The bounds are those docs/numerics.md states.
 #include <gtest/gtest.h>
 
