@@ -1,0 +1,27 @@
+# The fixed-point types against integer arithmetic and against SystemC's sc_fix (Debian's
+# libsystemc-dev), whose quantisation and overflow modes are the ones Vitis implements.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMC REQUIRED IMPORTED_TARGET systemc)
+mcpl_test(hw_fixed_tests ap_int_test.cpp ap_fixed_test.cpp systemc_main.cpp)
+target_link_libraries(hw_fixed_tests PRIVATE mcpl::hls PkgConfig::SYSTEMC)
+# Debian builds libsystemc as C++17; its headers check that the program says the same.
+target_compile_definitions(hw_fixed_tests PRIVATE SC_CPLUSPLUS=201703L)
+if(MCPL_SANITIZE OR MCPL_TSAN)
+  # Thousands of template instantiations: without debug information and with fewer target
+  # formats, the sanitizer tree builds this in a fraction of the time.
+  target_compile_definitions(hw_fixed_tests PRIVATE MCPL_HW_FEWER_FORMATS)
+  target_compile_options(hw_fixed_tests PRIVATE -g0)
+endif()
+
+# The headers as an HLS tool sees them: C++14, no exceptions, no RTTI.
+add_executable(hls_headers_cxx14 cxx14_check.cpp)
+set_target_properties(hls_headers_cxx14 PROPERTIES CXX_STANDARD 14 CXX_EXTENSIONS OFF)
+target_compile_options(hls_headers_cxx14 PRIVATE -fno-exceptions -fno-rtti -pedantic)
+target_link_libraries(hls_headers_cxx14 PRIVATE mcpl::hls mcpl::numeric)
+mcpl_warnings(hls_headers_cxx14)
+add_test(NAME HlsHeaders.CompileAsCxx14WithoutExceptions COMMAND hls_headers_cxx14)
+
+# Our hls_stream.h: C simulation and the concurrent simulation with its deadlock check.
+mcpl_test(hw_stream_tests hls_stream_test.cpp)
+target_link_libraries(hw_stream_tests PRIVATE mcpl::hls_sim)
+target_compile_options(hw_stream_tests PRIVATE -Wno-unknown-pragmas)
