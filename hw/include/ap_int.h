@@ -373,17 +373,8 @@ std::string ap_int_base<W, S>::to_string(int radix, bool sign) const {
 
 // ---- binary operators
 
-#define MCPL_AP_INT_ARITH(OP, KIND, BODY)                                                       \
-  template <int W1, bool S1, int W2, bool S2>                                                  \
-  inline typename ap_detail::int_rtype<W1, S1, W2, S2>::KIND operator OP(                      \
-      const ap_int_base<W1, S1>& a, const ap_int_base<W2, S2>& b) {                            \
-    typedef typename ap_detail::int_rtype<W1, S1, W2, S2>::KIND R;                             \
-    const R x(a), y(b);                                                                        \
-    R r;                                                                                       \
-    BODY;                                                                                      \
-    ap_detail::normalize<R::width, R::sign_flag>(r.V);                                         \
-    return r;                                                                                  \
-  }                                                                                            \
+// An operator with a native integer on either side: the integer as ap_[u]int of its width.
+#define MCPL_AP_INT_NATIVE(OP, KIND)                                                        \
   template <int W1, bool S1, class T>                                                          \
   inline typename ap_detail::enable_if<                                                        \
       ap_detail::native<T>::known,                                                             \
@@ -400,6 +391,18 @@ std::string ap_int_base<W, S>::to_string(int radix, bool sign) const {
   operator OP(T a, const ap_int_base<W2, S2>& b) {                                             \
     return ap_int_base<ap_detail::native<T>::width, ap_detail::native<T>::is_signed>(a) OP b;  \
   }
+#define MCPL_AP_INT_ARITH(OP, KIND, BODY)                                                       \
+  template <int W1, bool S1, int W2, bool S2>                                                  \
+  inline typename ap_detail::int_rtype<W1, S1, W2, S2>::KIND operator OP(                      \
+      const ap_int_base<W1, S1>& a, const ap_int_base<W2, S2>& b) {                            \
+    typedef typename ap_detail::int_rtype<W1, S1, W2, S2>::KIND R;                             \
+    const R x(a), y(b);                                                                        \
+    R r;                                                                                       \
+    BODY;                                                                                      \
+    ap_detail::normalize<R::width, R::sign_flag>(r.V);                                         \
+    return r;                                                                                  \
+  }                                                                                            \
+  MCPL_AP_INT_NATIVE(OP, KIND)
 
 MCPL_AP_INT_ARITH(+, plus, r.V = ap_detail::add(x.V, y.V))
 MCPL_AP_INT_ARITH(-, minus, r.V = ap_detail::sub(x.V, y.V))
@@ -434,26 +437,9 @@ inline typename ap_detail::int_rtype<W1, S1, W2, S2>::mod operator%(const ap_int
   ap_int_divide<W1, S1, W2, S2>::run(a, b, q, r);
   return typename ap_detail::int_rtype<W1, S1, W2, S2>::mod(r);
 }
-#define MCPL_AP_INT_NATIVE_DIV(OP, KIND)                                                        \
-  template <int W1, bool S1, class T>                                                          \
-  inline typename ap_detail::enable_if<                                                        \
-      ap_detail::native<T>::known,                                                             \
-      typename ap_detail::int_rtype<W1, S1, ap_detail::native<T>::width,                       \
-                                    ap_detail::native<T>::is_signed>::KIND>::type              \
-  operator OP(const ap_int_base<W1, S1>& a, T b) {                                             \
-    return a OP ap_int_base<ap_detail::native<T>::width, ap_detail::native<T>::is_signed>(b);  \
-  }                                                                                            \
-  template <int W2, bool S2, class T>                                                          \
-  inline typename ap_detail::enable_if<                                                        \
-      ap_detail::native<T>::known,                                                             \
-      typename ap_detail::int_rtype<ap_detail::native<T>::width, ap_detail::native<T>::is_signed, \
-                                    W2, S2>::KIND>::type                                       \
-  operator OP(T a, const ap_int_base<W2, S2>& b) {                                             \
-    return ap_int_base<ap_detail::native<T>::width, ap_detail::native<T>::is_signed>(a) OP b;  \
-  }
-MCPL_AP_INT_NATIVE_DIV(/, div)
-MCPL_AP_INT_NATIVE_DIV(%, mod)
-#undef MCPL_AP_INT_NATIVE_DIV
+MCPL_AP_INT_NATIVE(/, div)
+MCPL_AP_INT_NATIVE(%, mod)
+#undef MCPL_AP_INT_NATIVE
 
 // Comparisons are exact whatever the widths and signedness (both sides are widened to a
 // signed type that holds either).

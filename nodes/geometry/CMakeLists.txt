@@ -4,5 +4,5 @@
 add_library(mcpl_geometry INTERFACE)
 add_library(mcpl::geometry ALIAS mcpl_geometry)
 target_include_directories(mcpl_geometry INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mcpl_geometry INTERFACE Eigen3::Eigen)
+target_link_libraries(mcpl_geometry INTERFACE mcpl::numeric Eigen3::Eigen)
 target_compile_features(mcpl_geometry INTERFACE cxx_std_20)

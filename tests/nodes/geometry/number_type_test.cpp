@@ -1,6 +1,6 @@
 // The kernels with number types that are not floating point, as the HLS build's fixed<W,I>
 // will be: a toy binary fixed point whose maths is found by argument-dependent lookup, and a
-// strong double wrapper served by a specialisation of math::Traits. Neither converts
+// strong double wrapper served by a specialisation of numeric::traits. Neither converts
 // implicitly to or from double, so a kernel that called std:: maths on S, or mixed in a double
 // literal, would not compile; the results must match the double kernels.
 #include <cstdint>
@@ -80,7 +80,7 @@ inline int strong_math_calls = 0;
 }  // namespace toy
 
 template <>
-struct mcpl::geometry::math::Traits<toy::Strong> {
+struct mcpl::numeric::traits<toy::Strong> {
   using S = toy::Strong;
   static constexpr S from_double(double v) { return S(v); }
   static constexpr double to_double(S v) { return v.v; }

@@ -14,13 +14,55 @@
 namespace mcpl {
 namespace numeric {
 
+namespace adl_detail {
+// Poison pills: the unqualified calls below see only the number type's own functions
+// (argument-dependent lookup), never <math.h>'s overloads for double.
+void sqrt() = delete;
+void exp() = delete;
+void log() = delete;
+void sin() = delete;
+void cos() = delete;
+void acos() = delete;
+void atan2() = delete;
+void abs() = delete;
+void floor() = delete;
+template <class T> T call_sqrt(const T& v) { return sqrt(v); }
+template <class T> T call_exp(const T& v) { return exp(v); }
+template <class T> T call_log(const T& v) { return log(v); }
+template <class T> T call_sin(const T& v) { return sin(v); }
+template <class T> T call_cos(const T& v) { return cos(v); }
+template <class T> T call_acos(const T& v) { return acos(v); }
+template <class T> T call_atan2(const T& y, const T& x) { return atan2(y, x); }
+template <class T> T call_abs(const T& v) { return abs(v); }
+template <class T> T call_floor(const T& v) { return floor(v); }
+}  // namespace adl_detail
+
+// Any other number type: its maths is found beside it (argument-dependent lookup), constants
+// are made by T(double) and read back by static_cast<double>. A type can instead specialise
+// traits<T> with every member below (before the first kernel is instantiated with it).
 template <class T, class Enable = void>
-struct traits;
+struct traits {
+  static constexpr T from_double(double v) { return T(v); }
+  static constexpr double to_double(const T& v) { return static_cast<double>(v); }
+  static T sqrt(const T& v) { return adl_detail::call_sqrt(v); }
+  static T exp(const T& v) { return adl_detail::call_exp(v); }
+  static T log(const T& v) { return adl_detail::call_log(v); }
+  static T sin(const T& v) { return adl_detail::call_sin(v); }
+  static T cos(const T& v) { return adl_detail::call_cos(v); }
+  static T atan2(const T& y, const T& x) { return adl_detail::call_atan2(y, x); }
+  static T acos(const T& v) { return adl_detail::call_acos(v); }
+  static T abs(const T& v) { return adl_detail::call_abs(v); }
+  static T floor(const T& v) { return adl_detail::call_floor(v); }
+  static long to_int(const T& v) { return long(to_double(v)); }
+  static long round_to_int(const T& v) { return ::lround(to_double(v)); }
+  static bool isfinite(const T& v) { return to_double(v) - to_double(v) == 0; }
+  static constexpr T tiny() { return T(1e-6); }
+};
 
 template <class F>
 struct float_traits {
-  static F from_double(double v) { return F(v); }
-  static double to_double(F v) { return double(v); }
+  static constexpr F from_double(double v) { return F(v); }
+  static constexpr double to_double(F v) { return double(v); }
   static F sqrt(F v) { return ::sqrt(v); }
   static F exp(F v) { return ::exp(v); }
   static F log(F v) { return ::log(v); }
@@ -35,10 +77,22 @@ struct float_traits {
   static bool isfinite(F v) { return v - v == 0; }
   // Below this a norm or an angle counts as zero when a kernel chooses between a formula and
   // its limit (small-angle ScLERP, a zero-length axis).
-  static F tiny() { return sizeof(F) <= 4 ? F(1e-6) : F(1e-12); }
+  static constexpr F tiny() { return sizeof(F) <= 4 ? F(1e-6) : F(1e-12); }
 };
 template <>
 struct traits<double> : float_traits<double> {};
+template <>
+struct traits<long double> : float_traits<long double> {
+  static long double sqrt(long double v) { return ::sqrtl(v); }
+  static long double exp(long double v) { return ::expl(v); }
+  static long double log(long double v) { return ::logl(v); }
+  static long double sin(long double v) { return ::sinl(v); }
+  static long double cos(long double v) { return ::cosl(v); }
+  static long double atan2(long double y, long double x) { return ::atan2l(y, x); }
+  static long double acos(long double v) { return ::acosl(v); }
+  static long double floor(long double v) { return ::floorl(v); }
+  static long round_to_int(long double v) { return ::lroundl(v); }
+};
 template <>
 struct traits<float> : float_traits<float> {
   static float sqrt(float v) { return ::sqrtf(v); }
@@ -81,8 +135,11 @@ template <int W, int I, ap_q_mode Q, ap_o_mode O, int N>
 struct traits<ap_ufixed<W, I, Q, O, N> > : fixed_traits<ap_ufixed<W, I, Q, O, N> > {};
 
 // What kernels call.
-template <class T> T lit(double v) { return traits<T>::from_double(v); }
-template <class T> double to_double(const T& v) { return traits<T>::to_double(v); }
+template <class T> constexpr T lit(double v) { return traits<T>::from_double(v); }
+template <class T> constexpr double to_double(const T& v) { return traits<T>::to_double(v); }
+template <class T> constexpr T zero() { return traits<T>::from_double(0.0); }
+template <class T> constexpr T one() { return traits<T>::from_double(1.0); }
+template <class T> constexpr T pi() { return traits<T>::from_double(3.14159265358979323846); }
 template <class T> T sqrt(const T& v) { return traits<T>::sqrt(v); }
 template <class T> T exp(const T& v) { return traits<T>::exp(v); }
 template <class T> T log(const T& v) { return traits<T>::log(v); }
@@ -95,10 +152,12 @@ template <class T> T floor(const T& v) { return traits<T>::floor(v); }
 template <class T> long to_int(const T& v) { return traits<T>::to_int(v); }
 template <class T> long round_to_int(const T& v) { return traits<T>::round_to_int(v); }
 template <class T> bool isfinite(const T& v) { return traits<T>::isfinite(v); }
-template <class T> T tiny() { return traits<T>::tiny(); }
-template <class T> T min(const T& a, const T& b) { return b < a ? b : a; }
-template <class T> T max(const T& a, const T& b) { return a < b ? b : a; }
-template <class T> T clamp(const T& v, const T& lo, const T& hi) { return v < lo ? lo : (hi < v ? hi : v); }
+template <class T> constexpr T tiny() { return traits<T>::tiny(); }
+template <class T> constexpr T min(const T& a, const T& b) { return b < a ? b : a; }
+template <class T> constexpr T max(const T& a, const T& b) { return a < b ? b : a; }
+template <class T> constexpr T clamp(const T& v, const T& lo, const T& hi) { return v < lo ? lo : (hi < v ? hi : v); }
+// Between number types, through double (float <-> double <-> fixed).
+template <class To, class From> constexpr To convert(const From& v) { return lit<To>(to_double(v)); }
 
 }  // namespace numeric
 }  // namespace mcpl
