@@ -25,3 +25,21 @@ add_test(NAME HlsHeaders.CompileAsCxx14WithoutExceptions COMMAND hls_headers_cxx
 mcpl_test(hw_stream_tests hls_stream_test.cpp)
 target_link_libraries(hw_stream_tests PRIVATE mcpl::hls_sim)
 target_compile_options(hw_stream_tests PRIVATE -Wno-unknown-pragmas)
+
+# Every kernel of nodes/*/kernels/ as an HLS front end sees it (C++14, no exceptions, no RTTI),
+# run at static sizes in double, float and fixed point. The header list is read from the folders,
+# so a new kernel is checked without being named here.
+file(GLOB_RECURSE MCPL_KERNEL_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/nodes/*/kernels/*.hpp)
+set(all_kernels "// Written by tests/hw/CMakeLists.txt: every kernel header.\n#pragma once\n")
+foreach(h ${MCPL_KERNEL_HEADERS})
+  string(APPEND all_kernels "#include \"${h}\"\n")
+endforeach()
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/kernel_headers/all_kernels.hpp CONTENT "${all_kernels}")
+add_executable(kernels_cxx14 kernels_cxx14.cpp geometry_cxx14.cpp)
+set_target_properties(kernels_cxx14 PROPERTIES CXX_STANDARD 14 CXX_EXTENSIONS OFF)
+target_compile_options(kernels_cxx14 PRIVATE -fno-exceptions -fno-rtti -pedantic)
+file(GLOB MCPL_KERNEL_DIRS LIST_DIRECTORIES true ${PROJECT_SOURCE_DIR}/nodes/*/kernels)
+target_include_directories(kernels_cxx14 PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/kernel_headers ${MCPL_KERNEL_DIRS})
+target_link_libraries(kernels_cxx14 PRIVATE mcpl::hls mcpl::numeric)
+mcpl_warnings(kernels_cxx14)
+add_test(NAME HlsKernels.CompileAsCxx14AndComputeInEveryNumberType COMMAND kernels_cxx14)

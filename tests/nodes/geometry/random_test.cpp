@@ -23,12 +23,6 @@ struct ScriptedEngine {
   double uniform() { return uniforms[next_uniform++ % 8]; }
   double normal() { return normals[next_normal++ % 4]; }
 };
-struct NoNormal {
-  double uniform() { return 0.5; }
-};
-static_assert(UniformNormalEngine<Rng>);
-static_assert(UniformNormalEngine<CountingEngine>);
-static_assert(!UniformNormalEngine<NoNormal>);
 
 template <class S> class RandomTest : public ::testing::Test {};
 TYPED_TEST_SUITE(RandomTest, Types);

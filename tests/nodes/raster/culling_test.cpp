@@ -67,7 +67,7 @@ TEST(SpanRasterizer, VisitsThePlainLoopsPixelsWithTheSameDepthBits) {
     if (i % 5 == 0) s[2].u = s[0].u + 0.01 * (s[1].u - s[0].u);  // a sliver
     std::vector<Frag> got;
     auto frag = [&](int u, int v, double z) { got.push_back({u, v, z}); };
-    const auto n = detail::raster_screen_triangle(s[0], s[1], s[2], w, frag);
+    const auto n = detail::raster_screen_triangle<kImageSpan>(s[0], s[1], s[2], w, frag);
     const auto want = plain(s[0], s[1], s[2], w);
     ASSERT_EQ(n, want.size()) << "triangle " << i;
     ASSERT_EQ(got.size(), want.size()) << "triangle " << i;

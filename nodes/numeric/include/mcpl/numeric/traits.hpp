@@ -156,8 +156,59 @@ template <class T> constexpr T tiny() { return traits<T>::tiny(); }
 template <class T> constexpr T min(const T& a, const T& b) { return b < a ? b : a; }
 template <class T> constexpr T max(const T& a, const T& b) { return a < b ? b : a; }
 template <class T> constexpr T clamp(const T& v, const T& lo, const T& hi) { return v < lo ? lo : (hi < v ? hi : v); }
-// Between number types, through double (float <-> double <-> fixed).
-template <class To, class From> constexpr To convert(const From& v) { return lit<To>(to_double(v)); }
+// Whether T is one of the fixed-point types (for conversions that need no double in between).
+template <class T>
+struct is_fixed {
+  static const bool value = false;
+};
+template <int W, int I, bool S, ap_q_mode Q, ap_o_mode O, int N>
+struct is_fixed<ap_fixed_base<W, I, S, Q, O, N> > {
+  static const bool value = true;
+};
+template <int W, int I, ap_q_mode Q, ap_o_mode O, int N>
+struct is_fixed<ap_fixed<W, I, Q, O, N> > {
+  static const bool value = true;
+};
+template <int W, int I, ap_q_mode Q, ap_o_mode O, int N>
+struct is_fixed<ap_ufixed<W, I, Q, O, N> > {
+  static const bool value = true;
+};
+namespace detail {
+template <bool B>
+struct enable_if_c {};
+template <>
+struct enable_if_c<true> {
+  typedef void type;
+};
+template <class A, class B>
+struct same_type {
+  static const bool value = false;
+};
+template <class A>
+struct same_type<A, A> {
+  static const bool value = true;
+};
+template <class To, class From>
+struct enable_if_fixed_pair : enable_if_c<is_fixed<To>::value && is_fixed<From>::value && !same_type<To, From>::value> {};
+}  // namespace detail
+
+// Between number types: a no-op within one type; between fixed-point formats by the target's
+// quantisation and overflow (exact, whatever the widths); otherwise through double.
+namespace detail {
+template <class To, class From, class Enable = void>
+struct converter {
+  static constexpr To run(const From& v) { return lit<To>(to_double(v)); }
+};
+template <class T>
+struct converter<T, T, void> {
+  static constexpr T run(const T& v) { return v; }
+};
+template <class To, class From>
+struct converter<To, From, typename enable_if_fixed_pair<To, From>::type> {
+  static To run(const From& v) { return To(v); }
+};
+}  // namespace detail
+template <class To, class From> constexpr To convert(const From& v) { return detail::converter<To, From>::run(v); }
 
 }  // namespace numeric
 }  // namespace mcpl

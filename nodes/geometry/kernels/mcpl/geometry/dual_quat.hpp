@@ -22,7 +22,8 @@
 #include "mcpl/geometry/math.hpp"
 #include "mcpl/geometry/quat.hpp"
 
-namespace mcpl::geometry {
+namespace mcpl {
+namespace geometry {
 
 template <class S>
 struct DualQuat {
@@ -42,8 +43,8 @@ template <class S> constexpr DualQuat<S> operator+(const DualQuat<S>& a, const D
   return {a.real + b.real, a.dual + b.dual};
 }
 template <class S> constexpr DualQuat<S> operator-(const DualQuat<S>& a) { return {-a.real, -a.dual}; }
-template <class S> constexpr DualQuat<S> operator*(S s, const DualQuat<S>& a) { return {s * a.real, s * a.dual}; }
-template <class S> constexpr DualQuat<S> operator*(const DualQuat<S>& a, S s) { return s * a; }
+template <class S> constexpr DualQuat<S> operator*(typename math::scalar<S>::type s, const DualQuat<S>& a) { return {s * a.real, s * a.dual}; }
+template <class S> constexpr DualQuat<S> operator*(const DualQuat<S>& a, typename math::scalar<S>::type s) { return s * a; }
 
 // The three conjugates. conjugate (q_r* + eps q_d*) is the inverse of a unit dual quaternion;
 // dual_conjugate (q_r - eps q_d); combined_conjugate (q_r* - eps q_d*), with which a point
@@ -255,4 +256,5 @@ template <class T, class S> constexpr DualQuat<T> cast(const DualQuat<S>& q) {
   return {cast<T>(q.real), cast<T>(q.dual)};
 }
 
-}  // namespace mcpl::geometry
+}  // namespace geometry
+}  // namespace mcpl

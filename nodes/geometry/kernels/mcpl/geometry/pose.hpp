@@ -8,7 +8,8 @@
 #include "mcpl/geometry/linalg.hpp"
 #include "mcpl/geometry/quat.hpp"
 
-namespace mcpl::geometry {
+namespace mcpl {
+namespace geometry {
 
 template <class S>
 struct Pose {
@@ -76,4 +77,5 @@ template <class T, class S> constexpr Pose<T> cast(const Pose<S>& a) {
   return {cast<T>(a.rotation), cast<T>(a.translation)};
 }
 
-}  // namespace mcpl::geometry
+}  // namespace geometry
+}  // namespace mcpl

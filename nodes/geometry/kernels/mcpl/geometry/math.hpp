@@ -26,6 +26,14 @@ namespace math {
 template <class S>
 using Traits = numeric::traits<S>;
 
+// S, in a position where it is not deduced: a vector times a scalar takes its S from the
+// vector, and a scalar of another type (a fixed-point product is wider than its factors) is
+// brought to S first.
+template <class S>
+struct scalar {
+  typedef S type;
+};
+
 using numeric::abs;
 using numeric::acos;
 using numeric::atan2;

@@ -14,7 +14,8 @@
 #include "mcpl/geometry/linalg.hpp"
 #include "mcpl/geometry/math.hpp"
 
-namespace mcpl::geometry {
+namespace mcpl {
+namespace geometry {
 
 template <class S>
 struct Quat {
@@ -46,8 +47,8 @@ template <class S> constexpr Quat<S> operator-(const Quat<S>& a, const Quat<S>& 
   return {a.w - b.w, a.x - b.x, a.y - b.y, a.z - b.z};
 }
 template <class S> constexpr Quat<S> operator-(const Quat<S>& a) { return {-a.w, -a.x, -a.y, -a.z}; }
-template <class S> constexpr Quat<S> operator*(S s, const Quat<S>& a) { return {s * a.w, s * a.x, s * a.y, s * a.z}; }
-template <class S> constexpr Quat<S> operator*(const Quat<S>& a, S s) { return s * a; }
+template <class S> constexpr Quat<S> operator*(typename math::scalar<S>::type s, const Quat<S>& a) { return {s * a.w, s * a.x, s * a.y, s * a.z}; }
+template <class S> constexpr Quat<S> operator*(const Quat<S>& a, typename math::scalar<S>::type s) { return s * a; }
 
 template <class S> constexpr Quat<S> conjugate(const Quat<S>& q) { return {q.w, -q.x, -q.y, -q.z}; }
 // 4-vector dot product: cos of half the angle between two unit rotations (up to sign).
@@ -164,15 +165,15 @@ template <class S> Quat<S> quat_from_matrix(const Mat3<S>& r) {
     const S inv = one / s;
     q = {quarter * s, (r.m[2][1] - r.m[1][2]) * inv, (r.m[0][2] - r.m[2][0]) * inv, (r.m[1][0] - r.m[0][1]) * inv};
   } else if (m11 < m00 && m22 < m00) {
-    const S s = two * math::sqrt(math::max(one + m00 - m11 - m22, math::tiny<S>()));  // 4x
+    const S s = two * math::sqrt(math::max<S>(one + m00 - m11 - m22, math::tiny<S>()));  // 4x
     const S inv = one / s;
     q = {(r.m[2][1] - r.m[1][2]) * inv, quarter * s, (r.m[0][1] + r.m[1][0]) * inv, (r.m[0][2] + r.m[2][0]) * inv};
   } else if (m22 < m11) {
-    const S s = two * math::sqrt(math::max(one + m11 - m00 - m22, math::tiny<S>()));  // 4y
+    const S s = two * math::sqrt(math::max<S>(one + m11 - m00 - m22, math::tiny<S>()));  // 4y
     const S inv = one / s;
     q = {(r.m[0][2] - r.m[2][0]) * inv, (r.m[0][1] + r.m[1][0]) * inv, quarter * s, (r.m[1][2] + r.m[2][1]) * inv};
   } else {
-    const S s = two * math::sqrt(math::max(one + m22 - m00 - m11, math::tiny<S>()));  // 4z
+    const S s = two * math::sqrt(math::max<S>(one + m22 - m00 - m11, math::tiny<S>()));  // 4z
     const S inv = one / s;
     q = {(r.m[1][0] - r.m[0][1]) * inv, (r.m[0][2] + r.m[2][0]) * inv, (r.m[1][2] + r.m[2][1]) * inv, quarter * s};
   }
@@ -200,4 +201,5 @@ template <class T, class S> constexpr Quat<T> cast(const Quat<S>& q) {
   return {math::convert<T>(q.w), math::convert<T>(q.x), math::convert<T>(q.y), math::convert<T>(q.z)};
 }
 
-}  // namespace mcpl::geometry
+}  // namespace geometry
+}  // namespace mcpl

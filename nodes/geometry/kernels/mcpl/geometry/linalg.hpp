@@ -4,7 +4,8 @@
 // loops of fixed length, number type S (see math.hpp).
 #include "mcpl/geometry/math.hpp"
 
-namespace mcpl::geometry {
+namespace mcpl {
+namespace geometry {
 
 template <class S>
 struct Vec3 {
@@ -20,8 +21,8 @@ template <class S> constexpr Vec3<S> operator-(const Vec3<S>& a, const Vec3<S>& 
   return {a.x - b.x, a.y - b.y, a.z - b.z};
 }
 template <class S> constexpr Vec3<S> operator-(const Vec3<S>& a) { return {-a.x, -a.y, -a.z}; }
-template <class S> constexpr Vec3<S> operator*(S s, const Vec3<S>& a) { return {s * a.x, s * a.y, s * a.z}; }
-template <class S> constexpr Vec3<S> operator*(const Vec3<S>& a, S s) { return {a.x * s, a.y * s, a.z * s}; }
+template <class S> constexpr Vec3<S> operator*(typename math::scalar<S>::type s, const Vec3<S>& a) { return {s * a.x, s * a.y, s * a.z}; }
+template <class S> constexpr Vec3<S> operator*(const Vec3<S>& a, typename math::scalar<S>::type s) { return {a.x * s, a.y * s, a.z * s}; }
 
 template <class S> constexpr S dot(const Vec3<S>& a, const Vec3<S>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 template <class S> constexpr Vec3<S> cross(const Vec3<S>& a, const Vec3<S>& b) {
@@ -119,4 +120,5 @@ template <class T, class S> constexpr Mat4<T> cast(const Mat4<S>& a) {
   return b;
 }
 
-}  // namespace mcpl::geometry
+}  // namespace geometry
+}  // namespace mcpl
