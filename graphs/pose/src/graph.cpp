@@ -16,6 +16,7 @@
 #include <optional>
 #include <string>
 
+#include "mcpl/nbp/cpu_bounds.hpp"
 #include "mcpl/nbp/neighbour.hpp"
 #include "mcpl/pose/estimator.hpp"
 #include "mcpl/runtime.hpp"
@@ -181,12 +182,13 @@ class PairwiseCore final : public Process {
       t.index = job->index;
       std::size_t pairs = 0;
       for (const auto& m : *job->neighbours) {
-        const std::size_t n = m->particles.size();
-        const nbp::Partition part = nbp::partition(n, static_cast<std::size_t>(core_), static_cast<std::size_t>(cores_));
-        slots.assign(n, 0.0);
-        nbp::pairwise_core<double>(s.joint, s.s_is_parent, job->mu, m->particles, m->weights, part, pw.rotation_weight, pw.beta, slots);
-        t.terms.insert(t.terms.end(), slots.begin() + static_cast<std::ptrdiff_t>(part.begin), slots.begin() + static_cast<std::ptrdiff_t>(part.end));
-        pairs += part.end - part.begin;
+        const int n = static_cast<int>(m->particles.size());
+        const nbp::Partition part = nbp::partition(n, core_, cores_);
+        slots.assign(m->particles.size(), 0.0);
+        nbp::pairwise_core<nbp::kCpuMaxParticles>(s.joint, s.s_is_parent, job->mu, m->particles.data(), m->weights.data(), part, pw.rotation_weight,
+                                                  pw.beta, slots.data());
+        t.terms.insert(t.terms.end(), slots.begin() + part.begin, slots.begin() + part.end);
+        pairs += static_cast<std::size_t>(part.end - part.begin);
       }
       declare_work(pairwise_work(pairs));
       co_await out.write(std::move(t));
@@ -222,11 +224,11 @@ class AdderTree final : public Process {
       double w = 1.0;
       for (std::size_t u = 0; u < neighbours; ++u) {
         for (std::size_t c = 0; c < k; ++c) {
-          const nbp::Partition part = nbp::partition(m, c, k);
-          const std::size_t len = part.end - part.begin;
-          std::copy_n(parts[c].terms.begin() + static_cast<std::ptrdiff_t>(u * len), len, slots.begin() + static_cast<std::ptrdiff_t>(part.begin));
+          const nbp::Partition part = nbp::partition(static_cast<int>(m), static_cast<int>(c), static_cast<int>(k));
+          const int len = part.end - part.begin;
+          std::copy_n(parts[c].terms.begin() + static_cast<std::ptrdiff_t>(u) * len, len, slots.begin() + part.begin);
         }
-        w *= nbp::adder_tree<double>(slots);
+        w *= nbp::adder_tree<nbp::kCpuMaxParticles>(slots.data(), static_cast<int>(m));
       }
       co_await out.write(NeighbourToken{parts[0].index, w});
     }

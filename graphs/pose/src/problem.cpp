@@ -12,6 +12,7 @@
 
 #include "mcpl/geometry/eigen.hpp"
 #include "mcpl/nbp/belief.hpp"
+#include "mcpl/nbp/cpu_bounds.hpp"
 #include "mcpl/nbp/joint_model.hpp"
 #include "mcpl/nbp/neighbour.hpp"
 #include "mcpl/scene/toolparts.hpp"
@@ -268,6 +269,10 @@ Problem make_problem(const Design& design, const fs::path& design_dir, const sce
     }
   }
   for (std::size_t e = 0; e < p.streams.size(); ++e) p.nodes[p.streams[e].to].incoming.push_back(e);
+  for (const Node& n : p.nodes)
+    if (n.incoming.size() > static_cast<std::size_t>(nbp::kCpuMaxMessages))
+      throw model::ModelError(urdf.string(), "link '" + n.name + "'",
+                              "has " + std::to_string(n.incoming.size()) + " joints; a part may have at most " + std::to_string(nbp::kCpuMaxMessages));
   // Every per-stage replica count must name a stage this design has.
   std::set<std::string> stages;
   for (const ReplicableStage& st : replicable_stages(p)) stages.insert(st.name);
@@ -357,12 +362,12 @@ double neighbour_weight(const Problem& p, std::size_t stream, const Particle& mu
   const PairwiseParams& pw = p.design.runtime.pairwise;
   double w = 1.0;
   for (const Message* m : neighbours) {
-    const std::size_t n = m->particles.size();
-    slots.resize(n);
+    const int n = static_cast<int>(m->particles.size());
+    slots.resize(m->particles.size());
     for (int c = 0; c < cores; ++c)
-      nbp::pairwise_core<double>(s.joint, s.s_is_parent, mu, m->particles, m->weights, nbp::partition(n, static_cast<std::size_t>(c), static_cast<std::size_t>(cores)),
-                                 pw.rotation_weight, pw.beta, slots);
-    w *= nbp::adder_tree<double>(slots);
+      nbp::pairwise_core<nbp::kCpuMaxParticles>(s.joint, s.s_is_parent, mu, m->particles.data(), m->weights.data(), nbp::partition(n, c, cores),
+                                                pw.rotation_weight, pw.beta, slots.data());
+    w *= nbp::adder_tree<nbp::kCpuMaxParticles>(slots.data(), n);
   }
   return w;
 }
@@ -375,45 +380,32 @@ Message initial_message(const Problem& p, std::size_t stream) {
   return m;
 }
 
-void normalise_weights(std::vector<double>& w) {
-  double total = 0;
-  for (double& x : w) {
-    if (!(x > 0) || !std::isfinite(x)) x = 0;
-    total += x;
-  }
-  if (total > 0 && std::isfinite(total)) {
-    for (double& x : w) x /= total;
-  } else {
-    for (double& x : w) x = 1.0 / static_cast<double>(w.size());
-  }
-}
+void normalise_weights(std::vector<double>& w) { nbp::normalise_weights<nbp::kCpuMaxParticles>(w.data(), static_cast<int>(w.size())); }
 
 bool update_belief(const Problem& p, std::size_t node, int iteration, const std::vector<const Message*>& incoming, std::vector<Particle>& belief,
                    Particle& estimate, double& estimate_weight) {
-  std::vector<nbp::IncomingMessage> msgs;
-  std::size_t total = 0;
-  for (const Message* m : incoming) {
-    msgs.push_back({m->particles, m->weights, m->belief_unary});
-    total += m->particles.size();
+  // The node's message memory: its k incoming messages one after another, M slots each.
+  const std::size_t m = belief.size(), k = incoming.size();
+  std::vector<Particle> particles;
+  std::vector<double> weights, unary;
+  particles.reserve(k * m);
+  weights.reserve(k * m);
+  unary.reserve(k * m);
+  for (const Message* msg : incoming) {
+    particles.insert(particles.end(), msg->particles.begin(), msg->particles.end());
+    weights.insert(weights.end(), msg->weights.begin(), msg->weights.end());
+    unary.insert(unary.end(), msg->belief_unary.begin(), msg->belief_unary.end());
   }
-  std::vector<double> combined(total);
-  std::vector<std::size_t> picks(belief.size());
-  std::vector<Particle> next(belief.size());
+  std::vector<double> combined(k * m);
+  std::vector<int> picks(m);
+  std::vector<Particle> next(m);
   Rng g = particle_rng(p.seed(), Draw::resampler, node, iteration, 0);
-  if (!nbp::belief_update<Rng>(msgs, g, combined, picks, next)) return false;
-  // The estimate: the combined set's particle of largest weight (first on ties).
-  std::size_t best = 0;
-  for (std::size_t i = 1; i < total; ++i)
-    if (combined[i] > combined[best]) best = i;
-  std::size_t idx = best;
-  for (const Message* m : incoming) {
-    if (idx < m->particles.size()) {
-      estimate = m->particles[idx];
-      break;
-    }
-    idx -= m->particles.size();
-  }
-  estimate_weight = combined[best];
+  if (!nbp::belief_update<nbp::kCpuMaxMessages, nbp::kCpuMaxParticles>(static_cast<int>(k), static_cast<int>(m), particles.data(), weights.data(),
+                                                                        unary.data(), g, combined.data(), picks.data(), next.data()))
+    return false;
+  const int best = nbp::estimate_slot<nbp::kCpuMaxMessages * nbp::kCpuMaxParticles>(combined.data(), static_cast<int>(k * m));
+  estimate = particles[static_cast<std::size_t>(best)];
+  estimate_weight = combined[static_cast<std::size_t>(best)];
   belief = std::move(next);
   return true;
 }

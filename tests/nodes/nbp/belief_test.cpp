@@ -2,6 +2,7 @@
 // and a belief with no usable weight is reported, not invented.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <vector>
 
@@ -15,38 +16,53 @@ DualQuat<double> at_x(double x) { return geometry::from_translation(Vec3<double>
 
 TEST(BeliefUpdate, TheUnaryPicksTheParticlesAndMessagesAreNormalisedApart) {
   Rng rng(1);
-  // Message a: particles at x = 0..9, flat weights, a unary that likes x = 3 only.
-  // Message b: particles at x = 100..109, weights 1000 times larger, a unary that likes 105.
-  std::vector<DualQuat<double>> pa, pb;
-  std::vector<double> wa(10, 1.0), wb(10, 1000.0), ua(10, 1e-6), ub(10, 1e-6);
-  for (int i = 0; i < 10; ++i) {
-    pa.push_back(at_x(i));
-    pb.push_back(at_x(100 + i));
+  // The node's message memory, two messages of 100 slots one after the other.
+  // Message a: particles at x = 0..99, flat weights, a unary that likes x = 3 only.
+  // Message b: particles at x = 100..199, weights 1000 times larger, a unary that likes 105.
+  const int m = 100;
+  std::vector<DualQuat<double>> particles;
+  std::vector<double> weights, unary(2 * m, 1e-6);
+  for (int i = 0; i < 2 * m; ++i) {
+    particles.push_back(at_x(i));
+    weights.push_back(i < m ? 1.0 : 1000.0);
   }
-  ua[3] = 1.0;
-  ub[5] = 1.0;
-  const IncomingMessage msgs[] = {{pa, wa, ua}, {pb, wb, ub}};
-  std::vector<double> combined(20);
-  std::vector<std::size_t> picks(100);
-  std::vector<DualQuat<double>> out(100);
-  ASSERT_TRUE(belief_update<Rng>(msgs, rng, combined, picks, out));
+  unary[3] = 1.0;
+  unary[105] = 1.0;
+  std::vector<double> combined(2 * m);
+  std::vector<int> picks(m);
+  std::vector<DualQuat<double>> out(m);
+  ASSERT_TRUE((belief_update<2, m>(2, m, particles.data(), weights.data(), unary.data(), rng, combined.data(), picks.data(), out.data())));
   std::map<int, int> count;
   for (const auto& x : out) ++count[static_cast<int>(std::lround(geometry::translation(x).x))];
   // Half the belief from each message (normalised apart), each at its unary's favourite.
   EXPECT_NEAR(count[3], 50, 1);
   EXPECT_NEAR(count[105], 50, 1);
+  // The estimate: the slot of largest combined weight, the first on ties.
+  EXPECT_EQ((estimate_slot<2 * m>(combined.data(), 2 * m)), 3);
 }
 
 TEST(BeliefUpdate, NoUsableWeightIsReported) {
   Rng rng(2);
   std::vector<DualQuat<double>> p(4, at_x(0));
   std::vector<double> w(4, 1.0), zero(4, 0.0);
-  const IncomingMessage msgs[] = {{p, w, zero}};
   std::vector<double> combined(4);
-  std::vector<std::size_t> picks(4);
+  std::vector<int> picks(4);
   std::vector<DualQuat<double>> out(4, at_x(7));
-  EXPECT_FALSE(belief_update<Rng>(msgs, rng, combined, picks, out));
+  EXPECT_FALSE((belief_update<1, 4>(1, 4, p.data(), w.data(), zero.data(), rng, combined.data(), picks.data(), out.data())));
   EXPECT_EQ(geometry::translation(out[0]).x, 7.0);  // untouched
+}
+
+TEST(MessageMemory, NormalisesAndFallsBackToUniform) {
+  double w[4] = {1.0, -2.0, 3.0, std::nan("")};
+  normalise_weights<4>(w, 4);
+  EXPECT_DOUBLE_EQ(w[0], 0.25);
+  EXPECT_EQ(w[1], 0.0);
+  EXPECT_DOUBLE_EQ(w[2], 0.75);
+  EXPECT_EQ(w[3], 0.0);
+  double none[3] = {0.0, -1.0, 0.0};
+  normalise_weights<4>(none, 3);
+  for (double x : none) EXPECT_DOUBLE_EQ(x, 1.0 / 3);
+  EXPECT_EQ(merge_weights(0.5, 0.25), 0.125);
 }
 
 }  // namespace

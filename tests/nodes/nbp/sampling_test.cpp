@@ -7,7 +7,7 @@
 
 #include "mcpl/geometry/eigen.hpp"
 #include "mcpl/nbp/joint_model.hpp"
-#include "mcpl/nbp/sampling.hpp"
+#include "mcpl/nbp/schedule.hpp"
 #include "mcpl/runtime/rng.hpp"
 
 namespace mcpl::nbp {
@@ -49,13 +49,13 @@ TEST(Resampler, CountsAreTheFloorOrCeilOfTheExpectedOnes) {
     std::vector<double> w(37);
     double total = 0;
     for (auto& x : w) total += (x = rng.uniform() * rng.uniform());
-    std::vector<std::size_t> out(256);
-    ASSERT_TRUE(resample_systematic(w, out, rng));
+    std::vector<int> out(256);
+    ASSERT_TRUE((resample_systematic<37, 256>(w.data(), 37, out.data(), 256, rng)));
     EXPECT_TRUE(std::is_sorted(out.begin(), out.end()));
-    std::map<std::size_t, int> count;
+    std::map<int, int> count;
     for (auto i : out) ++count[i];
-    for (std::size_t i = 0; i < w.size(); ++i) {
-      const double expect = 256 * w[i] / total;
+    for (int i = 0; i < 37; ++i) {
+      const double expect = 256 * w[static_cast<std::size_t>(i)] / total;
       EXPECT_GE(count[i], std::floor(expect) - 1e-9) << i;
       EXPECT_LE(count[i], std::ceil(expect) + 1e-9) << i;
     }
@@ -65,14 +65,16 @@ TEST(Resampler, CountsAreTheFloorOrCeilOfTheExpectedOnes) {
 TEST(Resampler, UniformWeightsKeepEveryParticleOnceAndBadWeightsAreRefused) {
   Rng rng(3);
   std::vector<double> w(64, 0.5);
-  std::vector<std::size_t> out(64);
-  ASSERT_TRUE(resample_systematic(w, out, rng));
-  for (std::size_t i = 0; i < 64; ++i) EXPECT_EQ(out[i], i);
-  std::vector<std::size_t> keep(4, 99);
-  EXPECT_FALSE(resample_systematic(std::vector<double>{0, 0, 0}, keep, rng));
-  EXPECT_FALSE(resample_systematic(std::vector<double>{1, std::nan(""), 1}, keep, rng));
-  EXPECT_FALSE(resample_systematic(std::vector<double>{1, -1}, keep, rng));
-  EXPECT_EQ(keep[0], 99u);
+  std::vector<int> out(64);
+  ASSERT_TRUE((resample_systematic<64, 64>(w.data(), 64, out.data(), 64, rng)));
+  for (int i = 0; i < 64; ++i) EXPECT_EQ(out[static_cast<std::size_t>(i)], i);
+  int keep[4] = {99, 99, 99, 99};
+  const double zeros[3] = {0, 0, 0}, nan[3] = {1, std::nan(""), 1}, negative[2] = {1, -1};
+  EXPECT_FALSE((resample_systematic<3, 4>(zeros, 3, keep, 4, rng)));
+  EXPECT_FALSE((resample_systematic<3, 4>(nan, 3, keep, 4, rng)));
+  EXPECT_FALSE((resample_systematic<3, 4>(negative, 2, keep, 4, rng)));
+  EXPECT_FALSE((resample_systematic<3, 4>(zeros, 0, keep, 4, rng)));
+  EXPECT_EQ(keep[0], 99);
 }
 
 TEST(Jitter, AnnealsToItsFloor) {

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "mcpl/model/model.hpp"
-#include "mcpl/nbp/sampling.hpp"
+#include "mcpl/nbp/schedule.hpp"
 #include "mcpl/raster/unary.hpp"
 
 namespace mcpl::pose {

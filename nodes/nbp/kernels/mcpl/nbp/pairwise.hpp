@@ -11,12 +11,14 @@
 // limits, and measures the distance (translation + weight * rotation) to the pose there. Off
 // the range and off the joint's manifold are both penalised: nothing is exactly 1 that the
 // joint cannot reach.
-#include <cmath>
+//
+// A kernel: C++14, no allocation, bounded loops; the number type S through numeric::traits.
 
 #include "mcpl/geometry/dual_quat.hpp"
 #include "mcpl/geometry/quat.hpp"
 
-namespace mcpl::nbp {
+namespace mcpl {
+namespace nbp {
 
 using geometry::DualQuat;
 using geometry::Quat;
@@ -29,10 +31,23 @@ template <class S>
 struct JointModel {
   JointKind kind = JointKind::fixed;
   DualQuat<S> origin = DualQuat<S>::identity();  // child part frame in the parent's at q = 0
-  Vec3<S> axis{S(0), S(0), S(1)};                 // unit, child frame
-  Vec3<S> axis_point{S(0), S(0), S(0)};           // a point of a revolute axis, child frame
-  S lower = S(0), upper = S(0);
+  Vec3<S> axis{geometry::math::zero<S>(), geometry::math::zero<S>(), geometry::math::one<S>()};  // unit, child frame
+  Vec3<S> axis_point{};  // a point of a revolute axis, child frame
+  S lower = geometry::math::zero<S>(), upper = geometry::math::zero<S>();
 };
+
+// The joint in another number type (the CPU builds it in double from the URDF).
+template <class T, class S>
+JointModel<T> cast(const JointModel<S>& j) {
+  JointModel<T> o;
+  o.kind = j.kind;
+  o.origin = geometry::cast<T>(j.origin);
+  o.axis = geometry::cast<T>(j.axis);
+  o.axis_point = geometry::cast<T>(j.axis_point);
+  o.lower = numeric::convert<T>(j.lower);
+  o.upper = numeric::convert<T>(j.upper);
+  return o;
+}
 
 // M(q): the joint's own motion in the child frame.
 template <class S>
@@ -59,11 +74,13 @@ DualQuat<S> joint_pose(const JointModel<S>& j, S q) {
   return j.origin * joint_motion(j, q);
 }
 
+// An angle in (-2 pi, 2 pi] (twice an atan2) brought into (-pi, pi]: one turn at most.
 template <class S>
 S wrap_angle(S a) {
   const S pi = geometry::math::pi<S>();
-  while (a > pi) a = a - S(2) * pi;
-  while (a < -pi) a = a + S(2) * pi;
+  const S two_pi = geometry::math::lit<S>(2.0) * pi;
+  if (a > pi) a = a - two_pi;
+  if (a < -pi) a = a + two_pi;
   return a;
 }
 
@@ -81,12 +98,12 @@ S joint_value_of(const JointModel<S>& j, const DualQuat<S>& rel) {
       const Quat<S>& r = m.real;
       const S along = r.x * j.axis.x + r.y * j.axis.y + r.z * j.axis.z;
       // q and -q are one rotation: the angle is brought into (-pi, pi].
-      return wrap_angle(S(2) * geometry::math::Traits<S>::atan2(along, r.w));
+      return wrap_angle<S>(geometry::math::lit<S>(2.0) * geometry::math::atan2<S>(along, r.w));
     }
     case JointKind::fixed:
       break;
   }
-  return S(0);
+  return geometry::math::zero<S>();
 }
 
 // psi for one pair of particles. rotation_weight turns radians into metres (the distance is
@@ -100,7 +117,9 @@ S pairwise_potential(const JointModel<S>& j, const DualQuat<S>& x_parent, const 
     if (q > j.upper) q = j.upper;
   }
   const S d = geometry::distance(rel, joint_pose(j, q), rotation_weight);
-  return geometry::math::Traits<S>::from_double(std::exp(-geometry::math::Traits<S>::to_double(beta * d)));
+  const S arg = -(beta * d);
+  return numeric::exp(arg);
 }
 
-}  // namespace mcpl::nbp
+}  // namespace nbp
+}  // namespace mcpl
