@@ -8,6 +8,7 @@
 #include "all_kernels.hpp"
 
 int check_geometry();  // geometry_cxx14.cpp
+int check_nbp();       // nbp_cxx14.cpp
 
 namespace {
 
@@ -125,9 +126,10 @@ int main() {
   expect((ef < 0 ? -ef : ef) < 1e-6 && (ex < 0 ? -ex : ex) < 1e-4, "float and fixed unary likelihood against double");
 
   failures += check_geometry();
+  failures += check_nbp();
 
   if (failures == 0)
-    printf("ok: every kernel compiles as C++14 without exceptions or RTTI; raster core %u/%u/%u pixels (double/float/fixed); geometry in fixed point within 2e-4 of double\n", d.rendered, f.rendered,
+    printf("ok: every kernel compiles as C++14 without exceptions or RTTI; raster core %u/%u/%u pixels (double/float/fixed); geometry and NBP kernels in fixed point against double\n", d.rendered, f.rendered,
            x.rendered);
   return failures ? 1 : 0;
 }

@@ -1,0 +1,113 @@
+// The NBP kernels in fixed point (C++14, as the HLS front end compiles them), against the same
+// kernels in double: the pairwise potential of a revolute joint, a message's neighbour weight
+// through P pairwise cores and the adder tree, the message memory's normalisation, the
+// resampler and the belief update. Part of kernels_cxx14; returns the number of wrong results.
+#include <stdio.h>
+
+#include "ap_fixed.h"
+#include "mcpl/nbp/belief.hpp"
+#include "mcpl/nbp/neighbour.hpp"
+
+namespace {
+
+typedef ap_fixed<32, 8, AP_RND, AP_SAT> Fx;
+using namespace mcpl::nbp;
+using mcpl::geometry::DualQuat;
+using mcpl::geometry::Vec3;
+
+int wrong = 0;
+void expect(bool ok, const char* what) {
+  if (!ok) {
+    printf("wrong: %s\n", what);
+    ++wrong;
+  }
+}
+double gap(double a, double b) { return a < b ? b - a : a - b; }
+
+// The same draws for both number types.
+struct Script {
+  unsigned state;
+  double uniform() {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<double>(state >> 8) / 16777216.0;
+  }
+  double normal() { return 2.0 * uniform() - 1.0; }
+};
+
+const int kM = 64, kCores = 3;
+
+}  // namespace
+
+int check_nbp() {
+  // A revolute joint about z through (0.02, 0, 0), limits [-0.5, 0.8] rad.
+  JointModel<double> j;
+  j.kind = JointKind::revolute;
+  j.origin = mcpl::geometry::from_translation(Vec3<double>{0.05, 0.0, 0.0});
+  j.axis = Vec3<double>{0.0, 0.0, 1.0};
+  j.axis_point = Vec3<double>{0.02, 0.0, 0.0};
+  j.lower = -0.5;
+  j.upper = 0.8;
+  const JointModel<Fx> jf = cast<Fx>(j);
+  Script gd = {7}, gf = {7};
+  const Vec3<double> lo = {-0.1, -0.1, 0.5}, hi = {0.1, 0.1, 0.8};
+  const DualQuat<double> xs = mcpl::geometry::random_pose(gd, lo, hi);
+  const DualQuat<Fx> xsf = mcpl::geometry::random_pose(gf, mcpl::geometry::cast<Fx>(lo), mcpl::geometry::cast<Fx>(hi));
+  // The incoming message: poses of t compatible with xs, jittered; weights uniform in [0, 1).
+  DualQuat<double> xt[kM];
+  DualQuat<Fx> xtf[kM];
+  double w[kM];
+  Fx wf[kM];
+  for (int k = 0; k < kM; ++k) {
+    xt[k] = jitter(pairwise_sample(j, xs, true, gd), gd, 0.01, 0.1);
+    xtf[k] = jitter(pairwise_sample(jf, xsf, true, gf), gf, Fx(0.01), Fx(0.1));
+    w[k] = gd.uniform();
+    wf[k] = Fx(gf.uniform());
+  }
+  double max_psi_gap = 0;
+  for (int k = 0; k < kM; ++k) {
+    const double a = pairwise_potential(j, xs, xt[k], 0.1, 20.0);
+    const double b = pairwise_potential(jf, xsf, xtf[k], Fx(0.1), Fx(20.0)).to_double();
+    if (gap(a, b) > max_psi_gap) max_psi_gap = gap(a, b);
+  }
+  expect(max_psi_gap < 2e-3, "pairwise potential in fixed point against double");
+
+  double terms[kM];
+  Fx termsf[kM];
+  for (int c = 0; c < kCores; ++c) {
+    pairwise_core<kM>(j, true, xs, xt, w, partition(kM, c, kCores), 0.1, 20.0, terms);
+    pairwise_core<kM>(jf, true, xsf, xtf, wf, partition(kM, c, kCores), Fx(0.1), Fx(20.0), termsf);
+  }
+  const double wn = adder_tree<kM>(terms, kM), wnf = adder_tree<kM>(termsf, kM).to_double();
+  expect(wn > 1.0 && gap(wn, wnf) < 0.05, "neighbour weight (pairwise cores and adder tree) in fixed point against double");
+
+  // The message memory, then the belief update of a node with this one message.
+  double weights[kM], unary[kM];
+  Fx weightsf[kM], unaryf[kM];
+  for (int k = 0; k < kM; ++k) {
+    weights[k] = merge_weights(w[k], 2.0);
+    weightsf[k] = merge_weights(wf[k], Fx(2.0));
+    unary[k] = k == 10 || k == 20 ? 1.0 : 0.01;
+    unaryf[k] = Fx(unary[k]);
+  }
+  normalise_weights<kM>(weights, kM);
+  normalise_weights<kM>(weightsf, kM);
+  double sum = 0;
+  for (int k = 0; k < kM; ++k) sum += weightsf[k].to_double();
+  expect(gap(sum, 1.0) < 1e-5, "normalised fixed-point weights sum to one");
+  double combined[kM];
+  Fx combinedf[kM];
+  int picks[kM], picksf[kM];
+  DualQuat<double> out[kM];
+  DualQuat<Fx> outf[kM];
+  const bool ok = belief_update<1, kM>(1, kM, xt, weights, unary, gd, combined, picks, out);
+  const bool okf = belief_update<1, kM>(1, kM, xtf, weightsf, unaryf, gf, combinedf, picksf, outf);
+  int same = 0, favourite = 0;
+  for (int k = 0; k < kM; ++k) {
+    same += picks[k] == picksf[k];
+    favourite += picksf[k] == 10 || picksf[k] == 20;
+  }
+  expect(ok && okf && same >= kM - 2, "resampled picks in fixed point against double");
+  expect(favourite * 2 > kM, "the unary's favourites take most of the belief");
+  expect(estimate_slot<kM>(combinedf, kM) == estimate_slot<kM>(combined, kM), "estimate in fixed point against double");
+  return wrong;
+}
