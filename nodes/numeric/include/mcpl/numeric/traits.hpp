@@ -70,11 +70,11 @@ struct float_traits {
   static F cos(F v) { return ::cos(v); }
   static F atan2(F y, F x) { return ::atan2(y, x); }
   static F acos(F v) { return ::acos(v); }
-  static F abs(F v) { return v < 0 ? -v : v; }
+  static F abs(F v) { return ::fabs(v); }  // one instruction (a compare and a select otherwise)
   static F floor(F v) { return ::floor(v); }
   static long to_int(F v) { return long(v); }               // toward zero, as a C cast
   static long round_to_int(F v) { return ::lround(v); }     // nearest, ties away from zero
-  static bool isfinite(F v) { return v - v == 0; }
+  static bool isfinite(F v) { return __builtin_isfinite(v); }
   // Below this a norm or an angle counts as zero when a kernel chooses between a formula and
   // its limit (small-angle ScLERP, a zero-length axis).
   static constexpr F tiny() { return sizeof(F) <= 4 ? F(1e-6) : F(1e-12); }
@@ -91,6 +91,7 @@ struct traits<long double> : float_traits<long double> {
   static long double atan2(long double y, long double x) { return ::atan2l(y, x); }
   static long double acos(long double v) { return ::acosl(v); }
   static long double floor(long double v) { return ::floorl(v); }
+  static long double abs(long double v) { return ::fabsl(v); }
   static long round_to_int(long double v) { return ::lroundl(v); }
 };
 template <>
@@ -103,6 +104,7 @@ struct traits<float> : float_traits<float> {
   static float atan2(float y, float x) { return ::atan2f(y, x); }
   static float acos(float v) { return ::acosf(v); }
   static float floor(float v) { return ::floorf(v); }
+  static float abs(float v) { return ::fabsf(v); }
   static long round_to_int(float v) { return ::lroundf(v); }
 };
 

@@ -111,17 +111,19 @@ inline Vertex3<C> to_camera(const RasterPose<C>& p, const Vertex3<C>& q) {
 // The fragment step: one rendered pixel into the memory and against the observation. The
 // counters are the core's running totals; a cell covered again by something nearer first takes
 // back what it had added.
+// (The configuration members are const: the memory's stores cannot change them, so the CPU
+// build keeps them in registers.)
 template <class D>
 struct CoreFragment {
-  uint32_t* stamp;
-  D* zbuf;
-  uint8_t* fbuf;
-  const D* observed;
-  const uint16_t* labels;  // null without a segmentation
-  int stride, w, x0, y0;
-  uint32_t gen;
-  uint16_t label;
-  D threshold;
+  uint32_t* const stamp;
+  D* const zbuf;
+  uint8_t* const fbuf;
+  const D* const observed;
+  const uint16_t* const labels;  // null without a segmentation
+  const int stride, w, x0, y0;
+  const uint32_t gen;
+  const uint16_t label;
+  const D threshold;
   uint32_t rendered, inliers, occluded, missing, overlap, overlap_inliers, overlap_missing, fragments;
 
   template <class S>
@@ -226,8 +228,9 @@ RasterCounts raster_core_kernel(const RasterCoreConfig<F>& cfg, const RasterPose
   const RasterPose<C> p = pose;
   const Intrinsics<S> k = cfg.camera;
   const C near = cfg.near;
+  const int nv = cfg.vertices, nt = cfg.triangles;
   for (int i = 0; i < MaxV; ++i) {
-    if (i >= cfg.vertices) break;
+    if (i >= nv) break;
     detail::PosedVertex<S>& pv = posed[i];
     camera[i] = detail::to_camera(p, vertices[i]);
     pv.behind = !(camera[i].z >= near);
@@ -239,9 +242,10 @@ RasterCounts raster_core_kernel(const RasterCoreConfig<F>& cfg, const RasterPose
   // a pixel centre in their bounding box that face the camera (or any way, with Faces::both),
   // and those crossing the near plane (for the clipper to decide).
   int n = 0;
-  const bool front_only = cfg.faces == Faces::front;
+  const Faces faces = cfg.faces;
+  const bool front_only = faces == Faces::front;
   for (int i = 0; i < MaxT; ++i) {
-    if (i >= cfg.triangles) break;
+    if (i >= nt) break;
     const Tri& tri = triangles[i];
     const detail::PosedVertex<S>&a = posed[tri[0]], &b = posed[tri[1]], &d = posed[tri[2]];
     const bool box = (detail::min3(a.u0, b.u0, d.u0) <= detail::max3(a.u1, b.u1, d.u1)) &
@@ -256,10 +260,10 @@ RasterCounts raster_core_kernel(const RasterCoreConfig<F>& cfg, const RasterPose
     const detail::PosedVertex<S>&a = posed[tri[0]], &b = posed[tri[1]], &d = posed[tri[2]];
     if (a.behind | b.behind | d.behind) {  // crosses the near plane (or lies behind it): clip
       const Vertex3<C> v[3] = {camera[tri[0]], camera[tri[1]], camera[tri[2]]};
-      detail::clip_and_raster<W>(k, win, v, near, frag, cfg.faces);
+      detail::clip_and_raster<W>(k, win, v, near, frag, faces);
     } else {
       detail::raster_box<W>(a.s, b.s, d.s, detail::min3(a.u0, b.u0, d.u0), detail::max3(a.u1, b.u1, d.u1), detail::min3(a.v0, b.v0, d.v0),
-                            detail::max3(a.v1, b.v1, d.v1), frag, cfg.faces);
+                            detail::max3(a.v1, b.v1, d.v1), frag, faces);
     }
   }
   c.rendered = frag.rendered;

@@ -125,9 +125,7 @@ inline bool inside_edge(const ScreenVertex<S>& p, const ScreenVertex<S>& q, bool
 // reciprocal of the area is taken at the first covered pixel (many triangles cover none).
 template <class S, class Frag>
 struct Shader {
-  const ScreenVertex<S>& a;
-  const ScreenVertex<S>& b;
-  const ScreenVertex<S>& c;
+  ScreenVertex<S> a, b, c;
   S area;
   Frag& frag;
   S inv_area;
@@ -175,13 +173,11 @@ __attribute__((always_inline)) inline uint32_t raster_box(ScreenVertex<S> a, Scr
   Shader<S, Frag> shade = {a, b, c, area, frag, zero, 0};
   const int kNarrow = 4;  // bounding boxes up to this many columns are scanned
   if (umax - umin < kNarrow) {
-    for (int i = 0; i < MaxSpan; ++i) {
-      const int v = vmin + i;
+    for (int v = vmin; v < vmin + MaxSpan; ++v) {
       if (v > vmax) break;
       const S pv = from_int<S>(v);
       bool inside = false;
-      for (int j = 0; j <= kNarrow; ++j) {
-        const int u = umin + j;
+      for (int u = umin; u <= umin + kNarrow; ++u) {
         if (u > umax) break;
         const S pu = from_int<S>(u);
         const S e0 = edge(b, c, pu, pv), e1 = edge(c, a, pu, pv), e2 = edge(a, b, pu, pv);
@@ -199,8 +195,7 @@ __attribute__((always_inline)) inline uint32_t raster_box(ScreenVertex<S> a, Scr
   const ScreenVertex<S>* const to[3] = {&c, &a, &b};
   const bool tl[3] = {tl0, tl1, tl2};
   const S slope[3] = {(c.u - b.u) / (c.v - b.v), (a.u - c.u) / (a.v - c.v), (b.u - a.u) / (b.v - a.v)};  // du/dv (an estimate's ingredient only)
-  for (int i = 0; i < MaxSpan; ++i) {
-    const int v = vmin + i;
+  for (int v = vmin; v < vmin + MaxSpan; ++v) {
     if (v > vmax) break;
     const S pv = from_int<S>(v);
     int lo = umin, hi = umax;  // the row's interval so far
@@ -211,31 +206,22 @@ __attribute__((always_inline)) inline uint32_t raster_box(ScreenVertex<S> a, Scr
         if (!inside_edge(p, q, tl[s], lo, pv)) hi = lo - 1;
       } else if (dv < zero) {  // increasing in u: inside from some pixel on
         int u = first_pixel(p.u + slope[s] * (pv - p.v), lo, hi);
-        for (int k = 0; k < MaxSpan; ++k) {
+        for (const int stop = u - MaxSpan; u > stop; --u)
           if (!(u > lo && inside_edge(p, q, tl[s], u - 1, pv))) break;
-          --u;
-        }
-        for (int k = 0; k <= MaxSpan; ++k) {
+        for (const int stop = u + MaxSpan + 1; u < stop; ++u)
           if (!(u <= hi && !inside_edge(p, q, tl[s], u, pv))) break;
-          ++u;
-        }
         lo = u;
       } else {  // decreasing: inside up to some pixel
         int u = last_pixel(p.u + slope[s] * (pv - p.v), lo, hi);
-        for (int k = 0; k < MaxSpan; ++k) {
+        for (const int stop = u + MaxSpan; u < stop; ++u)
           if (!(u < hi && inside_edge(p, q, tl[s], u + 1, pv))) break;
-          ++u;
-        }
-        for (int k = 0; k <= MaxSpan; ++k) {
+        for (const int stop = u - MaxSpan - 1; u > stop; --u)
           if (!(u >= lo && !inside_edge(p, q, tl[s], u, pv))) break;
-          --u;
-        }
         hi = u;
       }
       if (lo > hi) break;
     }
-    for (int k = 0; k < MaxSpan; ++k) {
-      const int u = lo + k;
+    for (int u = lo; u < lo + MaxSpan; ++u) {
       if (u > hi) break;
       const S pu = from_int<S>(u);
       shade(u, v, edge(b, c, pu, pv), edge(c, a, pu, pv), edge(a, b, pu, pv));
