@@ -130,7 +130,7 @@ struct Shader {
   Frag& frag;
   S inv_area;
   uint32_t covered;
-  inline void operator()(int u, int v, S e0, S e1, S e2) {
+  __attribute__((always_inline)) inline void operator()(int u, int v, S e0, S e1, S e2) {
     if (covered == 0) inv_area = numeric::one<S>() / area;
     const S inv_z = (e0 * a.inv_z + e1 * b.inv_z + e2 * c.inv_z) * inv_area;
     frag(u, v, numeric::one<S>() / inv_z);
