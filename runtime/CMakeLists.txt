@@ -8,6 +8,9 @@ add_library(mcpl_runtime
   src/process.cpp
   src/profile.cpp
   src/analysis.cpp
+  src/analysis_json.cpp
+  src/analysis_text.cpp
+  src/occupancy_svg.cpp
   src/fifo_sizing.cpp
   src/balance.cpp
   src/virtual_engine.cpp
