@@ -38,7 +38,9 @@ int run_profile(const ProfileCli& c) {
   const pose::EstimateResult r = pose::estimate_graph(p, go, progress);
   const double cpu = process_cpu_ns() - cpu0;
   const RunResult& run = *r.run;
-  ProfileReport rep = analyse(run.profile, run.trace ? &*run.trace : nullptr);
+  AnalysisOptions ao;
+  ao.claim = pose::critical_path_claim(p);
+  ProfileReport rep = analyse(run.profile, run.trace ? &*run.trace : nullptr, ao);
   rep.process_cpu_ns = cpu;
 
   std::ostringstream text;

@@ -259,37 +259,45 @@ ProfileReport analyse(const Profile& prof, const Trace* trace, const AnalysisOpt
     bn.downstream = walk(false);
   }
 
-  // --- the paper's claim (first seed paper, Section 5.2) --------------------------------------
-  PaperClaim& pc = r.paper_claim;
-  for (const auto& k : r.kinds)
-    if (k.kind == "raster_core") {
-      pc.applicable = true;
-      pc.raster_core_work_fraction = k.work_fraction;
-    }
+  // --- the graph author's claim about the critical path, if any ---------------------------------
+  ClaimReport& cr = r.claim;
+  if (opt.claim) {
+    cr.stated = true;
+    cr.kind = opt.claim->kind;
+    cr.source = opt.claim->source;
+    for (const auto& k : r.kinds)
+      if (k.kind == cr.kind) {
+        cr.applicable = true;
+        cr.work_fraction = k.work_fraction;
+      }
+  }
   {
     std::ostringstream s;
-    s << "paper claim (Section 5.2: the raster cores are the critical path of NBP): ";
-    if (!pc.applicable) {
-      s << "not applicable, the graph has no raster_core processes";
-    } else if (!bn.found) {
-      s << "cannot be judged, the profile has no processes";
+    if (!cr.stated) {
+      s << "claim: none stated for this graph";
     } else {
-      pc.holds = bn.kind == "raster_core";
-      const UnitReport* busiest_raster = nullptr;
-      for (const auto& u : r.units)
-        if (u.kind == "raster_core") {
-          busiest_raster = &u;
-          break;
-        }
-      s << (pc.holds ? "HOLDS here: the bottleneck is the " : "does NOT hold here: the bottleneck is the ") << (bn.replicas > 1 ? "stage '" : "process '")
-        << bn.unit << "' (kind " << bn.kind << (bn.replicas > 1 ? ", " + std::to_string(bn.replicas) + " replicas" : std::string())
-        << ", load " << std::fixed << std::setprecision(1) << 100 * bn.load << "%)";
-      if (!pc.holds && busiest_raster)
-        s << ", not a raster core; the busiest raster-core stage is '" << busiest_raster->name << "' (load " << 100 * busiest_raster->load
-          << "%)";
-      s << "; raster cores did " << 100 * pc.raster_core_work_fraction << "% of all the work";
+      s << "claim (" << cr.source << "): ";
+      if (!cr.applicable) {
+        s << "not applicable, the graph has no " << cr.kind << " processes";
+      } else if (!bn.found) {
+        s << "cannot be judged, the profile has no processes";
+      } else {
+        cr.holds = bn.kind == cr.kind;
+        const UnitReport* busiest = nullptr;
+        for (const auto& u : r.units)
+          if (u.kind == cr.kind) {
+            busiest = &u;
+            break;
+          }
+        s << (cr.holds ? "HOLDS here: the bottleneck is the " : "does NOT hold here: the bottleneck is the ") << (bn.replicas > 1 ? "stage '" : "process '")
+          << bn.unit << "' (kind " << bn.kind << (bn.replicas > 1 ? ", " + std::to_string(bn.replicas) + " replicas" : std::string())
+          << ", load " << std::fixed << std::setprecision(1) << 100 * bn.load << "%)";
+        if (!cr.holds && busiest)
+          s << ", not " << cr.kind << "; the busiest " << cr.kind << " unit is '" << busiest->name << "' (load " << 100 * busiest->load << "%)";
+        s << "; " << cr.kind << " processes did " << 100 * cr.work_fraction << "% of all the work";
+      }
     }
-    pc.statement = s.str();
+    cr.statement = s.str();
   }
   return r;
 }

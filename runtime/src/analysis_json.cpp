@@ -1,4 +1,4 @@
-// The profile report as JSON (schema mcpl.profile_report/1, docs/profiling.md).
+// The profile report as JSON (schema mcpl.profile_report/2, docs/profiling.md).
 #include "mcpl/runtime/analysis.hpp"
 
 #include <nlohmann/json.hpp>
@@ -9,7 +9,7 @@ using nlohmann::json;
 
 std::string ProfileReport::to_json() const {
   json j;
-  j["schema"] = "mcpl.profile_report/1";
+  j["schema"] = "mcpl.profile_report/2";
   j["graph"] = graph;
   j["executor"] = executor;
   j["threads"] = threads;
@@ -92,10 +92,10 @@ std::string ProfileReport::to_json() const {
                      {"cpu_bound", b.cpu_bound},
                      {"dominant_kind", b.dominant_kind},
                      {"dominant_kind_work_fraction", b.dominant_kind_work_fraction}};
-  j["paper_claim"] = {{"applicable", paper_claim.applicable},
-                      {"holds", paper_claim.holds},
-                      {"raster_core_work_fraction", paper_claim.raster_core_work_fraction},
-                      {"statement", paper_claim.statement}};
+  j["claim"] = {{"stated", claim.stated},     {"kind", claim.kind},
+                {"source", claim.source},     {"applicable", claim.applicable},
+                {"holds", claim.holds},       {"work_fraction", claim.work_fraction},
+                {"statement", claim.statement}};
   return j.dump(2) + "\n";
 }
 

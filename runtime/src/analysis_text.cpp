@@ -62,7 +62,7 @@ std::string ProfileReport::to_text() const {
              "   its processes wait on each other in turn)\n";
     }
   }
-  o << "  " << paper_claim.statement << "\n\n";
+  o << "  " << claim.statement << "\n\n";
 
   std::size_t w = 4;
   for (const auto& u : units) w = std::max(w, u.name.size());

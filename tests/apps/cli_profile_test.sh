@@ -13,8 +13,8 @@ check profile 0 "BOTTLENECK: (stage|process) '" -- "$mcpl" profile --synth "$out
 if grep -q "iteration 2/2" "$out/profile.log"; then ok "profile prints progress per iteration"; else bad "no progress lines"; fi
 for f in report.txt report.json profile.json trace.json graph.dot graph.svg occupancy.svg; do exists "$out/p/$f"; done
 if grep -Eq "^BOTTLENECK: (stage|process) '[^']+' \(" "$out/p/report.txt"; then ok "report.txt names a bottleneck"; else bad "report.txt names no bottleneck"; fi
-if grep -q "paper claim (Section 5.2" "$out/p/report.txt"; then ok "report.txt judges the paper's claim"; else bad "no paper claim"; fi
-if grep -q '"schema": "mcpl.profile_report/1"' "$out/p/report.json"; then ok "report.json schema"; else bad "report.json schema"; fi
+if grep -q "claim (the first paper, Section 5.2" "$out/p/report.txt"; then ok "report.txt judges the paper's claim"; else bad "no paper claim"; fi
+if grep -q '"schema": "mcpl.profile_report/2"' "$out/p/report.json"; then ok "report.json schema"; else bad "report.json schema"; fi
 if grep -q '"schema": "mcpl.profile/1"' "$out/p/profile.json"; then ok "profile.json schema"; else bad "profile.json schema"; fi
 if grep -q '"traceEvents"' "$out/p/trace.json"; then ok "trace.json is a Chrome trace"; else bad "trace.json"; fi
 if head -2 "$out/p/occupancy.svg" | grep -q "<svg" && tail -1 "$out/p/occupancy.svg" | grep -q "</svg>"; then ok "occupancy.svg"; else bad "occupancy.svg"; fi
@@ -42,6 +42,6 @@ check profile_bad_executor 2 "executor" -- "$mcpl" profile --synth "$out/d/synth
 check example_report 0 "bottleneck: likelihood" -- "$mcpl" example --threads 2 --frames 20 --report "$out/example_report.txt"
 if grep -q "^BOTTLENECK: stage 'likelihood'" "$out/example_report.txt"; then ok "example report names the likelihood stage"; else bad "example report"; fi
 check example_report_json 0 "" -- "$mcpl" example --threads 2 --frames 20 --report "$out/example_report.json"
-if grep -q '"mcpl.profile_report/1"' "$out/example_report.json"; then ok "example report as JSON"; else bad "example report JSON"; fi
+if grep -q '"mcpl.profile_report/2"' "$out/example_report.json"; then ok "example report as JSON"; else bad "example report JSON"; fi
 
 finish

@@ -236,7 +236,9 @@ TEST(AnalysisCriterion, ReplicasGroupOnlyWhenTheyFormAStage) {
                  proc("s/pairwise_core/0", "pairwise_core", 0.2, 0, 0), proc("s/pairwise_core/1", "pairwise_core", 0.2, 0, 0),
                  proc("x/0", "k1", 0.1, 0, 0),                      proc("y/0", "k1", 0.1, 0, 0),
                  proc("y/1", "k2", 0.1, 0, 0)};
-  const ProfileReport r = analyse(p);
+  AnalysisOptions o;
+  o.claim = BottleneckClaim{"raster_core", "a test: the raster cores are the critical path"};
+  const ProfileReport r = analyse(p, nullptr, o);
   const UnitReport* a = unit_of(r, "a");
   ASSERT_NE(a, nullptr);
   EXPECT_EQ(a->replicas, 2u);
@@ -249,9 +251,21 @@ TEST(AnalysisCriterion, ReplicasGroupOnlyWhenTheyFormAStage) {
   EXPECT_NE(unit_of(r, "y/0"), nullptr);  // nor are two of different kinds
   EXPECT_NE(unit_of(r, "y/1"), nullptr);
   EXPECT_EQ(r.bottleneck.unit, "a");
-  EXPECT_TRUE(r.paper_claim.applicable);
-  EXPECT_TRUE(r.paper_claim.holds);
-  EXPECT_NE(r.paper_claim.statement.find("HOLDS"), std::string::npos);
+  EXPECT_TRUE(r.claim.stated);
+  EXPECT_TRUE(r.claim.applicable);
+  EXPECT_TRUE(r.claim.holds);
+  EXPECT_NEAR(r.claim.work_fraction, 1.0 / 1.8, 1e-12);  // of 1.8 in all
+  EXPECT_NE(r.claim.statement.find("HOLDS"), std::string::npos);
+  EXPECT_NE(r.claim.statement.find("a test: the raster cores"), std::string::npos);
+  // The same claim about another kind does not hold, and says which unit is the bottleneck.
+  o.claim = BottleneckClaim{"pairwise_core", "a test"};
+  const ProfileReport q = analyse(p, nullptr, o);
+  EXPECT_TRUE(q.claim.applicable);
+  EXPECT_FALSE(q.claim.holds);
+  EXPECT_NE(q.claim.statement.find("does NOT hold here: the bottleneck is the stage 'a'"), std::string::npos);
+  // Without a claim the report states none: the runtime knows no kinds of its own.
+  EXPECT_FALSE(analyse(p).claim.stated);
+  EXPECT_NE(analyse(p).claim.statement.find("none stated"), std::string::npos);
 }
 
 TEST(AnalysisCriterion, OnOneThreadAStageCountsItsWholeWork) {
@@ -282,7 +296,7 @@ TEST(AnalysisCriterion, AProcessBlockedOnOutputIsNoCandidateAndTheChainIsWalked)
   EXPECT_EQ(r.bottleneck.upstream[1].hop, 2);
   ASSERT_EQ(r.bottleneck.downstream.size(), 1u);
   EXPECT_EQ(r.bottleneck.downstream[0].channel, "c.out -> d.in");
-  EXPECT_FALSE(r.paper_claim.applicable);
+  EXPECT_FALSE(r.claim.applicable);
   EXPECT_NE(r.to_text().find("BOTTLENECK: process 'c'"), std::string::npos);
 }
 
@@ -349,9 +363,9 @@ TEST(AnalysisForms, OccupancySvgAndReportJsonAreWellFormed) {
   const ProfileReport r = analyse(run_result.profile, &*run_result.trace);
   EXPECT_TRUE(r.trace_used);
   const auto j = nlohmann::json::parse(r.to_json());
-  EXPECT_EQ(j.at("schema"), "mcpl.profile_report/1");
+  EXPECT_EQ(j.at("schema"), "mcpl.profile_report/2");
   for (const char* k : {"graph", "executor", "threads", "wall_ns", "work_ns", "cpu_utilisation", "channels", "processes", "units", "kinds",
-                        "bottleneck", "paper_claim", "options"})
+                        "bottleneck", "claim", "options"})
     EXPECT_TRUE(j.contains(k)) << k;
   ASSERT_EQ(j["channels"].size(), run_result.profile.channels.size());
   for (const char* k : {"name", "depth", "tokens", "high_water", "mean_occupancy", "full_share", "empty_share", "producer_stall_ns",
@@ -365,10 +379,10 @@ TEST(AnalysisForms, OccupancySvgAndReportJsonAreWellFormed) {
   EXPECT_EQ(j["units"].size(), 3u);  // source, mid (4 processes), sink
   for (const char* k : {"found", "unit", "kind", "replicas", "load", "upstream", "downstream", "runner_up", "cpu_bound"})
     EXPECT_TRUE(j["bottleneck"].contains(k)) << k;
-  EXPECT_FALSE(j["paper_claim"]["applicable"].get<bool>());
+  EXPECT_FALSE(j["claim"]["stated"].get<bool>());
   const std::string text = r.to_text();
   EXPECT_NE(text.find("BOTTLENECK:"), std::string::npos);
-  EXPECT_NE(text.find("paper claim"), std::string::npos);
+  EXPECT_NE(text.find("claim: none stated"), std::string::npos);
 }
 
 TEST(AnalysisForms, EmptyProfileGivesAReportWithoutABottleneck) {

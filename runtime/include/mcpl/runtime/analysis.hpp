@@ -3,7 +3,7 @@
 // and the bottleneck — the process (or replicated stage) whose speed-up would shorten the run
 // most — with the evidence for it: the full channels before it (producers blocked on output
 // behind it) and the empty channels after it (consumers starved). Generic over any graph; see
-// docs/profiling.md for the criterion and the JSON schema ("mcpl.profile_report/1").
+// docs/profiling.md for the criterion and the JSON schema ("mcpl.profile_report/2").
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -14,6 +14,14 @@
 
 namespace mcpl {
 
+// A claim about a graph's critical path, stated by whoever built the graph (the runtime knows
+// no kinds of its own): "the processes of `kind` are the bottleneck", with where it comes from.
+// graphs/pose states the first paper's for NBP (its raster cores).
+struct BottleneckClaim {
+  std::string kind;
+  std::string source;  // e.g. "the first paper, Section 5.2: the raster cores are the critical path of NBP"
+};
+
 struct AnalysisOptions {
   // A channel is evidence of backpressure (FULL) when its producer's stall on it is at least
   // this share of the run and larger than its consumer's stall (and the other way round for
@@ -22,6 +30,8 @@ struct AnalysisOptions {
   // A unit whose replicas wait on output for at least this share of the run is held back by
   // what follows it, so it is not a bottleneck candidate.
   double blocked_share = 0.5;
+  // A claim to check against the run, if any.
+  std::optional<BottleneckClaim> claim;
 };
 
 struct ChannelReport {
@@ -94,10 +104,13 @@ struct Bottleneck {
   double dominant_kind_work_fraction = 0;
 };
 
-struct PaperClaim {
-  bool applicable = false;  // the graph has raster_core processes
-  bool holds = false;       // the bottleneck's kind is raster_core
-  double raster_core_work_fraction = 0;
+// The claim of AnalysisOptions, judged on the run.
+struct ClaimReport {
+  bool stated = false;      // a claim was given
+  std::string kind, source;
+  bool applicable = false;  // the graph has processes of the claimed kind
+  bool holds = false;       // the bottleneck's kind is the claimed one
+  double work_fraction = 0; // the claimed kind's share of all the work
   std::string statement;
 };
 
@@ -118,10 +131,10 @@ struct ProfileReport {
   std::vector<UnitReport> units;  // sorted by load, largest first
   std::vector<KindReport> kinds;  // sorted by work, largest first
   Bottleneck bottleneck;
-  PaperClaim paper_claim;
+  ClaimReport claim;
 
   std::string to_text() const;
-  std::string to_json() const;  // schema "mcpl.profile_report/1"
+  std::string to_json() const;  // schema "mcpl.profile_report/2"
 };
 
 ProfileReport analyse(const Profile& profile, const Trace* trace = nullptr, const AnalysisOptions& options = {});

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "mcpl/pose/problem.hpp"
+#include "mcpl/runtime/analysis.hpp"
 #include "mcpl/runtime/executor.hpp"
 
 namespace mcpl::pose {
@@ -37,6 +38,11 @@ struct GraphOptions {
 };
 // Throws DeadlockError when the graph deadlocks (a FIFO depth too small for the design).
 EstimateResult estimate_graph(const Problem& p, const GraphOptions& o, const Progress& progress = {});
+
+// What the first paper says of this design's critical path, for the profile analysis to check
+// (AnalysisOptions::claim): for NBP, Section 5.2's "the raster cores are the critical path";
+// nothing for the particle filters, of which it claims nothing.
+std::optional<BottleneckClaim> critical_path_claim(const Problem& p);
 
 // Each model part's estimated camera_T_part from the nodes' estimates.
 std::vector<Eigen::Isometry3d> part_poses(const Problem& p, const std::vector<Particle>& estimates);
