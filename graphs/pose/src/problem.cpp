@@ -1,9 +1,11 @@
+// A pose-estimation problem from a design and a frame: the object loaded and checked against
+// the frame, its nodes (with their unary units' setups and masks) and message streams, and the
+// stages the design may replicate. The draws are draws.cpp, the messages messages.cpp.
 #include "mcpl/pose/problem.hpp"
 
 #include <set>
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -11,10 +13,8 @@
 #include <Eigen/Eigenvalues>
 
 #include "mcpl/geometry/eigen.hpp"
-#include "mcpl/nbp/belief.hpp"
 #include "mcpl/nbp/cpu_bounds.hpp"
 #include "mcpl/nbp/joint_model.hpp"
-#include "mcpl/nbp/neighbour.hpp"
 #include "mcpl/scene/toolparts.hpp"
 
 namespace mcpl::pose {
@@ -303,128 +303,6 @@ std::vector<ReplicableStage> replicable_stages(const Problem& p) {
 int stage_replicas(const Problem& p, const std::string& stage, int fallback) {
   const auto it = p.design.synth.replicas.find(stage);
   return it != p.design.synth.replicas.end() ? it->second : fallback;
-}
-
-namespace {
-// One draw of the initialisation's proposal for particle i of a node, from g.
-Particle init_draw(const Problem& p, std::size_t node, std::size_t i, Rng& g) {
-  const Node& n = p.nodes[node];
-  constexpr double kRotationNoise = 0.15, kTranslationNoise = 0.01;  // rad, m: around the mask's frame
-  Particle x;
-  if (!n.mask_orientations.empty() && i % 2 == 1) {
-    // The mask's frame: its centroid pushed back to the part's centre, one of the four
-    // orientations, with a little noise.
-    const geometry::Quat<double>& q = n.mask_orientations[(i / 2) % n.mask_orientations.size()];
-    const Eigen::Vector3d c = n.mask_centroid + n.depth_offset * n.mask_centroid.normalized();
-    x = geometry::perturb(geometry::from_rotation_translation(q, geometry::vec3_from_eigen(c)), g, kTranslationNoise, kRotationNoise);
-  } else {
-    nbp::init_from_mask(std::span<const nbp::MaskPixel>(n.mask), n.unary->camera, n.depth_offset, g, std::span<Particle>(&x, 1));
-  }
-  // Both put the frame's origin at the point; the point is the part's centre.
-  const geometry::Vec3<double> centre = geometry::vec3_from_eigen(n.centre);
-  return geometry::from_rotation_translation(x.real, geometry::translation(x) - geometry::rotate(x.real, centre));
-}
-}  // namespace
-
-std::vector<Particle> initial_belief(const Problem& p, std::size_t node) {
-  const auto m = static_cast<std::size_t>(p.particles());
-  std::vector<Particle> out(m);
-  for (std::size_t i = 0; i < m; ++i) {
-    Rng g = particle_rng(p.seed(), Draw::init, node, 0, i);
-    out[i] = init_draw(p, node, i, g);
-  }
-  return out;
-}
-
-Particle sample_from_belief(const Problem& p, std::size_t stream, int iteration, std::size_t i, const Particle& b, const Particle* neighbour) {
-  Rng g = particle_rng(p.seed(), Draw::belief_sampler, stream, iteration, i);
-  const nbp::JitterSchedule& js = p.design.runtime.jitter;
-  const Stream& s = p.streams[stream];
-  if (g.uniform() < js.reinit(iteration - 1)) {
-    // Fresh hypotheses: what the mask says, or what a neighbour's belief says through the joint
-    // (a part whose neighbours are found is pulled to where they say it must be).
-    if (neighbour && s.pairwise && g.uniform() < 0.5)
-      return nbp::jitter(nbp::pairwise_sample(s.joint, *neighbour, !s.s_is_parent, g), g, js, iteration - 1);
-    return init_draw(p, s.to, i, g);
-  }
-  return nbp::jitter(b, g, js, iteration - 1);
-}
-
-Particle sample_compatible(const Problem& p, std::size_t stream, int iteration, std::size_t i, const Particle& mu) {
-  const Stream& s = p.streams[stream];
-  Rng g = particle_rng(p.seed(), Draw::pairwise_sampler, stream, iteration, i);
-  return nbp::pairwise_sample(s.joint, mu, s.s_is_parent, g);
-}
-
-double neighbour_weight(const Problem& p, std::size_t stream, const Particle& mu, const std::vector<const Message*>& neighbours, int cores,
-                        std::vector<double>& slots) {
-  const Stream& s = p.streams[stream];
-  const PairwiseParams& pw = p.design.runtime.pairwise;
-  double w = 1.0;
-  for (const Message* m : neighbours) {
-    const int n = static_cast<int>(m->particles.size());
-    slots.resize(m->particles.size());
-    for (int c = 0; c < cores; ++c)
-      nbp::pairwise_core<nbp::kCpuMaxParticles>(s.joint, s.s_is_parent, mu, m->particles.data(), m->weights.data(), nbp::partition(n, c, cores),
-                                                pw.rotation_weight, pw.beta, slots.data());
-    w *= nbp::adder_tree<nbp::kCpuMaxParticles>(slots.data(), n);
-  }
-  return w;
-}
-
-Message initial_message(const Problem& p, std::size_t stream) {
-  Message m;
-  m.particles = initial_belief(p, p.streams[stream].to);
-  m.weights.assign(m.particles.size(), 1.0 / static_cast<double>(m.particles.size()));
-  m.belief_unary.assign(m.particles.size(), 1.0);
-  return m;
-}
-
-void normalise_weights(std::vector<double>& w) { nbp::normalise_weights<nbp::kCpuMaxParticles>(w.data(), static_cast<int>(w.size())); }
-
-bool update_belief(const Problem& p, std::size_t node, int iteration, const std::vector<const Message*>& incoming, std::vector<Particle>& belief,
-                   Particle& estimate, double& estimate_weight) {
-  // The node's message memory: its k incoming messages one after another, M slots each.
-  const std::size_t m = belief.size(), k = incoming.size();
-  std::vector<Particle> particles;
-  std::vector<double> weights, unary;
-  particles.reserve(k * m);
-  weights.reserve(k * m);
-  unary.reserve(k * m);
-  for (const Message* msg : incoming) {
-    particles.insert(particles.end(), msg->particles.begin(), msg->particles.end());
-    weights.insert(weights.end(), msg->weights.begin(), msg->weights.end());
-    unary.insert(unary.end(), msg->belief_unary.begin(), msg->belief_unary.end());
-  }
-  std::vector<double> combined(k * m);
-  std::vector<int> picks(m);
-  std::vector<Particle> next(m);
-  Rng g = particle_rng(p.seed(), Draw::resampler, node, iteration, 0);
-  if (!nbp::belief_update<nbp::kCpuMaxMessages, nbp::kCpuMaxParticles>(static_cast<int>(k), static_cast<int>(m), particles.data(), weights.data(),
-                                                                        unary.data(), g, combined.data(), picks.data(), next.data()))
-    return false;
-  const int best = nbp::estimate_slot<nbp::kCpuMaxMessages * nbp::kCpuMaxParticles>(combined.data(), static_cast<int>(k * m));
-  estimate = particles[static_cast<std::size_t>(best)];
-  estimate_weight = combined[static_cast<std::size_t>(best)];
-  belief = std::move(next);
-  return true;
-}
-
-std::uint64_t belief_hash(const std::vector<std::vector<Particle>>& beliefs) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  auto eat = [&](double x) {
-    unsigned char b[sizeof(double)];
-    std::memcpy(b, &x, sizeof x);
-    for (unsigned char c : b) {
-      h ^= c;
-      h *= 0x100000001b3ULL;
-    }
-  };
-  for (const auto& node : beliefs)
-    for (const Particle& q : node) {
-      for (double x : {q.real.w, q.real.x, q.real.y, q.real.z, q.dual.w, q.dual.x, q.dual.y, q.dual.z}) eat(x);
-    }
-  return h;
 }
 
 }  // namespace mcpl::pose
