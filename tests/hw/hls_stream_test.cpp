@@ -4,6 +4,7 @@
 // as co-simulation would hang on it, and passes with the depth the schedule needs.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <vector>
 
 #include "ap_fixed.h"
@@ -144,3 +145,14 @@ TEST(HlsStream, NonBlockingCallsSeeTheDepthInConcurrentMode) {
 
 }  // namespace
 }  // namespace mcpl::hw_test
+
+// MCPL_HLS_SIM names the mode for a testbench that does not set one: a value that is neither
+// mode stops the program with one message naming the variable and the choices. The death test
+// re-executes the program, so the mode is read afresh from the environment there.
+TEST(HlsStream, AnUnknownModeInTheEnvironmentIsRefused) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  setenv("MCPL_HLS_SIM", "parallel", 1);
+  EXPECT_EXIT((void)mcpl_hls_sim::current_mode(), testing::ExitedWithCode(1),
+              "csim: error: MCPL_HLS_SIM is 'parallel': expected 'sequential' or 'concurrent'");
+  unsetenv("MCPL_HLS_SIM");
+}
