@@ -39,7 +39,7 @@ void normalise_weights(S w[], int n) {
       w[i] = w[i] / total;
     }
   } else {
-    const S uniform = numeric::one<S>() / numeric::lit<S>(static_cast<double>(n));
+    const S uniform = numeric::one<S>() / numeric::from_int<S>(n);
     for (int i = 0; i < MaxM; ++i) {
       if (i >= n) break;
       w[i] = uniform;

@@ -51,7 +51,7 @@ bool resample_systematic(const S weights[], int n, int out[], int out_n, G& g) {
     total = total + w;
   }
   if (n <= 0 || !(total > zero) || out_n <= 0) return false;
-  const S step = total / numeric::lit<S>(static_cast<double>(out_n));
+  const S step = total / numeric::from_int<S>(out_n);
   S u = numeric::lit<S>(static_cast<double>(g.uniform())) * step, cumulative = weights[0];
   int i = 0;
   for (int k = 0; k < MaxM; ++k) {

@@ -43,6 +43,7 @@ template <class T> T call_floor(const T& v) { return floor(v); }
 template <class T, class Enable = void>
 struct traits {
   static constexpr T from_double(double v) { return T(v); }
+  static constexpr T from_int(long v) { return T(static_cast<double>(v)); }
   static constexpr double to_double(const T& v) { return static_cast<double>(v); }
   static T sqrt(const T& v) { return adl_detail::call_sqrt(v); }
   static T exp(const T& v) { return adl_detail::call_exp(v); }
@@ -62,6 +63,7 @@ struct traits {
 template <class F>
 struct float_traits {
   static constexpr F from_double(double v) { return F(v); }
+  static constexpr F from_int(long v) { return F(v); }
   static constexpr double to_double(F v) { return double(v); }
   static F sqrt(F v) { return ::sqrt(v); }
   static F exp(F v) { return ::exp(v); }
@@ -113,6 +115,7 @@ struct fixed_traits {
   static const int F = X::width - X::iwidth;
   static const int I = X::iwidth;
   static X from_double(double v) { return X(v); }
+  static X from_int(long v) { return X(v); }  // exact, and no floating point in the hardware
   static double to_double(const X& v) { return v.to_double(); }
   static X sqrt(const X& v) { return fixed_sqrt(v); }
   static X exp(const X& v) { return fixed_exp(v); }
@@ -139,6 +142,8 @@ struct traits<ap_ufixed<W, I, Q, O, N> > : fixed_traits<ap_ufixed<W, I, Q, O, N>
 // What kernels call.
 template <class T> constexpr T lit(double v) { return traits<T>::from_double(v); }
 template <class T> constexpr double to_double(const T& v) { return traits<T>::to_double(v); }
+// An integer (a pixel index, a count) as T: exact where T can hold it.
+template <class T> constexpr T from_int(long v) { return traits<T>::from_int(v); }
 template <class T> constexpr T zero() { return traits<T>::from_double(0.0); }
 template <class T> constexpr T one() { return traits<T>::from_double(1.0); }
 template <class T> constexpr T pi() { return traits<T>::from_double(3.14159265358979323846); }

@@ -93,7 +93,7 @@ inline bool top_left(const ScreenVertex<S>& a, const ScreenVertex<S>& b) {
 
 template <class S>
 inline S from_int(int i) {
-  return numeric::lit<S>(static_cast<double>(i));
+  return numeric::from_int<S>(i);
 }
 
 // The first and last pixel index in [lo, hi] (integers) of a coordinate range [a, b]: ceil(a) and

@@ -51,7 +51,7 @@ UnaryParamsOf<To> convert_params(const UnaryParamsOf<From>& p) {
 namespace detail {
 template <class Wt>
 inline Wt count(uint32_t n) {
-  return numeric::lit<Wt>(static_cast<double>(n));
+  return numeric::from_int<Wt>(static_cast<long>(n));
 }
 }  // namespace detail
 
