@@ -8,3 +8,7 @@ target_compile_definitions(pose_config_tests PRIVATE MCPL_SOURCE_DIR="${PROJECT_
 mcpl_test(pose_estimator_tests pose/estimator_test.cpp)
 target_link_libraries(pose_estimator_tests PRIVATE mcpl::pose opencv_imgproc)
 target_compile_definitions(pose_estimator_tests PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+mcpl_test(pose_accuracy_tests pose/accuracy_test.cpp)
+target_link_libraries(pose_accuracy_tests PRIVATE mcpl::pose)
+target_compile_definitions(pose_accuracy_tests PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
