@@ -3,6 +3,8 @@
 // it runs, and returns 1 on the first wrong one.
 #include <stdio.h>
 
+#include "cxx14_checks.hpp"
+
 #include "ap_fixed.h"
 #include "ap_int.h"
 #include "mcpl/numeric/traits.hpp"
@@ -10,12 +12,7 @@
 namespace {
 
 int failures = 0;
-void expect(bool ok, const char* what) {
-  if (!ok) {
-    printf("wrong: %s\n", what);
-    ++failures;
-  }
-}
+void expect(bool ok, const char* what) { mcpl_cxx14::expect(failures, ok, what); }
 
 template <int W, int I>
 ap_fixed<W, I> dot3(const ap_fixed<W, I> a[3], const ap_fixed<W, I> b[3]) {

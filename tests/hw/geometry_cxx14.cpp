@@ -3,6 +3,8 @@
 // Part of kernels_cxx14; returns the number of wrong results.
 #include <stdio.h>
 
+#include "cxx14_checks.hpp"
+
 #include "ap_fixed.h"
 #include "mcpl/geometry.hpp"
 
@@ -37,15 +39,7 @@ void near(const DualQuat<Fx>& a, const DualQuat<double>& b, double tol, const ch
   near(a.real, b.real, tol, what);
 }
 
-// A fixed sequence of draws, the same for both number types.
-struct Script {
-  unsigned state;
-  double uniform() {
-    state = state * 1664525u + 1013904223u;
-    return static_cast<double>(state >> 8) / 16777216.0;
-  }
-  double normal() { return 2.0 * uniform() - 1.0; }
-};
+using mcpl_cxx14::Script;
 
 }  // namespace
 

@@ -5,6 +5,8 @@
 // against what the geometry says and against each other. Returns 1 on the first wrong result.
 #include <stdio.h>
 
+#include "cxx14_checks.hpp"
+
 #include "all_kernels.hpp"
 
 int check_geometry();  // geometry_cxx14.cpp
@@ -13,12 +15,7 @@ int check_nbp();       // nbp_cxx14.cpp
 namespace {
 
 int failures = 0;
-void expect(bool ok, const char* what) {
-  if (!ok) {
-    printf("wrong: %s\n", what);
-    ++failures;
-  }
-}
+void expect(bool ok, const char* what) { mcpl_cxx14::expect(failures, ok, what); }
 
 struct Tri {
   uint32_t v[3];

@@ -4,6 +4,8 @@
 // resampler and the belief update. Part of kernels_cxx14; returns the number of wrong results.
 #include <stdio.h>
 
+#include "cxx14_checks.hpp"
+
 #include "ap_fixed.h"
 #include "mcpl/nbp/belief.hpp"
 #include "mcpl/nbp/neighbour.hpp"
@@ -16,23 +18,10 @@ using mcpl::geometry::DualQuat;
 using mcpl::geometry::Vec3;
 
 int wrong = 0;
-void expect(bool ok, const char* what) {
-  if (!ok) {
-    printf("wrong: %s\n", what);
-    ++wrong;
-  }
-}
+void expect(bool ok, const char* what) { mcpl_cxx14::expect(wrong, ok, what); }
 double gap(double a, double b) { return a < b ? b - a : a - b; }
 
-// The same draws for both number types.
-struct Script {
-  unsigned state;
-  double uniform() {
-    state = state * 1664525u + 1013904223u;
-    return static_cast<double>(state >> 8) / 16777216.0;
-  }
-  double normal() { return 2.0 * uniform() - 1.0; }
-};
+using mcpl_cxx14::Script;
 
 const int kM = 64, kCores = 3;
 
