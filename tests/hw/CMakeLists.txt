@@ -39,7 +39,8 @@ add_executable(kernels_cxx14 kernels_cxx14.cpp geometry_cxx14.cpp nbp_cxx14.cpp)
 set_target_properties(kernels_cxx14 PROPERTIES CXX_STANDARD 14 CXX_EXTENSIONS OFF)
 target_compile_options(kernels_cxx14 PRIVATE -fno-exceptions -fno-rtti -pedantic)
 file(GLOB MCPL_KERNEL_DIRS LIST_DIRECTORIES true ${PROJECT_SOURCE_DIR}/nodes/*/kernels)
-target_include_directories(kernels_cxx14 PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/kernel_headers ${MCPL_KERNEL_DIRS})
+target_include_directories(kernels_cxx14 PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/kernel_headers ${MCPL_KERNEL_DIRS}
+                           ${PROJECT_SOURCE_DIR}/runtime/include)  # the random engine
 target_link_libraries(kernels_cxx14 PRIVATE mcpl::hls mcpl::numeric)
 mcpl_warnings(kernels_cxx14)
 add_test(NAME HlsKernels.CompileAsCxx14AndComputeInEveryNumberType COMMAND kernels_cxx14)

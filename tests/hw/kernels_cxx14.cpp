@@ -11,6 +11,7 @@
 
 int check_geometry();  // geometry_cxx14.cpp
 int check_nbp();       // nbp_cxx14.cpp
+int check_proposal();  // nbp_cxx14.cpp
 
 namespace {
 
@@ -124,6 +125,7 @@ int main() {
 
   failures += check_geometry();
   failures += check_nbp();
+  failures += check_proposal();
 
   if (failures == 0)
     printf("ok: every kernel compiles as C++14 without exceptions or RTTI; raster core %u/%u/%u pixels (double/float/fixed); geometry and NBP kernels in fixed point against double\n", d.rendered, f.rendered,

@@ -1,7 +1,8 @@
 // The NBP kernels in fixed point (C++14, as the HLS front end compiles them), against the same
 // kernels in double: the pairwise potential of a revolute joint, a message's neighbour weight
 // through P pairwise cores and the adder tree, the message memory's normalisation, the
-// resampler and the belief update. Part of kernels_cxx14; returns the number of wrong results.
+// resampler and the belief update; the belief sampler's proposal with the project's own random
+// engine (mcpl::Rng, which a lowered design draws from). Part of kernels_cxx14; returns the number of wrong results.
 #include <stdio.h>
 
 #include "cxx14_checks.hpp"
@@ -9,6 +10,8 @@
 #include "ap_fixed.h"
 #include "mcpl/nbp/belief.hpp"
 #include "mcpl/nbp/neighbour.hpp"
+#include "mcpl/nbp/proposal.hpp"
+#include "mcpl/runtime/rng.hpp"
 
 namespace {
 
@@ -98,5 +101,66 @@ int check_nbp() {
   expect(ok && okf && same >= kM - 2, "resampled picks in fixed point against double");
   expect(favourite * 2 > kM, "the unary's favourites take most of the belief");
   expect(estimate_slot<kM>(combinedf, kM) == estimate_slot<kM>(combined, kM), "estimate in fixed point against double");
+  return wrong;
+}
+
+// The proposal back-projects pixels through the camera (focal lengths and pixel indices in the
+// hundreds): its format needs more integer bits than a pose's.
+typedef ap_fixed<40, 12, AP_RND, AP_SAT> Px;
+
+int check_proposal() {
+  // A 4 x 4 mask at 0.6 m, a camera of 500 px focal length; a node with a mask frame.
+  ProposalConfig<double> c = {};
+  c.camera = {500.0, 500.0, 320.0, 240.0};
+  MaskPixelOf<double> mask[16];
+  MaskPixelOf<Px> maskf[16];
+  for (int k = 0; k < 16; ++k) {
+    mask[k] = {300 + k % 4, 200 + k / 4, 0.6 + 0.001 * k};
+    maskf[k] = {mask[k].u, mask[k].v, Px(mask[k].z)};
+  }
+  c.pixels = 16;
+  c.depth_offset = 0.01;
+  c.centre = Vec3<double>{0.0, 0.01, 0.0};
+  c.orientations = 2;
+  c.orientation[0] = mcpl::geometry::Quat<double>::identity();
+  c.orientation[1] = mcpl::geometry::Quat<double>{0.0, 1.0, 0.0, 0.0};
+  c.mask_point = Vec3<double>{-0.02, -0.03, 0.61};
+  ProposalConfig<Px> cf = {};
+  cf.camera = {Px(500.0), Px(500.0), Px(320.0), Px(240.0)};
+  cf.pixels = 16;
+  cf.depth_offset = Px(0.01);
+  cf.centre = mcpl::geometry::cast<Px>(c.centre);
+  cf.orientations = 2;
+  cf.orientation[0] = mcpl::geometry::cast<Px>(c.orientation[0]);
+  cf.orientation[1] = mcpl::geometry::cast<Px>(c.orientation[1]);
+  cf.mask_point = mcpl::geometry::cast<Px>(c.mask_point);
+  double worst = 0;
+  for (int i = 0; i < 8; ++i) {
+    mcpl::Rng gd(static_cast<unsigned long>(100 + i)), gf(static_cast<unsigned long>(100 + i));
+    const DualQuat<double> x = init_proposal(c, mask, i, gd);
+    const DualQuat<Px> xf = init_proposal(cf, maskf, i, gf);
+    const Vec3<double> t = mcpl::geometry::translation(x);
+    const Vec3<Px> tf = mcpl::geometry::translation(xf);
+    const double d = gap(t.x, tf.x.to_double()) + gap(t.y, tf.y.to_double()) + gap(t.z, tf.z.to_double());
+    if (d > worst) worst = d;
+    // At a pixel the point (the frame's origin plus the rotated centre) is on the pixel's ray.
+    if (i % 2 == 0) {
+      const Vec3<double> p = t + mcpl::geometry::rotate(x.real, c.centre);
+      const double u = 500.0 * p.x / p.z + 320.0, v = 500.0 * p.y / p.z + 240.0;
+      expect(u >= 299.5 && u <= 303.5 && v >= 199.5 && v <= 203.5, "a pixel proposal lies on a mask pixel's ray");
+    }
+  }
+  expect(worst < 1e-4, "the proposal in fixed point against double");
+  // The sampler with no reinit share is the jitter alone: the same draws as jitter().
+  BeliefSampleConfig<double> s = {};
+  s.sigma_t = 0.01;
+  s.sigma_r = 0.1;
+  s.reinit = 0.0;
+  const DualQuat<double> b = mcpl::geometry::from_translation(Vec3<double>{0.0, 0.0, 0.5});
+  mcpl::Rng g1(5), g2(5);
+  const DualQuat<double> a = belief_sample(s, c, mask, 0, b, false, b, g1);
+  g2.uniform();
+  const DualQuat<double> e = jitter(b, g2, 0.01, 0.1);
+  expect(a.real.w == e.real.w && a.dual.z == e.dual.z, "the belief sampler without reinit is the jitter");
   return wrong;
 }

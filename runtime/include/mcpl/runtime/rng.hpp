@@ -3,10 +3,17 @@
 // graph seed and the process's stream name, so its draws do not depend on the executor, the
 // thread count or the schedule. xoshiro256** with a splitmix64 seeder: small, fast, and the
 // same bits on every platform (std distributions are not, so the few draws we need are here).
+//
+// The engine is also the random source of the HLS kernels (a lowered design draws the same
+// numbers as the CPU run it is checked against), so this header is C++14 with no allocation;
+// hash_name, which the HLS side does not need, is C++17 only.
+#include <math.h>
+#include <stdint.h>
+
 #include <cstdint>
-#include <limits>
+#if __cplusplus >= 201703L
 #include <string_view>
-#include <cmath>
+#endif
 
 namespace mcpl {
 
@@ -17,6 +24,7 @@ constexpr std::uint64_t splitmix64(std::uint64_t& x) noexcept {
   return z ^ (z >> 31);
 }
 
+#if __cplusplus >= 201703L
 // FNV-1a, for turning stream names into keys.
 constexpr std::uint64_t hash_name(std::string_view s) noexcept {
   std::uint64_t h = 0xcbf29ce484222325ULL;
@@ -26,6 +34,7 @@ constexpr std::uint64_t hash_name(std::string_view s) noexcept {
   }
   return h;
 }
+#endif
 
 constexpr std::uint64_t mix_keys(std::uint64_t a, std::uint64_t b) noexcept {
   std::uint64_t x = a ^ (b + 0x9e3779b97f4a7c15ULL + (a << 6) + (a >> 2));
@@ -47,7 +56,7 @@ class Rng {
   }
 
   static constexpr result_type min() noexcept { return 0; }
-  static constexpr result_type max() noexcept { return std::numeric_limits<result_type>::max(); }
+  static constexpr result_type max() noexcept { return ~result_type(0); }
 
   constexpr result_type operator()() noexcept {
     const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
@@ -62,7 +71,7 @@ class Rng {
   }
 
   // Uniform in [0, 1) with 53 random bits.
-  double uniform() noexcept { return static_cast<double>((*this)() >> 11) * 0x1.0p-53; }
+  double uniform() noexcept { return static_cast<double>((*this)() >> 11) * (1.0 / 9007199254740992.0); }  // 2^-53
   double uniform(double lo, double hi) noexcept { return lo + (hi - lo) * uniform(); }
   // Uniform integer in [0, n), n > 0 (Lemire's multiply-shift, unbiased enough for n << 2^64).
   std::uint64_t below(std::uint64_t n) noexcept {
@@ -73,7 +82,7 @@ class Rng {
     double u1 = uniform();
     if (u1 < 1e-300) u1 = 1e-300;
     const double u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586476925 * u2);
+    return ::sqrt(-2.0 * ::log(u1)) * ::cos(6.283185307179586476925 * u2);
   }
   double normal(double mean, double sigma) noexcept { return mean + sigma * normal(); }
 

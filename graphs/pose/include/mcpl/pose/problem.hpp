@@ -22,6 +22,7 @@
 #include "mcpl/model/model.hpp"
 #include "mcpl/nbp/init.hpp"
 #include "mcpl/nbp/pairwise.hpp"
+#include "mcpl/nbp/proposal.hpp"
 #include "mcpl/pose/config.hpp"
 #include "mcpl/raster/unary_unit.hpp"
 #include "mcpl/runtime/rng.hpp"
@@ -129,6 +130,12 @@ std::vector<Particle> initial_belief(const Problem& p, std::size_t node);
 // a filter's stream).
 Particle sample_from_belief(const Problem& p, std::size_t stream, int iteration, std::size_t i, const Particle& belief_particle,
                             const Particle* neighbour_particle);
+
+// The kernels' configuration of the belief sampler: a node's proposal (its mask's frame, its
+// centre; the mask pixels are Node::mask), and stream e's draw at iteration n (the annealed
+// jitter and reinit share of the schedule, the joint).
+nbp::ProposalConfig<double> proposal_config(const Node& n);
+nbp::BeliefSampleConfig<double> belief_sample_config(const Problem& p, std::size_t stream, int iteration);
 
 // The pairwise sampler: a compatible pose of t for mu_ts.
 Particle sample_compatible(const Problem& p, std::size_t stream, int iteration, std::size_t i, const Particle& mu);

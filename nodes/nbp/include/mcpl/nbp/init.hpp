@@ -8,14 +8,12 @@
 
 #include "mcpl/geometry/random.hpp"
 #include "mcpl/nbp/pairwise.hpp"
+#include "mcpl/nbp/proposal.hpp"
 #include "mcpl/raster/rasterizer.hpp"
 
 namespace mcpl::nbp {
 
-struct MaskPixel {
-  int u, v;
-  double z;  // metres
-};
+typedef MaskPixelOf<double> MaskPixel;  // metres
 
 // The pixels of `label` with a depth reading.
 inline std::vector<MaskPixel> mask_pixels(const std::uint16_t* labels, const double* depth, int width, int height, std::uint16_t label) {
