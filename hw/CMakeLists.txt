@@ -10,3 +10,10 @@ add_library(mcpl_hls_sim STATIC sim/hls_sim.cpp)
 add_library(mcpl::hls_sim ALIAS mcpl_hls_sim)
 target_link_libraries(mcpl_hls_sim PUBLIC mcpl_hls Threads::Threads)
 mcpl_warnings(mcpl_hls_sim)
+
+# The lowering's graph-independent half: a dataflow region as data, the canonical form's rules,
+# the top function's text.
+add_library(mcpl_hw_lower STATIC lower/src/dataflow.cpp)
+add_library(mcpl::hw_lower ALIAS mcpl_hw_lower)
+target_include_directories(mcpl_hw_lower PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lower/include)
+mcpl_warnings(mcpl_hw_lower)

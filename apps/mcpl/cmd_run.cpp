@@ -11,6 +11,7 @@
 #include "mcpl/commands.hpp"
 #include "mcpl/design_args.hpp"
 #include "mcpl/output.hpp"
+#include "mcpl/pose/lower.hpp"
 #include "mcpl/pose/report.hpp"
 
 namespace mcpl::cli {
@@ -19,7 +20,7 @@ namespace {
 struct RunCli : DesignArgs {
   std::size_t trace_cap = RunOptions{}.trace_event_cap;
   bool json = false, fused = false;
-  std::string profile, trace, overlay, dot, svg;
+  std::string profile, trace, overlay, dot, svg, record;
 };
 
 int run_run(const RunCli& c) {
@@ -31,7 +32,11 @@ int run_run(const RunCli& c) {
               << p.nodes.size() << " nodes, " << p.streams.size() << " message streams, " << p.particles() << " particles, "
               << p.iterations() << " iterations, " << (c.fused ? std::string("fused loop") : c.executor) << ")\n";
   pose::EstimateResult r;
-  if (c.fused) {
+  if (!c.record.empty()) {
+    const std::filesystem::path file = std::filesystem::path(c.record) / "record.bin";
+    r = pose::record_run(p, file, c.threads);
+    if (progress_lines) std::cerr << "mcpl: recorded " << p.iterations() << " calls of the region to " << file.string() << "\n";
+  } else if (c.fused) {
     r = pose::estimate_fused(p, c.threads, progress);
   } else {
     pose::GraphOptions go = c.graph_options();
@@ -64,6 +69,9 @@ void add_run(CLI::App& app, Command& selected) {
   s->add_option("--dot", c->dot, "Write the graph, coloured by stall, as Graphviz");
   s->add_option("--svg", c->svg, "Render the coloured graph to SVG (needs Graphviz)");
   s->add_option("--overlay", c->overlay, "Draw the estimate over the image into this PNG");
+  s->add_option("--record", c->record,
+                "Record what each iteration reads and writes into DIR/record.bin, for a lowered project's testbench (runs the fused loop, "
+                "whose numbers are the graph's)");
   s->callback([c, &selected] { selected = [c] { return run_run(*c); }; });
 }
 

@@ -22,7 +22,7 @@ struct Scratch {
 
 }  // namespace
 
-EstimateResult estimate_fused(const Problem& p, int threads, const Progress& progress) {
+EstimateResult estimate_fused(const Problem& p, int threads, const Progress& progress, const IterationTap& tap) {
   const std::size_t m = static_cast<std::size_t>(p.particles());
   const std::size_t streams = p.streams.size();
   const int cores = std::max(1, p.design.synth.pairwise_cores);
@@ -45,8 +45,14 @@ EstimateResult estimate_fused(const Problem& p, int threads, const Progress& pro
   std::uint64_t renders_per_iteration = 0;
   for (const Stream& s : p.streams) renders_per_iteration += m * (s.pairwise ? 2 : 1);
 
+  std::vector<std::vector<Particle>> belief_in;
+  std::vector<Particle> estimates_in;
   for (int it = 1; it <= p.iterations(); ++it) {
     const auto t0 = std::chrono::steady_clock::now();
+    if (tap) {
+      belief_in = belief;
+      estimates_in = estimates;
+    }
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, streams * m, 8), [&](const tbb::blocked_range<std::size_t>& range) {
         Scratch& sc = scratch.local();
@@ -80,6 +86,7 @@ EstimateResult estimate_fused(const Problem& p, int threads, const Progress& pro
       for (std::size_t e : p.nodes[n].incoming) in.push_back(&next[e]);
       update_belief(p, n, it, in, belief[n], estimates[n], estimate_weight[n]);
     }
+    if (tap) tap(IterationRecord{it, belief_in, prev, estimates_in, belief, next, estimates});
     std::swap(prev, next);
     r.renders += renders_per_iteration;
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -31,7 +31,21 @@ struct EstimateResult {
   std::optional<RunResult> run;                 // the graph's run (profile, trace), graph only
 };
 
-EstimateResult estimate_fused(const Problem& p, int threads, const Progress& progress = {});
+// What one iteration read and wrote, as the lowered design's region sees it (its inputs: the
+// beliefs, the previous messages and the estimates; its outputs: the same, one iteration on):
+// what `mcpl run --record` writes for the lowered design's testbench.
+struct IterationRecord {
+  int iteration = 0;
+  const std::vector<std::vector<Particle>>& belief_in;
+  const std::vector<Message>& messages_in;
+  const std::vector<Particle>& estimates_in;
+  const std::vector<std::vector<Particle>>& belief_out;
+  const std::vector<Message>& messages_out;
+  const std::vector<Particle>& estimates_out;
+};
+using IterationTap = std::function<void(const IterationRecord&)>;
+
+EstimateResult estimate_fused(const Problem& p, int threads, const Progress& progress = {}, const IterationTap& tap = {});
 
 struct GraphOptions {
   RunOptions run;  // executor, threads, trace

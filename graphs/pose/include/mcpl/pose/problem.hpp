@@ -20,6 +20,7 @@
 
 #include "mcpl/geometry/dual_quat.hpp"
 #include "mcpl/model/model.hpp"
+#include "mcpl/pose/draws.hpp"
 #include "mcpl/nbp/init.hpp"
 #include "mcpl/nbp/pairwise.hpp"
 #include "mcpl/nbp/proposal.hpp"
@@ -107,15 +108,7 @@ std::vector<ReplicableStage> replicable_stages(const Problem& p);
 // synth.yaml's replicas for `stage`, else `fallback` (raster_cores or pairwise_cores).
 int stage_replicas(const Problem& p, const std::string& stage, int fallback);
 
-// The random stream of one draw site: (what, node or stream, iteration, particle). Every
-// estimator uses these, so the numbers do not depend on who draws them or in what order.
-enum class Draw : std::uint64_t { init = 1, belief_sampler = 2, pairwise_sampler = 3, resampler = 4 };
-inline Rng particle_rng(std::uint64_t seed, Draw what, std::size_t where, int iteration, std::size_t particle) {
-  std::uint64_t k = mix_keys(seed, static_cast<std::uint64_t>(what));
-  k = mix_keys(k, where);
-  k = mix_keys(k, static_cast<std::uint64_t>(iteration));
-  return Rng(mix_keys(k, particle));
-}
+// The random stream of one draw site: particle_rng (mcpl/pose/draws.hpp, shared with the HLS build).
 
 // The initial belief of a node (Section 5.1): M particles whose centres sit at back-projected
 // mask pixels, pushed by depth_offset along the ray, with random orientations — and, where the

@@ -1,0 +1,46 @@
+// mcpl lower: a pose-estimation design as a Vitis HLS project (docs/lowering.md), and with
+// --scene a recorded CPU run for its testbench.
+#include <cstdlib>
+#include <iostream>
+
+#include "mcpl/commands.hpp"
+#include "mcpl/design_args.hpp"
+#include "mcpl/pose/lower.hpp"
+
+#ifndef MCPL_SOURCE_DIR
+#define MCPL_SOURCE_DIR "."
+#endif
+
+namespace mcpl::cli {
+
+namespace {
+struct LowerCli : DesignArgs {
+  std::string out;
+};
+
+int run_lower(const LowerCli& c) {
+  const pose::Problem p = c.problem();
+  pose::LowerOptions o;
+  o.out = c.out;
+  const char* env = std::getenv("MCPL_SOURCE_DIR");
+  o.source_dir = env && *env ? env : MCPL_SOURCE_DIR;
+  pose::write_project(p, o);
+  const std::string region = (std::filesystem::path(c.out) / "src/region.cpp").string();
+  std::cout << "lowered: " << c.out << " (" << region << ", run_hls.tcl, README.md)\n";
+  const pose::EstimateResult r = pose::record_run(p, std::filesystem::path(c.out) / "tb/record.bin", c.threads);
+  std::cout << "recorded: " << p.iterations() << " calls of the CPU run on '" << p.frame.id << "' in " << c.out << "/tb/record.bin (output hash "
+            << std::hex << r.output_hash << std::dec << ")\n"
+            << "simulate: scripts/csim.sh " << c.out << " [--concurrent]\n";
+  return kOk;
+}
+}  // namespace
+
+void add_lower(CLI::App& app, Command& selected) {
+  auto c = std::make_shared<LowerCli>();
+  CLI::App* s = app.add_subcommand("lower", "Write a Vitis HLS project of a pose-estimation design (one dataflow region per iteration, a testbench replaying a CPU run on the frame)");
+  add_design_options(s, *c);
+  s->add_option("--out", c->out, "The project's folder")->required();
+  s->callback([c, &selected] { selected = [c] { return run_lower(*c); }; });
+}
+
+}  // namespace mcpl::cli

@@ -1,0 +1,152 @@
+// `mcpl run --record`: what every call of the lowered region reads and writes, from a CPU run.
+// The file is a sequence of named entries (format below), each the bytes of plain data in the
+// region's own token and configuration types at number_t = double; the lowered project's
+// testbench (tb/record.h) reads them back. The run is the fused loop, whose bits are the graph's
+// (EstimatorTest checks output_hash of both on every design).
+//
+// Format: "MCPLREC1", then entries: u32 name length, name, u64 byte count, bytes (little-endian,
+// as the machine that writes them: the testbench runs on the same kind of host).
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "mcpl/geometry/eigen.hpp"
+#include "mcpl/pose/lower.hpp"
+#include "mcpl/pose/region_types.hpp"
+
+namespace mcpl::pose {
+
+namespace {
+
+namespace hr = hls_region;
+
+class RecordWriter {
+ public:
+  explicit RecordWriter(const std::filesystem::path& file) : file_(file), out_(file, std::ios::binary) {
+    if (!out_) throw std::runtime_error(file.string() + ": cannot write the recording");
+    out_.write("MCPLREC1", 8);
+  }
+  template <class T>
+  void put(const std::string& name, const T* data, std::size_t n) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    const auto len = static_cast<std::uint32_t>(name.size());
+    const auto bytes = static_cast<std::uint64_t>(n * sizeof(T));
+    out_.write(reinterpret_cast<const char*>(&len), sizeof len);
+    out_.write(name.data(), static_cast<std::streamsize>(name.size()));
+    out_.write(reinterpret_cast<const char*>(&bytes), sizeof bytes);
+    if (n) out_.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(bytes));
+    entries_.push_back({{"name", name}, {"bytes", bytes}});
+  }
+  template <class T>
+  void put(const std::string& name, const T& one) {
+    put(name, &one, 1);
+  }
+  template <class T>
+  void put(const std::string& name, const std::vector<T>& v) {
+    put(name, v.data(), v.size());
+  }
+  const nlohmann::json& entries() const { return entries_; }
+  void close() {
+    out_.close();
+    if (!out_) throw std::runtime_error(file_.string() + ": writing the recording failed");
+  }
+
+ private:
+  std::filesystem::path file_;
+  std::ofstream out_;
+  nlohmann::json entries_ = nlohmann::json::array();
+};
+
+hr::UnaryConfig<double> unary_config(const raster::UnarySetup& s) {
+  hr::UnaryConfig<double> c{};
+  c.raster.camera = s.camera;
+  c.raster.image_width = s.observation.width;
+  c.raster.image_height = s.observation.height;
+  c.raster.window = s.window;
+  c.raster.vertices = static_cast<int>(s.vertices.size());
+  c.raster.triangles = static_cast<int>(s.triangles.size());
+  c.raster.centre = s.centre;
+  c.raster.label = s.label;
+  c.raster.has_labels = s.observation.labels != nullptr;
+  c.raster.threshold = s.depth_threshold;
+  c.raster.near = s.near;
+  c.raster.faces = s.cull_back_faces ? raster::Faces::front : raster::Faces::both;
+  c.params = s.params;
+  c.has_segmentation = s.segmentation != nullptr;
+  return c;
+}
+
+std::vector<hr::MessageSlot<double>> slots(const Message& m) {
+  std::vector<hr::MessageSlot<double>> out(m.particles.size());
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = {m.particles[i], m.weights[i], m.belief_unary[i]};
+  return out;
+}
+
+}  // namespace
+
+EstimateResult record_run(const Problem& p, const std::filesystem::path& file, int threads) {
+  if (!file.parent_path().empty()) std::filesystem::create_directories(file.parent_path());
+  const std::filesystem::path partial = file.string() + ".partial";
+  RecordWriter w(partial);
+  w.put("seed", static_cast<std::uint64_t>(p.seed()));
+  w.put("calls", static_cast<std::int32_t>(p.iterations()));
+  w.put("particles", static_cast<std::int32_t>(p.particles()));
+  w.put("depth", p.depth_m);
+  w.put("labels", p.labels);
+  for (std::size_t n = 0; n < p.nodes.size(); ++n) {
+    const Node& node = p.nodes[n];
+    const std::string N = "n" + std::to_string(n);
+    w.put(N + ".vertices", node.unary->vertices);
+    w.put(N + ".triangles", node.unary->triangles);
+    w.put(N + ".mask", node.mask);
+    w.put(N + ".segmentation", node.unary->segmentation->table());
+    w.put(N + ".unary", unary_config(*node.unary));
+    w.put(N + ".proposal", proposal_config(node));
+  }
+  for (std::size_t e = 0; e < p.streams.size(); ++e) {
+    const Stream& s = p.streams[e];
+    hr::PairwiseConfig<double> c{};
+    c.joint = s.joint;
+    c.s_is_parent = s.s_is_parent;
+    c.rotation_weight = p.design.runtime.pairwise.rotation_weight;
+    c.beta = p.design.runtime.pairwise.beta;
+    w.put("s" + std::to_string(e) + ".pairwise", c);
+  }
+  const IterationTap tap = [&](const IterationRecord& r) {
+    const std::string C = "call" + std::to_string(r.iteration) + ".";
+    for (std::size_t e = 0; e < p.streams.size(); ++e) {
+      const std::string S = C + "s" + std::to_string(e);
+      w.put(S + ".sampler", belief_sample_config(p, e, r.iteration));
+      w.put(S + ".message_in", slots(r.messages_in[e]));
+      w.put(S + ".message_out", slots(r.messages_out[e]));
+    }
+    for (std::size_t n = 0; n < p.nodes.size(); ++n) {
+      const std::string N = C + "n" + std::to_string(n);
+      w.put(N + ".belief_in", r.belief_in[n]);
+      w.put(N + ".belief_out", r.belief_out[n]);
+      w.put(N + ".estimate_in", hr::Estimate<double>{r.estimates_in[n]});
+      w.put(N + ".estimate_out", hr::Estimate<double>{r.estimates_out[n]});
+    }
+  };
+  EstimateResult result = estimate_fused(p, threads, {}, tap);
+  w.close();
+  nlohmann::json manifest = {{"schema", "mcpl.record/1"},
+                             {"object", p.model.name()},
+                             {"algorithm", to_string(p.design.synth.algorithm)},
+                             {"frame", p.frame.id},
+                             {"numeric", "double"},
+                             {"seed", p.seed()},
+                             {"calls", p.iterations()},
+                             {"particles", p.particles()},
+                             {"output_hash", result.output_hash},
+                             {"entries", w.entries()}};
+  {
+    std::ofstream j(file.string() + ".json");
+    j << manifest.dump(1) << "\n";
+    if (!j) throw std::runtime_error(file.string() + ".json: cannot write the manifest");
+  }
+  std::filesystem::rename(partial, file);
+  return result;
+}
+
+}  // namespace mcpl::pose
