@@ -44,3 +44,16 @@ target_include_directories(kernels_cxx14 PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/ker
 target_link_libraries(kernels_cxx14 PRIVATE mcpl::hls mcpl::numeric)
 mcpl_warnings(kernels_cxx14)
 add_test(NAME HlsKernels.CompileAsCxx14AndComputeInEveryNumberType COMMAND kernels_cxx14)
+
+# mcpl lower and scripts/csim.sh end to end: every design lowered and simulated both ways, bit for
+# bit against the CPU run, and the bad inputs. Release tree only: the simulations compile with
+# the system compiler whatever the tree's sanitizers.
+if(TARGET mcpl AND NOT MCPL_SANITIZE AND NOT MCPL_TSAN)
+  add_test(NAME cli_lower_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_lower_test.sh $<TARGET_FILE:mcpl> ${PROJECT_SOURCE_DIR}
+                                             ${CMAKE_CURRENT_BINARY_DIR}/cli_lower_out)
+  set_tests_properties(cli_lower_end_to_end PROPERTIES TIMEOUT 1200)
+endif()
+
+# The canonical form's rules on regions that break them one at a time.
+mcpl_test(hw_dataflow_rules_tests dataflow_rules_test.cpp)
+target_link_libraries(hw_dataflow_rules_tests PRIVATE mcpl::hw_lower)

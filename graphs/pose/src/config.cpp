@@ -1,5 +1,7 @@
 #include "mcpl/pose/config.hpp"
 
+#include "mcpl/numeric/format_name.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -214,7 +216,12 @@ SynthConfig read_synth(const fs::path& file) {
     for (const auto& kv : f) c.replicas[kv.first.as<std::string>()] = r.integer(f, kv.first.as<std::string>(), "replicas.", 1, 1, 1024);
   }
   if (const auto f = n["number_formats"])
-    for (const auto& kv : f) c.number_formats[kv.first.as<std::string>()] = kv.second.as<std::string>();
+    for (const auto& kv : f) {
+      const std::string role = kv.first.as<std::string>(), name = kv.second.as<std::string>();
+      std::string why;
+      if (!numeric::parse_format_name(name, why)) throw ConfigError(r.file() + ": 'number_formats." + role + "' = '" + name + "': " + why);
+      c.number_formats[role] = name;
+    }
   return c;
 }
 

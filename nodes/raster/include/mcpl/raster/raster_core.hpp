@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mcpl/raster/raster_core_kernel.hpp"
+#include "mcpl/raster/segmentation.hpp"
 
 namespace mcpl::raster {
 
@@ -139,12 +140,10 @@ class LabelIntegral {
       }
     }
   }
-  std::uint32_t count(const Window& win) const {
-    if (win.width <= 0 || win.height <= 0) return 0;
-    const int x0 = win.x0, y0 = win.y0, x1 = win.x0 + win.width, y1 = win.y0 + win.height;
-    return get(x1, y1) - get(x0, y1) - get(x1, y0) + get(x0, y0);
-  }
+  std::uint32_t count(const Window& win) const { return window_count(sum_.data(), w_, win); }
   std::uint32_t total() const { return get(w_, h_); }
+  // The table, (width + 1) x (height + 1) row-major: what window_count reads.
+  const std::vector<std::uint32_t>& table() const { return sum_; }
 
  private:
   std::uint32_t& at(int u, int v) { return sum_[static_cast<std::size_t>(v) * static_cast<std::size_t>(w_ + 1) + static_cast<std::size_t>(u)]; }
