@@ -36,16 +36,28 @@ dir=$(cd "$dir" && pwd)
 [ -f "$record" ] || { echo "csim: $record: no recording (make one: mcpl run ... --record $dir/tb)" >&2; exit 1; }
 record=$(cd "$(dirname "$record")" && pwd)/$(basename "$record")
 
+# The recording's number formats (its manifest): the region is built in the same.
+numeric=fixed
+if [ -f "$record.json" ]; then
+  numeric=$(sed -n 's/^ *"numeric": *"\([a-z]*\)".*/\1/p' "$record.json" | head -1)
+fi
+case "$numeric" in
+  double) define=(-DMCPL_NUMERIC_DOUBLE) ;;
+  float) define=(-DMCPL_NUMERIC_FLOAT) ;;
+  fixed|"") numeric=fixed; define=() ;;
+  *) echo "csim: $record.json: unknown numeric '$numeric'" >&2; exit 1 ;;
+esac
+
 cxx=${CXX:-g++}
-out="$dir/csim"
+out="$dir/csim/$numeric"
 mkdir -p "$out"
 inc=(-I"$dir/sim" -I"$dir/include" -I"$dir/src")
-flags=(-std=c++14 -O2 -Wall -Wextra -Wno-unknown-pragmas -Wno-unused-parameter)
+flags=(-std=c++14 -O2 -Wall -Wextra -Wno-unknown-pragmas -Wno-unused-parameter "${define[@]}")
 
 # Recompile only what changed: the project is written anew by every lowering.
 stale() { [ ! -f "$1" ] || [ -n "$(find "$dir/src" "$dir/include" "$dir/sim" "$dir/tb" -newer "$1" -name '*.h*' -o -newer "$1" -name '*.cpp' | head -1)" ]; }
 
-echo "csim: compiling the region (C++14, -fno-exceptions -fno-rtti)"
+echo "csim: compiling the region in $numeric (C++14, -fno-exceptions -fno-rtti)"
 if stale "$out/region.o"; then
   "$cxx" "${flags[@]}" -fno-exceptions -fno-rtti "${inc[@]}" -c "$dir/src/region.cpp" -o "$out/region.o"
 fi

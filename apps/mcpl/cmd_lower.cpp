@@ -15,11 +15,13 @@ namespace mcpl::cli {
 
 namespace {
 struct LowerCli : DesignArgs {
-  std::string out;
+  std::string out, numeric = "fixed";
 };
 
 int run_lower(const LowerCli& c) {
   const pose::Problem p = c.problem();
+  const pose::Numeric numeric = pose::parse_numeric(c.numeric);
+  if (numeric == pose::Numeric::fixed) pose::check_fixed_formats(p);  // before anything is written
   pose::LowerOptions o;
   o.out = c.out;
   const char* env = std::getenv("MCPL_SOURCE_DIR");
@@ -27,8 +29,8 @@ int run_lower(const LowerCli& c) {
   pose::write_project(p, o);
   const std::string region = (std::filesystem::path(c.out) / "src/region.cpp").string();
   std::cout << "lowered: " << c.out << " (" << region << ", run_hls.tcl, README.md)\n";
-  const pose::EstimateResult r = pose::record_run(p, std::filesystem::path(c.out) / "tb/record.bin", c.threads);
-  std::cout << "recorded: " << p.iterations() << " calls of the CPU run on '" << p.frame.id << "' in " << c.out << "/tb/record.bin (output hash "
+  const pose::EstimateResult r = pose::record_run(p, std::filesystem::path(c.out) / "tb/record.bin", c.threads, pose::parse_numeric(c.numeric));
+  std::cout << "recorded: " << p.iterations() << " calls of the CPU run in " << c.numeric << " on '" << p.frame.id << "' in " << c.out << "/tb/record.bin (output hash "
             << std::hex << r.output_hash << std::dec << ")\n"
             << "simulate: scripts/csim.sh " << c.out << " [--concurrent]\n";
   return kOk;
@@ -40,6 +42,8 @@ void add_lower(CLI::App& app, Command& selected) {
   CLI::App* s = app.add_subcommand("lower", "Write a Vitis HLS project of a pose-estimation design (one dataflow region per iteration, a testbench replaying a CPU run on the frame)");
   add_design_options(s, *c);
   s->add_option("--out", c->out, "The project's folder")->required();
+  s->add_option("--numeric", c->numeric, "The formats of the recorded CPU run the testbench checks: fixed (synth.yaml's, the design's own), float or double")
+      ->check(CLI::IsMember({"fixed", "float", "double"}));
   s->callback([c, &selected] { selected = [c] { return run_lower(*c); }; });
 }
 

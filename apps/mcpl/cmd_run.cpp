@@ -12,6 +12,7 @@
 #include "mcpl/design_args.hpp"
 #include "mcpl/output.hpp"
 #include "mcpl/pose/lower.hpp"
+#include "mcpl/pose/numeric.hpp"
 #include "mcpl/pose/report.hpp"
 
 namespace mcpl::cli {
@@ -20,7 +21,7 @@ namespace {
 struct RunCli : DesignArgs {
   std::size_t trace_cap = RunOptions{}.trace_event_cap;
   bool json = false, fused = false;
-  std::string profile, trace, overlay, dot, svg, record;
+  std::string profile, trace, overlay, dot, svg, record, numeric = "double";
 };
 
 int run_run(const RunCli& c) {
@@ -31,11 +32,16 @@ int run_run(const RunCli& c) {
     std::cerr << "mcpl: " << pose::to_string(p.design.synth.algorithm) << " on '" << p.frame.id << "' (" << p.model.name() << ", "
               << p.nodes.size() << " nodes, " << p.streams.size() << " message streams, " << p.particles() << " particles, "
               << p.iterations() << " iterations, " << (c.fused ? std::string("fused loop") : c.executor) << ")\n";
+  const pose::Numeric numeric = pose::parse_numeric(c.numeric);
+  if (numeric != pose::Numeric::double_ && (!c.profile.empty() || !c.trace.empty() || !c.dot.empty() || !c.svg.empty()))
+    throw pose::ConfigError("--numeric " + c.numeric + " runs the kernels' loop, not the graph: --profile, --trace, --dot and --svg need --numeric double");
   pose::EstimateResult r;
   if (!c.record.empty()) {
     const std::filesystem::path file = std::filesystem::path(c.record) / "record.bin";
-    r = pose::record_run(p, file, c.threads);
+    r = pose::record_run(p, file, c.threads, numeric);
     if (progress_lines) std::cerr << "mcpl: recorded " << p.iterations() << " calls of the region to " << file.string() << "\n";
+  } else if (numeric != pose::Numeric::double_) {
+    r = pose::estimate_numeric(p, numeric, c.threads, progress);
   } else if (c.fused) {
     r = pose::estimate_fused(p, c.threads, progress);
   } else {
@@ -69,6 +75,10 @@ void add_run(CLI::App& app, Command& selected) {
   s->add_option("--dot", c->dot, "Write the graph, coloured by stall, as Graphviz");
   s->add_option("--svg", c->svg, "Render the coloured graph to SVG (needs Graphviz)");
   s->add_option("--overlay", c->overlay, "Draw the estimate over the image into this PNG");
+  s->add_option("--numeric", c->numeric,
+                "Number formats of the kernels: double (the graph, or --fused), float, or fixed (synth.yaml's number_formats, the paper's "
+                "mixed precision); float and fixed run the kernels' loop")
+      ->check(CLI::IsMember({"double", "float", "fixed"}));
   s->add_option("--record", c->record,
                 "Record what each iteration reads and writes into DIR/record.bin, for a lowered project's testbench (runs the fused loop, "
                 "whose numbers are the graph's)");

@@ -12,3 +12,8 @@ target_compile_definitions(pose_estimator_tests PRIVATE MCPL_SOURCE_DIR="${PROJE
 mcpl_test(pose_accuracy_tests pose/accuracy_test.cpp)
 target_link_libraries(pose_accuracy_tests PRIVATE mcpl::pose)
 target_compile_definitions(pose_accuracy_tests PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(MCPL_SANITIZE OR MCPL_TSAN)
+  # The emulated fixed point is about 30 times slower than double, and the sanitizers slow it
+  # again: the sanitizer trees run it on one tool (the Release tree on all six).
+  target_compile_definitions(pose_accuracy_tests PRIVATE MCPL_FIXED_ON_ONE_TOOL)
+endif()

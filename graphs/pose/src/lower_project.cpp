@@ -198,11 +198,18 @@ std::string top_declaration(const hw::Region& r) {
 }
 
 std::string sizes_header(const Problem& p) {
+  const std::map<std::string, std::string> f = design_formats(p);
   std::ostringstream os;
-  os << "// Written by mcpl lower: the design's static sizes and number type.\n#ifndef MCPL_SIZES_H\n#define MCPL_SIZES_H\n#include <stdint.h>\n\n"
-     << "// The region's numbers. The recording of `mcpl run --record` is in double; a fixed-point build\n"
-     << "// (-DMCPL_NUMBER='ap_fixed<...>') compiles and runs, and is compared with a fixed-point recording.\n"
-     << "#ifndef MCPL_NUMBER\n#define MCPL_NUMBER double\n#endif\ntypedef MCPL_NUMBER number_t;\n\n"
+  os << "// Written by mcpl lower: the design's static sizes and number formats.\n#ifndef MCPL_SIZES_H\n#define MCPL_SIZES_H\n#include <stdint.h>\n\n"
+     << "#include \"ap_fixed.h\"\n#include \"mcpl/pose/numbers.hpp\"\n\n"
+     << "// The formats per role: synth.yaml's number_formats. scripts/csim.sh builds the recording's\n"
+     << "// instead when it was made in double or float (MCPL_NUMERIC_DOUBLE, MCPL_NUMERIC_FLOAT).\n"
+     << "#if defined(MCPL_NUMERIC_DOUBLE)\ntypedef mcpl::pose::UniformNumbers<double> numbers_t;\n"
+     << "#elif defined(MCPL_NUMERIC_FLOAT)\ntypedef mcpl::pose::UniformNumbers<float> numbers_t;\n#else\n"
+     << "typedef mcpl::pose::Numbers<" << f.at("pose") << ", " << f.at("weight") << ", " << f.at("coord") << ", " << f.at("screen") << ", " << f.at("depth")
+     << " > numbers_t;  // pose, weight, coord, screen, depth\n#endif\n"
+     << "typedef numbers_t::pose pose_t;\ntypedef numbers_t::weight weight_t;\ntypedef numbers_t::raster::coord coord_t;\n"
+     << "typedef numbers_t::raster::screen screen_t;\ntypedef numbers_t::raster::depth depth_t;\n\n"
      << "static const int kM = " << p.particles() << ";  // particles per message\n"
      << "static const int kW = " << p.design.synth.raster_memory << ";  // the raster-core window's side\n";
   for (std::size_t n = 0; n < p.nodes.size(); ++n)
@@ -212,13 +219,29 @@ std::string sizes_header(const Problem& p) {
   return os.str();
 }
 
+// The type a recording holds for an argument of type `t`: the same in double.
+std::string record_type(std::string t) {
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"numbers_t", "D"}, {"pose_t", "double"}, {"weight_t", "double"},
+                                 {"coord_t", "double"}, {"screen_t", "double"}, {"depth_t", "double"}})
+    for (std::size_t i = t.find(from); i != std::string::npos; i = t.find(from, i + to.size())) t.replace(i, from.size(), to);
+  return t;
+}
+
 std::string testbench(const hw::Region& r) {
   std::ostringstream os;
   os << "// Written by mcpl lower: replays a recorded CPU run through the region, call by call (each fed\n"
-     << "// the recorded inputs), and compares every output with the recording bit for bit.\n"
+     << "// the recorded inputs), and compares every output with the recording bit for bit. The recording\n"
+     << "// holds every number as a double, exact for the design's formats; the testbench converts them.\n"
      << "//   tb [RECORD]   default tb/record.bin\n"
-     << "#include <stdio.h>\n\n#include \"hls_stream.h\"\n#include \"mcpl/nbp/proposal.hpp\"\n#include \"mcpl/pose/region_types.hpp\"\n#include \"record.h\"\n#include \"sizes.h\"\n\n"
-     << "using namespace mcpl;\nnamespace hls_region = mcpl::pose::hls_region;\n\n" << top_declaration(r) << "\n"
+     << "#include <stdio.h>\n\n#include \"hls_stream.h\"\n#include \"mcpl/pose/region_types.hpp\"\n#include \"record.h\"\n#include \"sizes.h\"\n\n"
+     << "using namespace mcpl;\nnamespace hls_region = mcpl::pose::hls_region;\ntypedef mcpl::pose::UniformNumbers<double> D;\n\n"
+     << top_declaration(r) << "\n"
+     << "// A recorded array in the design's formats.\ntemplate <class T, class R>\nstatic bool load(const mcpl_tb::Record& rec, const std::string& name, "
+        "std::vector<T>& out, size_t elements) {\n  std::vector<R> raw;\n  if (!rec.memory(name, raw, elements)) return false;\n  out.resize(elements);\n"
+        "  for (size_t i = 0; i < elements; ++i) hls_region::assign(out[i], raw[i]);\n  return true;\n}\n"
+     << "template <class R, class T>\nstatic bool same(const mcpl_tb::Record& rec, const std::string& name, const std::vector<T>& got, int call, "
+        "const char* argument) {\n  std::vector<R> back(got.size());\n  for (size_t i = 0; i < got.size(); ++i) hls_region::assign(back[i], got[i]);\n"
+        "  return rec.same(name, back, call, argument);\n}\n\n"
      << "int main(int argc, char** argv) {\n"
      << "  const char* path = argc > 1 ? argv[1] : \"tb/record.bin\";\n  mcpl_tb::Record rec;\n  if (!rec.load(path)) return 1;\n"
      << "  uint64_t seed = 0;\n  int calls = 0, particles = 0;\n"
@@ -228,11 +251,13 @@ std::string testbench(const hw::Region& r) {
      << "  for (int call = 1; call <= calls; ++call) {\n";
   for (const hw::Argument& a : r.arguments) {
     if (a.kind == hw::Argument::Kind::scalar) continue;
+    const std::string name = "mcpl_tb::Record::at(\"" + a.record + "\", call)";
     if (a.kind == hw::Argument::Kind::config) {
-      os << "    " << a.type << " " << a.name << ";\n    if (!rec.config(mcpl_tb::Record::at(\"" << a.record << "\", call), " << a.name << ")) return 1;\n";
+      os << "    " << record_type(a.type) << " " << a.name << "_raw;\n    if (!rec.config(" << name << ", " << a.name << "_raw)) return 1;\n"
+         << "    const " << a.type << " " << a.name << " = hls_region::converted<" << a.type << " >(" << a.name << "_raw);\n";
     } else if (a.kind == hw::Argument::Kind::memory_in) {
-      os << "    std::vector<" << a.type << " > " << a.name << ";\n    if (!rec.memory(mcpl_tb::Record::at(\"" << a.record << "\", call), " << a.name << ", "
-         << a.elements << ")) return 1;\n";
+      os << "    std::vector<" << a.type << " > " << a.name << ";\n    if (!load<" << a.type << ", " << record_type(a.type) << " >(rec, " << name << ", " << a.name
+         << ", " << a.elements << ")) return 1;\n";
     } else {
       os << "    std::vector<" << a.type << " > " << a.name << "(" << a.elements << ");\n";
     }
@@ -242,15 +267,14 @@ std::string testbench(const hw::Region& r) {
     const hw::Argument& a = r.arguments[i];
     os << (i ? ", " : "");
     if (a.name == "iteration") os << "call";
-    else if (a.kind == hw::Argument::Kind::scalar) os << a.name;
-    else if (a.kind == hw::Argument::Kind::config) os << a.name;
+    else if (a.kind == hw::Argument::Kind::scalar || a.kind == hw::Argument::Kind::config) os << a.name;
     else os << "&" << a.name << "[0]";
   }
   os << ");\n";
   for (const hw::Argument& a : r.arguments)
     if (a.kind == hw::Argument::Kind::memory_out)
-      os << "    if (!rec.same(mcpl_tb::Record::at(\"" << a.record << "\", call), " << a.name << ", call, \"" << a.name << "\")) return 1;\n"
-         << "    compared += " << a.elements << ";\n";
+      os << "    if (!same<" << record_type(a.type) << " >(rec, mcpl_tb::Record::at(\"" << a.record << "\", call), " << a.name << ", call, \"" << a.name
+         << "\")) return 1;\n    compared += " << a.elements << ";\n";
   os << "#ifdef MCPL_HLS_SIM\n    if (mcpl_hls_sim::leftover_streams() > 0) {\n      fprintf(stderr, \"tb: call %d left data in %d stream(s)\\n\", call, mcpl_hls_sim::leftover_streams());\n"
      << "      return 1;\n    }\n#endif\n"
      << "    printf(\"tb: call %d of %d: every output as recorded\\n\", call, calls);\n    fflush(stdout);\n  }\n"

@@ -19,9 +19,9 @@ using hw::Argument;
 using hw::Port;
 using Dir = hw::Port::Dir;
 
-const char* kNum = "number_t";  // the region's number type (src/sizes.h)
+const char* kNum = "weight_t";  // the weight format (src/sizes.h)
 
-std::string tok(const std::string& t) { return "hls_region::" + t + "<number_t>"; }
+std::string tok(const std::string& t) { return "hls_region::" + t + "<numbers_t>"; }
 
 // The depth of the stream that lowers the CPU channel leaving `port`: synth.yaml's fifo_depths
 // by that name, else its "default", else the graph's 16 (graph.cpp's depth_of).
@@ -133,16 +133,16 @@ class Builder {
     for (int c = 0; c < R; ++c) {
       const std::string core = R == 1 ? stage : stage + "/" + std::to_string(c), cid = hw::c_identifier(core);
       const std::string cfg = config(cid + "_cfg", tok("UnaryConfig"), N + ".unary");
-      const std::string v = memory(cid + "_vertices", "raster::Vertex3<number_t>", vertices(node), true, N + ".vertices", "gmem_" + N);
+      const std::string v = memory(cid + "_vertices", "raster::Vertex3<coord_t>", vertices(node), true, N + ".vertices", "gmem_" + N);
       const std::string t = memory(cid + "_triangles", "hls_region::Triangle", triangles(node), true, N + ".triangles", "gmem_" + N);
-      const std::string d = memory(cid + "_depth", kNum, pixels(), true, "depth", "gmem_obs");
+      const std::string d = memory(cid + "_depth", "depth_t", pixels(), true, "depth", "gmem_obs");
       const std::string l = memory(cid + "_labels", "uint16_t", pixels(), true, "labels", "gmem_obs");
       const std::string g = memory(cid + "_segmentation", "uint32_t", sat(), true, N + ".segmentation", "gmem_" + N);
       const long tokens = R == 1 ? m_ : share(c, R);
       std::ostringstream b;
       b << "  // The core's memory: W x W cells and the posed mesh, its own BRAM.\n"
-        << "  static raster::RasterCoreMemory<raster::UniformFormats<number_t>, kW, kV_" << N << ", kT_" << N << "> mem;\n"
-        << "  hls_region::unary_core<number_t, kW, kV_" << N << ", kT_" << N << ">(" << tokens << ", " << cfg << ", " << v << ", " << t << ", " << d
+        << "  static raster::RasterCoreMemory<numbers_t::raster, kW, kV_" << N << ", kT_" << N << "> mem;\n"
+        << "  hls_region::unary_core<numbers_t, kW, kV_" << N << ", kT_" << N << ">(" << tokens << ", " << cfg << ", " << v << ", " << t << ", " << d
         << ", " << l << ", " << g << ", " << core_in[static_cast<std::size_t>(c)] << ", " << core_out[static_cast<std::size_t>(c)] << ", mem);\n";
       process(core, {in(cfg), in(v), in(t), in(d), in(l), in(g), in(core_in[static_cast<std::size_t>(c)], tokens), out(core_out[static_cast<std::size_t>(c)], tokens)},
               b.str());
@@ -172,12 +172,12 @@ class Builder {
     const std::string ds2 = !s.neighbours.empty() ? stream(id + "_ds2", ptok, depth_of(p_, bs + ".ds2"), bs + ".ds2") : "";
     const std::string mu = stream(id + "_mu", ptok, depth_of(p_, bs + ".mu"), bs + ".mu");
     {
-      const std::string cfg = config(bsid + "_cfg", "nbp::BeliefSampleConfig<number_t>", "call{call}." + S + ".sampler");
-      const std::string prop = config(bsid + "_proposal", "nbp::ProposalConfig<number_t>", to + ".proposal");
-      const std::string mask = memory(bsid + "_mask", "nbp::MaskPixelOf<number_t>", mask_size(s.to), true, to + ".mask", "gmem_" + to);
-      const std::string bel_s = memory(bsid + "_belief", "hls_region::DualQuat<number_t>", m_, true, "call{call}." + to + ".belief_in", "gmem_iter");
+      const std::string cfg = config(bsid + "_cfg", "hls_region::SamplerConfig<numbers_t>::sample", "call{call}." + S + ".sampler");
+      const std::string prop = config(bsid + "_proposal", "hls_region::SamplerConfig<numbers_t>::proposal", to + ".proposal");
+      const std::string mask = memory(bsid + "_mask", "hls_region::SamplerConfig<numbers_t>::mask_pixel", mask_size(s.to), true, to + ".mask", "gmem_" + to);
+      const std::string bel_s = memory(bsid + "_belief", "hls_region::DualQuat<pose_t>", m_, true, "call{call}." + to + ".belief_in", "gmem_iter");
       const std::string bel_t =
-          s.pairwise ? memory(bsid + "_neighbour_belief", "hls_region::DualQuat<number_t>", m_, true, "call{call}." + from + ".belief_in", "gmem_iter") : "";
+          s.pairwise ? memory(bsid + "_neighbour_belief", "hls_region::DualQuat<pose_t>", m_, true, "call{call}." + from + ".belief_in", "gmem_iter") : "";
       std::vector<Port> ports{in("seed"), in("iteration"), in(cfg), in(prop), in(mask), in(bel_s)};
       if (s.pairwise) ports.push_back(in(bel_t));
       ports.push_back(out(ds0, m_));
@@ -186,7 +186,7 @@ class Builder {
       ports.push_back(out(mu, m_));
       std::ostringstream b;
       b << "  hls_region::Absent none1, none2;\n  (void)none1;\n  (void)none2;\n"
-        << "  hls_region::belief_sampler<number_t, kM, " << (s.pairwise ? "true" : "false") << ">(seed, " << e << ", iteration, " << cfg << ", " << prop
+        << "  hls_region::belief_sampler<numbers_t, kM, " << (s.pairwise ? "true" : "false") << ">(seed, " << e << ", iteration, " << cfg << ", " << prop
         << ", " << mask << ", " << bel_s << ", " << (s.pairwise ? bel_t : bel_s) << ", " << ds0 << ", " << (s.pairwise ? ds1 : "none1") << ", "
         << (ds2.empty() ? "none2" : ds2) << ", " << mu << ");\n";
       process(bs, ports, b.str());
@@ -200,7 +200,7 @@ class Builder {
       const std::string cfg = config(psid + "_cfg", tok("PairwiseConfig"), S + ".pairwise");
       const std::string o = stream(psid + "_out", ptok, depth_of(p_, ps + ".out"), ps + ".out");
       std::ostringstream b;
-      b << "  hls_region::pairwise_sampler<number_t, kM>(seed, " << e << ", iteration, " << cfg << ".joint, " << cfg << ".s_is_parent, " << ds1 << ", " << o
+      b << "  hls_region::pairwise_sampler<numbers_t, kM>(seed, " << e << ", iteration, " << cfg << ".joint, " << cfg << ".s_is_parent, " << ds1 << ", " << o
         << ");\n";
       process(ps, {in("seed"), in("iteration"), in(cfg), in(ds1, m_), out(o, m_)}, b.str());
       mu_out = unary_stage(P + "message_unary", e, s.from, o);
@@ -238,7 +238,7 @@ class Builder {
               << "      " << tok("FetchTok") << " t;\n      t.pose = " << msgs[static_cast<std::size_t>(k)] << "[j].particle;\n      t.w = " << msgs[static_cast<std::size_t>(k)]
               << "[j].w;\n      " << fetch[static_cast<std::size_t>(c)] << ".write(t);\n    }\n  }\n";
         b << "  for (int i = 0; i < kM; ++i) {\n    const " << ptok << " x = " << ds2 << ".read();\n    " << tok("FetchTok") << " job;\n    job.pose = x.pose;\n"
-          << "    job.w = numeric::one<number_t>();\n";
+          << "    job.w = numeric::one<weight_t>();\n";
         for (int c = 0; c < cores; ++c) b << "    " << fetch[static_cast<std::size_t>(c)] << ".write(job);\n";
         b << "  }\n";
         process(nf, ports, b.str());
@@ -247,7 +247,7 @@ class Builder {
         const std::string core = P + "pairwise_core/" + std::to_string(c), cid = hw::c_identifier(core);
         const std::string cfg = config(cid + "_cfg", tok("PairwiseConfig"), S + ".pairwise");
         std::ostringstream b;
-        b << "  hls_region::pairwise_core<number_t, kM, " << K << ", " << c << ", " << cores << ">(" << cfg << ", " << fetch[static_cast<std::size_t>(c)] << ", "
+        b << "  hls_region::pairwise_core<numbers_t, kM, " << K << ", " << c << ", " << cores << ">(" << cfg << ", " << fetch[static_cast<std::size_t>(c)] << ", "
           << terms[static_cast<std::size_t>(c)] << ");\n";
         process(core, {in(cfg), in(fetch[static_cast<std::size_t>(c)], K * len(c) + m_), out(terms[static_cast<std::size_t>(c)], m_ * K * len(c))}, b.str());
       }
@@ -258,7 +258,7 @@ class Builder {
         for (int c = 0; c < cores; ++c) ports.push_back(in(terms[static_cast<std::size_t>(c)], m_ * K * len(c)));
         ports.push_back(out(w_neigh, m_));
         std::ostringstream b;
-        b << "  number_t slots[kM];\n  for (int i = 0; i < kM; ++i) {\n    number_t w = numeric::one<number_t>();\n    for (int u = 0; u < " << K << "; ++u) {\n";
+        b << "  weight_t slots[kM];\n  for (int i = 0; i < kM; ++i) {\n    weight_t w = numeric::one<weight_t>();\n    for (int u = 0; u < " << K << "; ++u) {\n";
         for (int c = 0; c < cores; ++c)
           b << "      {\n        const nbp::Partition part = nbp::partition(kM, " << c << ", " << cores << ");\n"
             << "        for (int j = 0; j < kM; ++j) {\n          if (j < part.begin) continue;\n          if (j >= part.end) break;\n          slots[j] = "
@@ -277,7 +277,7 @@ class Builder {
       ports.push_back(out(weight, m_));
       std::ostringstream b;
       b << "  hls_region::AbsentWeight one1, one2;\n  (void)one1;\n  (void)one2;\n"
-        << "  hls_region::weight_merger<number_t, kM>(" << bu << ", " << (mu_out.empty() ? "one1" : mu_out) << ", " << (w_neigh.empty() ? "one2" : w_neigh) << ", "
+        << "  hls_region::weight_merger<numbers_t, kM>(" << bu << ", " << (mu_out.empty() ? "one1" : mu_out) << ", " << (w_neigh.empty() ? "one2" : w_neigh) << ", "
         << weight << ");\n";
       process(wm, ports, b.str());
     }
@@ -286,7 +286,7 @@ class Builder {
     const std::string to_res = stream(mmid + "_to_resampler", tok("MessageSlot"), depth_of(p_, mm + ".to_belief", 2), mm + ".to_belief");
     {
       std::ostringstream b;
-      b << "  hls_region::message_memory<number_t, kM>(" << mu << ", " << weight << ", " << msg_out << ", " << to_res << ");\n";
+      b << "  hls_region::message_memory<numbers_t, kM>(" << mu << ", " << weight << ", " << msg_out << ", " << to_res << ");\n";
       process(mm, {in(mu, m_), in(weight, m_), out(msg_out), out(to_res, m_)}, b.str());
     }
     to_resampler_[s.to].push_back(to_res);
@@ -297,9 +297,9 @@ class Builder {
     const std::string name = node.name + "/resampler", id = hw::c_identifier(name), N = "n" + std::to_string(n);
     const std::vector<std::string>& ins = to_resampler_[n];
     const int K = static_cast<int>(ins.size());
-    const std::string bel_in = memory(id + "_belief", "hls_region::DualQuat<number_t>", m_, true, "call{call}." + N + ".belief_in", "gmem_iter");
+    const std::string bel_in = memory(id + "_belief", "hls_region::DualQuat<pose_t>", m_, true, "call{call}." + N + ".belief_in", "gmem_iter");
     const std::string est_in = memory(id + "_estimate", tok("Estimate"), 1, true, "call{call}." + N + ".estimate_in", "gmem_iter");
-    const std::string bel_out = memory(id + "_belief_out", "hls_region::DualQuat<number_t>", m_, false, "call{call}." + N + ".belief_out", "gmem_iter");
+    const std::string bel_out = memory(id + "_belief_out", "hls_region::DualQuat<pose_t>", m_, false, "call{call}." + N + ".belief_out", "gmem_iter");
     const std::string est_out = memory(id + "_estimate_out", tok("Estimate"), 1, false, "call{call}." + N + ".estimate_out", "gmem_iter");
     std::vector<Port> ports{in("seed"), in("iteration")};
     for (const auto& s : ins) ports.push_back(in(s, m_));
@@ -308,7 +308,7 @@ class Builder {
     std::ostringstream b;
     b << "  // The node's message memory: its incoming messages one after another.\n  " << tok("MessageSlot") << " slots[" << K << " * kM];\n";
     for (int k = 0; k < K; ++k) b << "  for (int i = 0; i < kM; ++i) slots[" << k << " * kM + i] = " << ins[static_cast<std::size_t>(k)] << ".read();\n";
-    b << "  hls_region::resample_node<number_t, kM, " << K << ">(seed, " << n << ", iteration, slots, " << bel_in << ", " << est_in << "[0], " << bel_out << ", "
+    b << "  hls_region::resample_node<numbers_t, kM, " << K << ">(seed, " << n << ", iteration, slots, " << bel_in << ", " << est_in << "[0], " << bel_out << ", "
       << est_out << "[0]);\n";
     process(name, ports, b.str());
   }

@@ -12,6 +12,7 @@
 
 #include "mcpl/geometry/eigen.hpp"
 #include "mcpl/pose/lower.hpp"
+#include "mcpl/pose/numeric.hpp"
 #include "mcpl/pose/region_types.hpp"
 
 namespace mcpl::pose {
@@ -19,6 +20,7 @@ namespace mcpl::pose {
 namespace {
 
 namespace hr = hls_region;
+using D = UniformNumbers<double>;
 
 class RecordWriter {
  public:
@@ -57,34 +59,15 @@ class RecordWriter {
   nlohmann::json entries_ = nlohmann::json::array();
 };
 
-hr::UnaryConfig<double> unary_config(const raster::UnarySetup& s) {
-  hr::UnaryConfig<double> c{};
-  c.raster.camera = s.camera;
-  c.raster.image_width = s.observation.width;
-  c.raster.image_height = s.observation.height;
-  c.raster.window = s.window;
-  c.raster.vertices = static_cast<int>(s.vertices.size());
-  c.raster.triangles = static_cast<int>(s.triangles.size());
-  c.raster.centre = s.centre;
-  c.raster.label = s.label;
-  c.raster.has_labels = s.observation.labels != nullptr;
-  c.raster.threshold = s.depth_threshold;
-  c.raster.near = s.near;
-  c.raster.faces = s.cull_back_faces ? raster::Faces::front : raster::Faces::both;
-  c.params = s.params;
-  c.has_segmentation = s.segmentation != nullptr;
-  return c;
-}
-
-std::vector<hr::MessageSlot<double>> slots(const Message& m) {
-  std::vector<hr::MessageSlot<double>> out(m.particles.size());
+std::vector<hr::MessageSlot<D>> slots(const Message& m) {
+  std::vector<hr::MessageSlot<D>> out(m.particles.size());
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = {m.particles[i], m.weights[i], m.belief_unary[i]};
   return out;
 }
 
 }  // namespace
 
-EstimateResult record_run(const Problem& p, const std::filesystem::path& file, int threads) {
+EstimateResult record_run(const Problem& p, const std::filesystem::path& file, int threads, Numeric numeric) {
   if (!file.parent_path().empty()) std::filesystem::create_directories(file.parent_path());
   const std::filesystem::path partial = file.string() + ".partial";
   RecordWriter w(partial);
@@ -104,13 +87,7 @@ EstimateResult record_run(const Problem& p, const std::filesystem::path& file, i
     w.put(N + ".proposal", proposal_config(node));
   }
   for (std::size_t e = 0; e < p.streams.size(); ++e) {
-    const Stream& s = p.streams[e];
-    hr::PairwiseConfig<double> c{};
-    c.joint = s.joint;
-    c.s_is_parent = s.s_is_parent;
-    c.rotation_weight = p.design.runtime.pairwise.rotation_weight;
-    c.beta = p.design.runtime.pairwise.beta;
-    w.put("s" + std::to_string(e) + ".pairwise", c);
+    w.put("s" + std::to_string(e) + ".pairwise", pairwise_config(p, e));
   }
   const IterationTap tap = [&](const IterationRecord& r) {
     const std::string C = "call" + std::to_string(r.iteration) + ".";
@@ -124,17 +101,17 @@ EstimateResult record_run(const Problem& p, const std::filesystem::path& file, i
       const std::string N = C + "n" + std::to_string(n);
       w.put(N + ".belief_in", r.belief_in[n]);
       w.put(N + ".belief_out", r.belief_out[n]);
-      w.put(N + ".estimate_in", hr::Estimate<double>{r.estimates_in[n]});
-      w.put(N + ".estimate_out", hr::Estimate<double>{r.estimates_out[n]});
+      w.put(N + ".estimate_in", hr::Estimate<D>{r.estimates_in[n]});
+      w.put(N + ".estimate_out", hr::Estimate<D>{r.estimates_out[n]});
     }
   };
-  EstimateResult result = estimate_fused(p, threads, {}, tap);
+  EstimateResult result = numeric == Numeric::double_ ? estimate_fused(p, threads, {}, tap) : estimate_numeric(p, numeric, threads, {}, tap);
   w.close();
   nlohmann::json manifest = {{"schema", "mcpl.record/1"},
                              {"object", p.model.name()},
                              {"algorithm", to_string(p.design.synth.algorithm)},
                              {"frame", p.frame.id},
-                             {"numeric", "double"},
+                             {"numeric", to_string(numeric)},
                              {"seed", p.seed()},
                              {"calls", p.iterations()},
                              {"particles", p.particles()},

@@ -1,13 +1,16 @@
 // An accuracy bound: NBP with a fixed seed on the first committed frame of each of the six tools
 // must find every part, each within 1 cm ADD-S. The run is deterministic (the same bits on any
 // executor and thread count), so the bound cannot be met or missed by chance: a broken kernel
-// (the unary likelihood, the pairwise potential, the belief update, a sampler) fails it.
+// (the unary likelihood, the pairwise potential, the belief update, a sampler) fails it. The
+// same bound holds in float and in the paper's fixed point (estimate_numeric): a format too
+// coarse for a role fails it too.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <string>
 
 #include "mcpl/pose/estimator.hpp"
+#include "mcpl/pose/numeric.hpp"
 #include "mcpl/pose/report.hpp"
 #include "mcpl/scene/toolparts.hpp"
 
@@ -24,10 +27,14 @@ constexpr double kAddSBoundCm = 1.0;
 constexpr int kParticles = 64, kIterations = 12;
 constexpr std::uint64_t kSeed = 1;
 
-class Accuracy : public ::testing::TestWithParam<std::string> {};
+class Accuracy : public ::testing::TestWithParam<std::tuple<std::string, Numeric>> {};
 
 TEST_P(Accuracy, NbpFindsEveryPartOfTheFirstCommittedFrameWithinTheBound) {
-  const std::string tool = GetParam();
+  const std::string tool = std::get<0>(GetParam());
+  const Numeric numeric = std::get<1>(GetParam());
+#ifdef MCPL_FIXED_ON_ONE_TOOL
+  if (numeric == Numeric::fixed && tool != "screwdriver") GTEST_SKIP() << "fixed point on the screwdriver only in the sanitizer trees";
+#endif
   const fs::path urdf = kSource / "data/objects" / tool / (tool + ".urdf");
   ConfigureOptions o;
   o.algorithm = Algorithm::nbp;
@@ -38,15 +45,48 @@ TEST_P(Accuracy, NbpFindsEveryPartOfTheFirstCommittedFrameWithinTheBound) {
   d.runtime.seed = kSeed;
   const fs::path frame = kSource / "data/scenes/annotations" / (tool + "_0000000000_poses.yaml");
   const Problem p = make_problem(d, urdf.parent_path(), scene::read_toolparts(frame));
-  const EstimateResult r = estimate_fused(p, 2);
+  const EstimateResult r = numeric == Numeric::double_ ? estimate_fused(p, 2) : estimate_numeric(p, numeric, 2);
   const Report rep = make_report(p, r);
   ASSERT_TRUE(rep.has_truth);
-  EXPECT_TRUE(rep.success) << tool;
-  for (const PartResult& pr : rep.parts) EXPECT_LT(pr.errors.add_s_cm, kAddSBoundCm) << tool << " part " << pr.name;
+  EXPECT_TRUE(rep.success) << tool << " in " << to_string(numeric);
+  for (const PartResult& pr : rep.parts) EXPECT_LT(pr.errors.add_s_cm, kAddSBoundCm) << tool << " in " << to_string(numeric) << " part " << pr.name;
 }
 
 INSTANTIATE_TEST_SUITE_P(SixTools, Accuracy,
-                         ::testing::Values("clamp", "grey_pliers", "red_pliers", "longnose_pliers", "screwdriver", "flashlight"));
+                         ::testing::Combine(::testing::Values("clamp", "grey_pliers", "red_pliers", "longnose_pliers", "screwdriver", "flashlight"),
+                                            ::testing::Values(Numeric::double_, Numeric::float_, Numeric::fixed)),
+                         [](const ::testing::TestParamInfo<std::tuple<std::string, Numeric>>& i) {
+                           return std::get<0>(i.param) + "_" + to_string(std::get<1>(i.param));
+                         });
+
+// The loop in double is the fused loop, bit for bit: the formats are the only difference.
+TEST(Numeric, TheLoopInDoubleIsTheFusedLoopBitForBit) {
+  for (const Algorithm a : {Algorithm::nbp, Algorithm::rigid_pf, Algorithm::parts_pf}) {
+    const fs::path urdf = kSource / "data/objects/grey_pliers/grey_pliers.urdf";
+    ConfigureOptions o;
+    o.algorithm = a;
+    o.particles = 24;
+    o.iterations = 3;
+    o.pairwise_cores = 2;
+    Design d = configure(model::load_urdf(urdf), urdf, o);
+    const Problem p = make_problem(d, urdf.parent_path(), scene::read_toolparts(kSource / "data/scenes/annotations/grey_pliers_0000000000_poses.yaml"));
+    EXPECT_EQ(estimate_numeric(p, Numeric::double_, 2).output_hash, estimate_fused(p, 2).output_hash) << to_string(a);
+    EXPECT_NE(estimate_numeric(p, Numeric::float_, 2).output_hash, estimate_fused(p, 2).output_hash) << to_string(a);
+  }
+}
+
+TEST(Numeric, FormatsTheBuildDoesNotRunAreNamed) {
+  const fs::path urdf = kSource / "data/objects/clamp/clamp.urdf";
+  Design d = configure(model::load_urdf(urdf), urdf, ConfigureOptions{});
+  d.synth.number_formats["pose"] = "ap_fixed<18,6>";
+  const Problem p = make_problem(d, urdf.parent_path(), scene::read_toolparts(kSource / "data/scenes/annotations/clamp_0000000000_poses.yaml"));
+  try {
+    estimate_numeric(p, Numeric::fixed, 1);
+    FAIL() << "ran in formats it does not have";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'number_formats.pose' = 'ap_fixed<18,6>'"), std::string::npos) << e.what();
+  }
+}
 
 }  // namespace
 }  // namespace mcpl::pose

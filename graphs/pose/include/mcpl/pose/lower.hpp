@@ -9,6 +9,7 @@
 
 #include "mcpl/hw/dataflow.hpp"
 #include "mcpl/pose/estimator.hpp"
+#include "mcpl/pose/numeric.hpp"
 #include "mcpl/pose/problem.hpp"
 
 namespace mcpl::pose {
@@ -29,9 +30,10 @@ struct LowerOptions {
 // README.md, region.json. Errors: std::runtime_error naming the path.
 void write_project(const Problem& p, const LowerOptions& o);
 
-// Runs the design on the CPU (the fused loop: the graph's bits, docs/lowering.md) and writes what
-// every call of the region reads and writes to `file` (the testbench's input), with a manifest
+// Runs the design on the CPU in `numeric` (double: the fused loop, the graph's bits; float or
+// fixed: estimate_numeric) and writes what every call of the region reads and writes to `file`
+// (the testbench's input), every number as a double (exact for these formats), with a manifest
 // beside it (`file` + ".json"). Returns the run.
-EstimateResult record_run(const Problem& p, const std::filesystem::path& file, int threads = 0);
+EstimateResult record_run(const Problem& p, const std::filesystem::path& file, int threads = 0, Numeric numeric = Numeric::double_);
 
 }  // namespace mcpl::pose

@@ -42,37 +42,60 @@ inline void put(hls::stream<T>& s, const T& t) {
 }
 template <class T>
 inline void put(Absent&, const T&) {}
-template <class S>
-inline S phi_of(hls::stream<UnaryTok<S> >& s) {
+template <class N>
+inline typename N::weight phi_of(hls::stream<UnaryTok<N> >& s) {
   return s.read().phi;
 }
-template <class S>
-inline S weight_of(hls::stream<S>& s) {
+template <class N>
+inline typename N::weight weight_of(hls::stream<typename N::weight>& s) {
   return s.read();
 }
 struct AbsentWeight {};
-template <class S>
-inline S phi_of(AbsentWeight&) {
-  return numeric::one<S>();
+template <class N>
+inline typename N::weight phi_of(AbsentWeight&) {
+  return numeric::one<typename N::weight>();
 }
-template <class S>
-inline S weight_of(AbsentWeight&) {
-  return numeric::one<S>();
+template <class N>
+inline typename N::weight weight_of(AbsentWeight&) {
+  return numeric::one<typename N::weight>();
+}
+
+// ---- One particle's steps (the processes below, and the CPU's loop in the same formats) -----
+
+// The unary likelihood of one particle: the raster core over the core's memory, then Eq. 8.
+template <class N, int W, int MaxV, int MaxT, class Tri>
+typename N::weight unary_of(const UnaryConfig<N>& cfg, const DualQuat<typename N::pose>& x, const raster::Vertex3<typename N::raster::coord> vertices[],
+                            const Tri triangles[], const typename N::raster::depth depth[], const uint16_t labels[], const uint32_t segmentation[],
+                            typename N::raster::depth zbuf[], uint8_t fbuf[], uint32_t stamp[], uint32_t& generation,
+                            raster::detail::PosedVertex<typename N::raster::screen> posed[], raster::Vertex3<typename N::raster::coord> camera[],
+                            uint32_t todo[]) {
+  typedef typename N::raster F;
+  const geometry::Mat4<typename N::pose> m = geometry::to_matrix(x);
+  raster::RasterPose<typename F::coord> pose;
+  for (int i = 0; i < 3; ++i) {
+    pose.t[i] = numeric::convert<typename F::coord>(m.m[i][3]);
+    for (int j = 0; j < 3; ++j) pose.r[i][j] = numeric::convert<typename F::coord>(m.m[i][j]);
+  }
+  const raster::RasterCounts c =
+      raster::raster_core_kernel<F, W, MaxV, MaxT>(cfg.raster, pose, vertices, triangles, depth, labels, zbuf, fbuf, stamp, generation, posed, camera, todo);
+  const uint32_t seg = cfg.has_segmentation ? raster::window_count(segmentation, cfg.raster.image_width, c.window) : 0u;
+  return raster::unary_likelihood(c, seg, cfg.params);
 }
 
 // ---- Processes --------------------------------------------------------------------------------
 
 // The belief sampler of stream `stream` (t -> s): mu_ts from bel_s (jitter or fresh proposal,
 // with bel_t for the neighbour's proposal), down Datastreams 0-2 and to the message memory.
-template <class S, int M, bool Pairwise, class Ds1, class Ds2>
-void belief_sampler(uint64_t seed, int stream, int iteration, const nbp::BeliefSampleConfig<S>& cfg, const nbp::ProposalConfig<S>& proposal,
-                    const nbp::MaskPixelOf<S> mask[], const DualQuat<S> bel_s[M], const DualQuat<S> bel_t[M],
-                    hls::stream<ParticleTok<S> >& ds0, Ds1& ds1, Ds2& ds2, hls::stream<ParticleTok<S> >& mu) {
+template <class N, int M, bool Pairwise, class Ds1, class Ds2>
+void belief_sampler(uint64_t seed, int stream, int iteration, const typename SamplerConfig<N>::sample& cfg,
+                    const typename SamplerConfig<N>::proposal& proposal, const typename SamplerConfig<N>::mask_pixel mask[],
+                    const DualQuat<typename N::pose> bel_s[M], const DualQuat<typename N::pose> bel_t[M], hls::stream<ParticleTok<N> >& ds0, Ds1& ds1,
+                    Ds2& ds2, hls::stream<ParticleTok<N> >& mu) {
   for (int i = 0; i < M; ++i) {
     Rng g = particle_rng(seed, Draw::belief_sampler, static_cast<uint64_t>(stream), iteration, static_cast<uint64_t>(i));
-    const DualQuat<S> b = bel_s[i];
-    const DualQuat<S> n = Pairwise ? bel_t[i] : b;
-    ParticleTok<S> t;
+    const DualQuat<typename N::pose> b = bel_s[i];
+    const DualQuat<typename N::pose> n = Pairwise ? bel_t[i] : b;
+    ParticleTok<N> t;
     t.index = i;
     t.pose = nbp::belief_sample(cfg, proposal, mask, i, b, Pairwise, n, g);
     ds0.write(t);
@@ -83,11 +106,11 @@ void belief_sampler(uint64_t seed, int stream, int iteration, const nbp::BeliefS
 }
 
 // Datastream1's pairwise sampler: a pose of t compatible with mu_ts under the joint.
-template <class S, int M>
-void pairwise_sampler(uint64_t seed, int stream, int iteration, const nbp::JointModel<S>& joint, bool s_is_parent,
-                      hls::stream<ParticleTok<S> >& in, hls::stream<ParticleTok<S> >& out) {
+template <class N, int M>
+void pairwise_sampler(uint64_t seed, int stream, int iteration, const nbp::JointModel<typename N::pose>& joint, bool s_is_parent,
+                      hls::stream<ParticleTok<N> >& in, hls::stream<ParticleTok<N> >& out) {
   for (int k = 0; k < M; ++k) {
-    ParticleTok<S> t = in.read();
+    ParticleTok<N> t = in.read();
     Rng g = particle_rng(seed, Draw::pairwise_sampler, static_cast<uint64_t>(stream), iteration, static_cast<uint64_t>(t.index));
     t.pose = nbp::pairwise_sample(joint, t.pose, s_is_parent, g);
     out.write(t);
@@ -96,24 +119,16 @@ void pairwise_sampler(uint64_t seed, int stream, int iteration, const nbp::Joint
 
 // One raster core of a unary unit: `tokens` particles in, their unary likelihoods out, in order.
 // mem: the core's own raster-core memory (W x W) and mesh scratch.
-template <class S, int W, int MaxV, int MaxT, class Tri>
-void unary_core(int tokens, const UnaryConfig<S>& cfg, const raster::Vertex3<S> vertices[MaxV], const Tri triangles[MaxT], const S depth[],
-                const uint16_t labels[], const uint32_t segmentation[], hls::stream<ParticleTok<S> >& in, hls::stream<UnaryTok<S> >& out,
-                raster::RasterCoreMemory<raster::UniformFormats<S>, W, MaxV, MaxT>& mem) {
+template <class N, int W, int MaxV, int MaxT, class Tri>
+void unary_core(int tokens, const UnaryConfig<N>& cfg, const raster::Vertex3<typename N::raster::coord> vertices[MaxV], const Tri triangles[MaxT],
+                const typename N::raster::depth depth[], const uint16_t labels[], const uint32_t segmentation[], hls::stream<ParticleTok<N> >& in,
+                hls::stream<UnaryTok<N> >& out, raster::RasterCoreMemory<typename N::raster, W, MaxV, MaxT>& mem) {
   for (int k = 0; k < tokens; ++k) {
-    const ParticleTok<S> p = in.read();
-    const geometry::Mat4<S> m = geometry::to_matrix(p.pose);
-    raster::RasterPose<S> pose;
-    for (int i = 0; i < 3; ++i) {
-      pose.t[i] = m.m[i][3];
-      for (int j = 0; j < 3; ++j) pose.r[i][j] = m.m[i][j];
-    }
-    const raster::RasterCounts c = raster::raster_core_kernel<raster::UniformFormats<S>, W, MaxV, MaxT>(cfg.raster, pose, vertices, triangles,
-                                                                                                      depth, labels, mem);
-    const uint32_t seg = cfg.has_segmentation ? raster::window_count(segmentation, cfg.raster.image_width, c.window) : 0u;
-    UnaryTok<S> u;
+    const ParticleTok<N> p = in.read();
+    UnaryTok<N> u;
     u.index = p.index;
-    u.phi = raster::unary_likelihood(c, seg, cfg.params);
+    u.phi = unary_of<N, W, MaxV, MaxT>(cfg, p.pose, vertices, triangles, depth, labels, segmentation, mem.depth, mem.flags, mem.stamp, mem.generation,
+                                       mem.posed, mem.camera, mem.todo);
     out.write(u);
   }
 }
@@ -121,24 +136,25 @@ void unary_core(int tokens, const UnaryConfig<S>& cfg, const raster::Vertex3<S> 
 // One pairwise-potential core of a stream with K neighbour messages: loads its partition of
 // each message, then for each of the M jobs writes w_ut^(j) psi(mu_ts, mu_ut^(j)) over its
 // partition, message after message.
-template <class S, int M, int K, int Core, int Cores>
-void pairwise_core(const PairwiseConfig<S>& cfg, hls::stream<FetchTok<S> >& in, hls::stream<S>& out) {
+template <class N, int M, int K, int Core, int Cores>
+void pairwise_core(const PairwiseConfig<N>& cfg, hls::stream<FetchTok<N> >& in, hls::stream<typename N::weight>& out) {
+  typedef typename N::weight Wt;
   // Locals, not statics: two instances of one template (two streams' cores) run at once in the
   // concurrent simulation, and each is its own memory on the FPGA.
-  DualQuat<S> particles[K][M];
-  S weights[K][M];
-  S slots[M];
+  DualQuat<typename N::pose> particles[K][M];
+  Wt weights[K][M];
+  Wt slots[M];
   const nbp::Partition part = nbp::partition(M, Core, Cores);
   for (int u = 0; u < K; ++u)
     for (int j = 0; j < M; ++j) {
       if (j < part.begin) continue;
       if (j >= part.end) break;
-      const FetchTok<S> t = in.read();
+      const FetchTok<N> t = in.read();
       particles[u][j] = t.pose;
       weights[u][j] = t.w;
     }
   for (int i = 0; i < M; ++i) {
-    const FetchTok<S> job = in.read();
+    const FetchTok<N> job = in.read();
     for (int u = 0; u < K; ++u) {
       nbp::pairwise_core<M>(cfg.joint, cfg.s_is_parent, job.pose, particles[u], weights[u], part, cfg.rotation_weight, cfg.beta, slots);
       for (int j = 0; j < M; ++j) {
@@ -151,13 +167,13 @@ void pairwise_core(const PairwiseConfig<S>& cfg, hls::stream<FetchTok<S> >& in, 
 }
 
 // The weight merger: w_ts = w_unary * w_neigh (one where the stream lacks the datastream).
-template <class S, int M, class MessageUnary, class Neighbour>
-void weight_merger(hls::stream<UnaryTok<S> >& belief_unary, MessageUnary& message_unary, Neighbour& neighbour, hls::stream<WeightTok<S> >& out) {
+template <class N, int M, class MessageUnary, class Neighbour>
+void weight_merger(hls::stream<UnaryTok<N> >& belief_unary, MessageUnary& message_unary, Neighbour& neighbour, hls::stream<WeightTok<N> >& out) {
   for (int i = 0; i < M; ++i) {
-    const UnaryTok<S> b = belief_unary.read();
-    const S w_unary = phi_of<S>(message_unary);
-    const S w_neigh = weight_of<S>(neighbour);
-    WeightTok<S> w;
+    const UnaryTok<N> b = belief_unary.read();
+    const typename N::weight w_unary = phi_of<N>(message_unary);
+    const typename N::weight w_neigh = weight_of<N>(neighbour);
+    WeightTok<N> w;
     w.index = b.index;
     w.w = nbp::merge_weights(w_unary, w_neigh);
     w.phi_s = b.phi;
@@ -167,21 +183,21 @@ void weight_merger(hls::stream<UnaryTok<S> >& belief_unary, MessageUnary& messag
 
 // The message memory: m_ts assembled by slot and normalised, written to the iteration memory
 // (for the next call's neighbour fetches) and streamed to the node's resampler.
-template <class S, int M>
-void message_memory(hls::stream<ParticleTok<S> >& mu, hls::stream<WeightTok<S> >& weight, MessageSlot<S> message_out[M],
-                    hls::stream<MessageSlot<S> >& to_resampler) {
-  DualQuat<S> particles[M];
-  S w[M], phi[M];
+template <class N, int M>
+void message_memory(hls::stream<ParticleTok<N> >& mu, hls::stream<WeightTok<N> >& weight, MessageSlot<N> message_out[M],
+                    hls::stream<MessageSlot<N> >& to_resampler) {
+  DualQuat<typename N::pose> particles[M];
+  typename N::weight w[M], phi[M];
   for (int i = 0; i < M; ++i) {
-    const ParticleTok<S> x = mu.read();
-    const WeightTok<S> y = weight.read();
+    const ParticleTok<N> x = mu.read();
+    const WeightTok<N> y = weight.read();
     particles[x.index] = x.pose;
     w[y.index] = y.w;
     phi[y.index] = y.phi_s;
   }
   nbp::normalise_weights<M>(w, M);
   for (int i = 0; i < M; ++i) {
-    MessageSlot<S> s;
+    MessageSlot<N> s;
     s.particle = particles[i];
     s.w = w[i];
     s.phi_s = phi[i];
@@ -193,13 +209,14 @@ void message_memory(hls::stream<ParticleTok<S> >& mu, hls::stream<WeightTok<S> >
 // The belief update of a node from its K incoming messages (K * M slots, message after
 // message): Algorithm 2's resampling, and the estimate. When no particle carries weight the
 // belief and the estimate stay what they were.
-template <class S, int M, int K>
-void resample_node(uint64_t seed, int node, int iteration, const MessageSlot<S> slots[K * M], const DualQuat<S> belief_in[M],
-                   const Estimate<S>& estimate_in, DualQuat<S> belief_out[M], Estimate<S>& estimate_out) {
-  DualQuat<S> particles[K * M];
-  S weights[K * M], unary[K * M], combined[K * M];
+template <class N, int M, int K>
+void resample_node(uint64_t seed, int node, int iteration, const MessageSlot<N> slots[K * M], const DualQuat<typename N::pose> belief_in[M],
+                   const Estimate<N>& estimate_in, DualQuat<typename N::pose> belief_out[M], Estimate<N>& estimate_out) {
+  typedef typename N::weight Wt;
+  DualQuat<typename N::pose> particles[K * M];
+  Wt weights[K * M], unary[K * M], combined[K * M];
   int picks[M];
-  DualQuat<S> next[M];
+  DualQuat<typename N::pose> next[M];
   for (int k = 0; k < K * M; ++k) {
     particles[k] = slots[k].particle;
     weights[k] = slots[k].w;

@@ -53,9 +53,10 @@ void normalise_weights(S w[], int n) {
 // false (out untouched) when no particle carries weight (every product is zero, negative or not
 // finite): the caller keeps the previous belief. Afterwards combined holds the combined,
 // per-message normalised weights, for the estimate.
-template <int MaxK, int MaxM, class S, class G>
-bool belief_update(int k, int m, const DualQuat<S> particles[], const S weights[], const S belief_unary[], G& g, S combined[], int picks[],
-                   DualQuat<S> out[]) {
+// Particles in the pose format P, weights in Wt.
+template <int MaxK, int MaxM, class P, class S, class G>
+bool belief_update(int k, int m, const DualQuat<P> particles[], const S weights[], const S belief_unary[], G& g, S combined[], int picks[],
+                   DualQuat<P> out[]) {
   const S zero = numeric::zero<S>();
   int usable = 0;
   for (int msg = 0; msg < MaxK; ++msg) {

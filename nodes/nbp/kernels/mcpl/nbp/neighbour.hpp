@@ -32,13 +32,15 @@ inline Partition partition(int m, int core, int cores) {
 // One pairwise-potential core: terms[j] = w[j] * psi(x_s, x_t[j]) for j in its partition
 // (x_t, w and terms hold the message's M slots). `s_is_parent`: the joint runs from s to t
 // (psi takes the parent's pose first).
-template <int MaxM, class S>
-void pairwise_core(const JointModel<S>& j, bool s_is_parent, const DualQuat<S>& x_s, const DualQuat<S> x_t[], const S w[], Partition part,
-                   S rotation_weight, S beta, S terms[]) {
+// Poses in P, weights and terms in Wt (the same type for a single-format build).
+template <int MaxM, class P, class Wt>
+void pairwise_core(const JointModel<P>& j, bool s_is_parent, const DualQuat<P>& x_s, const DualQuat<P> x_t[], const Wt w[], Partition part,
+                   P rotation_weight, Wt beta, Wt terms[]) {
   for (int i = 0; i < MaxM; ++i) {
     const int k = part.begin + i;
     if (k >= part.end) break;
-    const S psi = s_is_parent ? pairwise_potential(j, x_s, x_t[k], rotation_weight, beta) : pairwise_potential(j, x_t[k], x_s, rotation_weight, beta);
+    const Wt psi = s_is_parent ? pairwise_potential<Wt, P>(j, x_s, x_t[k], rotation_weight, beta)
+                               : pairwise_potential<Wt, P>(j, x_t[k], x_s, rotation_weight, beta);
     terms[k] = w[k] * psi;
   }
 }

@@ -107,18 +107,25 @@ S joint_value_of(const JointModel<S>& j, const DualQuat<S>& rel) {
 }
 
 // psi for one pair of particles. rotation_weight turns radians into metres (the distance is
-// translation + weight * rotation); beta is the exponential's rate (1 / metres).
-template <class S>
-S pairwise_potential(const JointModel<S>& j, const DualQuat<S>& x_parent, const DualQuat<S>& x_child, S rotation_weight, S beta) {
-  const DualQuat<S> rel = geometry::inverse(x_parent) * x_child;
-  S q = joint_value_of(j, rel);
+// translation + weight * rotation); beta is the exponential's rate (1 / metres). The geometry is
+// in the pose format P, the exponential in the weight format Wt (mixed precision: a 16-bit pose
+// cannot hold beta * d, a weight can).
+template <class Wt, class P>
+Wt pairwise_potential(const JointModel<P>& j, const DualQuat<P>& x_parent, const DualQuat<P>& x_child, P rotation_weight, Wt beta) {
+  const DualQuat<P> rel = geometry::inverse(x_parent) * x_child;
+  P q = joint_value_of(j, rel);
   if (j.kind != JointKind::continuous) {
     if (q < j.lower) q = j.lower;
     if (q > j.upper) q = j.upper;
   }
-  const S d = geometry::distance(rel, joint_pose(j, q), rotation_weight);
-  const S arg = -(beta * d);
+  const P d = geometry::distance(rel, joint_pose(j, q), rotation_weight);
+  const Wt arg = -(beta * numeric::convert<Wt>(d));
   return numeric::exp(arg);
+}
+// One number type for both.
+template <class S>
+S pairwise_potential(const JointModel<S>& j, const DualQuat<S>& x_parent, const DualQuat<S>& x_child, S rotation_weight, S beta) {
+  return pairwise_potential<S, S>(j, x_parent, x_child, rotation_weight, beta);
 }
 
 }  // namespace nbp

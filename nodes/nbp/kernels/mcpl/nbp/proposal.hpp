@@ -20,19 +20,21 @@ struct MaskPixelOf {
   S z;
 };
 
-// What the proposal of one node needs, fixed per frame (computed once on the host).
-template <class S>
+// What the proposal of one node needs, fixed per frame (computed once on the host). The pose
+// format P holds the poses; the back-projection of a pixel runs in C, which must hold pixel
+// indices and focal lengths (hundreds: 11 integer bits or more) and depths.
+template <class P, class C = P>
 struct ProposalConfig {
-  raster::Intrinsics<S> camera;
+  raster::Intrinsics<C> camera;
   int pixels;              // mask pixels with a depth reading (0: the part is not seen)
-  S depth_offset;          // surface to centre along the ray
-  Vec3<S> centre;          // the part's bounding-box centre, node frame
+  C depth_offset;          // surface to centre along the ray
+  Vec3<P> centre;          // the part's bounding-box centre, node frame
   // The mask's frame, where the mask is large enough to have principal axes: its centroid pushed
   // back by depth_offset along the ray, and the orientations that put the mesh's axes on the
   // mask's (up to the four proper sign choices; 0 when there is no frame).
   int orientations;
-  Quat<S> orientation[4];
-  Vec3<S> mask_point;
+  Quat<P> orientation[4];
+  Vec3<P> mask_point;
 };
 
 // The noise around the mask's frame: metres and radians.
@@ -51,19 +53,19 @@ inline S proposal_rotation_noise() {
 // the frame's origin at the point, which is the part's centre. Draws 6 normals and 2 uniforms at
 // the mask frame, 4 uniforms at a pixel (none when the mask is empty: the identity rotation at
 // the origin, then the centre's offset).
-template <class S, class G>
-DualQuat<S> init_proposal(const ProposalConfig<S>& c, const MaskPixelOf<S> mask[], int i, G& g) {
-  DualQuat<S> x = DualQuat<S>::identity();
+template <class P, class C, class G>
+DualQuat<P> init_proposal(const ProposalConfig<P, C>& c, const MaskPixelOf<C> mask[], int i, G& g) {
+  DualQuat<P> x = DualQuat<P>::identity();
   if (c.orientations > 0 && i % 2 == 1) {
-    const Quat<S>& q = c.orientation[(i / 2) % c.orientations];
-    x = geometry::perturb(geometry::from_rotation_translation(q, c.mask_point), g, proposal_translation_noise<S>(),
-                          proposal_rotation_noise<S>());
+    const Quat<P>& q = c.orientation[(i / 2) % c.orientations];
+    x = geometry::perturb(geometry::from_rotation_translation(q, c.mask_point), g, proposal_translation_noise<P>(),
+                          proposal_rotation_noise<P>());
   } else if (c.pixels > 0) {
     const int pick = static_cast<int>(static_cast<double>(g.uniform()) * static_cast<double>(c.pixels)) % c.pixels;
-    const MaskPixelOf<S>& p = mask[pick];
-    const S z = p.z + c.depth_offset;
-    const Vec3<S> t{(numeric::from_int<S>(p.u) - c.camera.cx) / c.camera.fx * z, (numeric::from_int<S>(p.v) - c.camera.cy) / c.camera.fy * z, z};
-    x = geometry::from_rotation_translation(geometry::random_quat<S>(g), t);
+    const MaskPixelOf<C>& p = mask[pick];
+    const C z = p.z + c.depth_offset;
+    const Vec3<C> t{(numeric::from_int<C>(p.u) - c.camera.cx) / c.camera.fx * z, (numeric::from_int<C>(p.v) - c.camera.cy) / c.camera.fy * z, z};
+    x = geometry::from_rotation_translation(geometry::random_quat<P>(g), geometry::cast<P>(t));
   }
   return geometry::from_rotation_translation(x.real, geometry::translation(x) - geometry::rotate(x.real, c.centre));
 }
@@ -83,8 +85,8 @@ struct BeliefSampleConfig {
 // a fresh proposal: half the time (where the stream has a joint and a neighbour particle is
 // given) a pose of s compatible with particle i of bel_t, jittered; else the initialisation's.
 // Draws 1 uniform, then what the branch draws.
-template <class S, class G>
-DualQuat<S> belief_sample(const BeliefSampleConfig<S>& c, const ProposalConfig<S>& proposal, const MaskPixelOf<S> mask[], int i,
+template <class S, class C, class G>
+DualQuat<S> belief_sample(const BeliefSampleConfig<S>& c, const ProposalConfig<S, C>& proposal, const MaskPixelOf<C> mask[], int i,
                           const DualQuat<S>& b, bool has_neighbour, const DualQuat<S>& neighbour, G& g) {
   if (numeric::lit<S>(static_cast<double>(g.uniform())) < c.reinit) {
     if (has_neighbour && c.pairwise && g.uniform() < 0.5)
