@@ -13,6 +13,7 @@
 
 #include "mcpl/commands.hpp"
 #include "mcpl/output.hpp"
+#include "mcpl/pose/numeric.hpp"
 #include "mcpl/pose/report.hpp"
 #include "mcpl/scene/toolparts.hpp"
 
@@ -22,7 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 struct EvalCli {
-  std::string scenes, algorithm = "nbp", executor = "tbb", table;
+  std::string scenes, algorithm = "nbp", executor = "tbb", table, numeric = "double";
   int particles = 256, iterations = 100, threads = 0;
   std::uint64_t seed = 1;
   bool json = false, quiet = false;
@@ -39,6 +40,7 @@ int run_eval(const EvalCli& c) {
   const auto frames = scene::list_toolparts(c.scenes);
   if (frames.empty()) throw std::runtime_error(c.scenes + ": no frames (expected a dataset made by 'mcpl dataset': images/, annotations/)");
   const pose::Algorithm algorithm = pose::parse_algorithm(c.algorithm);
+  const pose::Numeric numeric = pose::parse_numeric(c.numeric);
   std::map<std::string, ObjectStats> stats;
   std::map<std::string, std::vector<metrics::PartModelInfo>> info;
   nlohmann::json runs = nlohmann::json::array();
@@ -61,7 +63,7 @@ int run_eval(const EvalCli& c) {
     pose::GraphOptions go;
     go.run.executor = parse_executor(c.executor);
     go.run.threads = c.threads;
-    pose::EstimateResult r = pose::estimate_graph(p, go);
+    pose::EstimateResult r = numeric == pose::Numeric::double_ ? pose::estimate_graph(p, go) : pose::estimate_numeric(p, numeric, c.threads);
     if (!info.count(m.name())) info[m.name()] = metrics::make_model_info(p.model);
     const pose::Report rep = pose::make_report(p, r, info[m.name()]);
     if (!rep.has_truth) throw scene::SceneError(path.string() + ": no ground truth for every part; eval needs it");
@@ -104,13 +106,14 @@ int run_eval(const EvalCli& c) {
       << pose::median(s.add_s) << " | " << std::setprecision(0) << 100.0 * rate << "% | " << std::setprecision(1) << pose::median(s.ms) << " |\n";
   }
   std::ostringstream head;
-  head << "# mcpl eval: " << c.algorithm << ", " << c.particles << " particles, " << c.iterations << " iterations, seed " << c.seed << ", scenes "
+  head << "# mcpl eval: " << c.algorithm << " in " << c.numeric << ", " << c.particles << " particles, " << c.iterations << " iterations, seed " << c.seed << ", scenes "
        << c.scenes << "\n\n";
   const std::string table_path = c.table.empty() ? "out/eval_" + c.algorithm + ".md" : c.table;
   write_file(table_path, head.str() + t.str());
   if (c.json) {
     nlohmann::json j;
     j["algorithm"] = c.algorithm;
+    j["numeric"] = c.numeric;
     j["particles"] = c.particles;
     j["iterations"] = c.iterations;
     j["scenes"] = c.scenes;
@@ -137,6 +140,8 @@ void add_eval(CLI::App& app, Command& selected) {
   s->add_option("--executor", c->executor, "tbb or sequential")->check(CLI::IsMember({"tbb", "sequential"}));
   s->add_option("--threads", c->threads, "Worker threads (0: one per core)")->check(CLI::NonNegativeNumber);
   s->add_option("--table", c->table, "Write the table (Markdown) here (default out/eval_<algorithm>.md)");
+  s->add_option("--numeric", c->numeric, "Number formats: double (the graph), float or fixed (the paper's, in the kernels' loop)")
+      ->check(CLI::IsMember({"double", "float", "fixed"}));
   s->add_flag("--json", c->json, "Print one JSON object");
   s->add_flag("--quiet", c->quiet, "No progress lines");
   s->add_option("--package-path", c->package_paths, "Where package:// URIs are looked up (repeatable)");

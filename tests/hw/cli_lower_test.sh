@@ -1,22 +1,24 @@
 #!/usr/bin/env bash
 # End-to-end checks of `mcpl lower` and scripts/csim.sh: designs of NBP (a clamp, a pliers, 8
 # raster cores and 2 pairwise cores, every stream at depth 1), both particle filters and an
-# object of our own (a URDF with three parts and its meshes written here) are lowered, and both
-# simulations of each must give the CPU run's outputs bit for bit; then the bad inputs.
+# object of our own (a URDF with three parts and its meshes written here) are lowered in the
+# paper's fixed point, and both simulations of each must give the CPU's fixed-point run's outputs
+# bit for bit; one design in double and in float too; then the bad inputs.
 # Usage: cli_lower_test.sh MCPL SOURCE_DIR OUTDIR
 source "$(dirname "$0")/../cli_check.sh"
 cli_args "$@"
 csim="$src/scripts/csim.sh"
 ann="$src/data/scenes/annotations"
 
-# lower_and_simulate NAME URDF ALGORITHM SCENE [configure options...]
+# lower_and_simulate NAME URDF ALGORITHM SCENE [configure options...]; $numeric: the recording's
+# formats (fixed unless set).
 lower_and_simulate() {
   local name=$1 urdf=$2 algorithm=$3 scene=$4
   shift 4
   check "$name.configure" 0 "synth.yaml" -- "$mcpl" configure --urdf "$urdf" --algorithm "$algorithm" --particles 16 --iterations 3 \
     --out "$out/$name" "$@"
-  check "$name.lower" 0 "recorded: 3 calls" -- "$mcpl" lower --synth "$out/$name/synth.yaml" --runtime "$out/$name/runtime.yaml" \
-    --scene "$scene" --out "$out/$name.prj" --quiet
+  check "$name.lower" 0 "recorded: 3 calls of the CPU run in ${numeric:-fixed}" -- "$mcpl" lower --synth "$out/$name/synth.yaml" \
+    --runtime "$out/$name/runtime.yaml" --scene "$scene" --out "$out/$name.prj" --quiet --numeric "${numeric:-fixed}"
   check "$name.csim" 0 "tb: PASS: 3 calls" -- "$csim" "$out/$name.prj"
   check "$name.concurrent" 0 "tb: PASS: 3 calls" -- "$csim" "$out/$name.prj" --concurrent
 }
@@ -26,6 +28,9 @@ lower_and_simulate pliers_nbp "$src/data/objects/grey_pliers/grey_pliers.urdf" n
 lower_and_simulate clamp_pf "$src/data/objects/clamp/clamp.urdf" pf "$ann/clamp_0000000000_poses.yaml" --raster-cores 4
 lower_and_simulate clamp_parts_pf "$src/data/objects/clamp/clamp.urdf" parts-pf "$ann/clamp_0000000000_poses.yaml" --raster-cores 1
 lower_and_simulate clamp_8x2 "$src/data/objects/clamp/clamp.urdf" nbp "$ann/clamp_0000000000_poses.yaml" --raster-cores 8 --pairwise-cores 2
+numeric=double lower_and_simulate clamp_double "$src/data/objects/clamp/clamp.urdf" nbp "$ann/clamp_0000000000_poses.yaml" --raster-cores 2
+numeric=float lower_and_simulate screwdriver_float "$src/data/objects/screwdriver/screwdriver.urdf" pf "$ann/screwdriver_0000000000_poses.yaml" --raster-cores 3
+check fixed_sizes 0 "Numbers<ap_fixed<16,4>, float, ap_fixed<16,4>, ap_fixed<48,20>, ap_ufixed<12,2> >" -- grep -m1 "Numbers<ap_fixed" "$out/clamp_nbp.prj/src/sizes.h"
 # The design has 8 raster cores per unary unit and 2 pairwise cores per stream with neighbours.
 check clamp_8x2.cores 0 "belief_unary/7\"" -- grep -m1 "belief_unary/7\"" "$out/clamp_8x2.prj/region.json"
 check clamp_8x2.pairwise 0 "pairwise_core/1\"" -- grep -m1 "pairwise_core/1\"" "$out/clamp_8x2.prj/region.json"
@@ -83,6 +88,14 @@ cp -r "$out/clamp_nbp" "$out/bad_depth"
 sed -i 's/^  default: .*/  default: 0/' "$out/bad_depth/synth.yaml"
 check bad_depth 1 "fifo_depths.default.*0" -- "$mcpl" lower --synth "$out/bad_depth/synth.yaml" --runtime "$out/bad_depth/runtime.yaml" \
   --scene "$ann/clamp_0000000000_poses.yaml" --out "$out/bad_depth.prj"
+# Formats this build's CPU loop does not run: lowered with a double recording, refused in fixed.
+cp -r "$out/clamp_nbp" "$out/wide"
+sed -i 's/pose: .*/pose: ap_fixed<20,6>/' "$out/wide/synth.yaml"
+check wide_fixed 1 "number_formats.pose.*ap_fixed<20,6>.*--numeric double" -- "$mcpl" lower --synth "$out/wide/synth.yaml" \
+  --runtime "$out/wide/runtime.yaml" --scene "$ann/clamp_0000000000_poses.yaml" --out "$out/wide.prj"
+check wide_double 0 "in double" -- "$mcpl" lower --synth "$out/wide/synth.yaml" --runtime "$out/wide/runtime.yaml" \
+  --scene "$ann/clamp_0000000000_poses.yaml" --out "$out/wide.prj" --numeric double
+check wide_sizes 0 "ap_fixed<20,6>" -- grep -m1 "Numbers<ap_fixed" "$out/wide.prj/src/sizes.h"
 touch "$out/a_file"
 check out_is_file 1 "a_file: exists and is not a folder" -- "$mcpl" lower --synth "$out/clamp_nbp/synth.yaml" \
   --runtime "$out/clamp_nbp/runtime.yaml" --scene "$ann/clamp_0000000000_poses.yaml" --out "$out/a_file"
@@ -111,7 +124,14 @@ rm "$out/clamp_nbp.prj/tb/record.bin"
 check csim_no_record 1 "no recording" -- "$csim" "$out/clamp_nbp.prj"
 # mcpl run --record writes the testbench's input for an existing project.
 check run_record 0 "recorded 3 calls" -- "$mcpl" run --synth "$out/clamp_nbp/synth.yaml" --runtime "$out/clamp_nbp/runtime.yaml" \
-  --scene "$ann/clamp_0000000000_poses.yaml" --record "$out/clamp_nbp.prj/tb"
+  --scene "$ann/clamp_0000000000_poses.yaml" --record "$out/clamp_nbp.prj/tb" --numeric fixed
 check csim_after_record 0 "tb: PASS" -- "$csim" "$out/clamp_nbp.prj"
+# mcpl run in the formats: fixed point gives a report; the graph's artefacts need double.
+check run_fixed 0 "clamp_bar" -- "$mcpl" run --synth "$out/clamp_nbp/synth.yaml" --runtime "$out/clamp_nbp/runtime.yaml" \
+  --scene "$ann/clamp_0000000000_poses.yaml" --numeric fixed --quiet
+check run_fixed_profile 1 "need --numeric double" -- "$mcpl" run --synth "$out/clamp_nbp/synth.yaml" --runtime "$out/clamp_nbp/runtime.yaml" \
+  --scene "$ann/clamp_0000000000_poses.yaml" --numeric fixed --profile "$out/p.json"
+check run_numeric_unknown 2 "numeric" -- "$mcpl" run --synth "$out/clamp_nbp/synth.yaml" --runtime "$out/clamp_nbp/runtime.yaml" \
+  --scene "$ann/clamp_0000000000_poses.yaml" --numeric half
 
 finish
