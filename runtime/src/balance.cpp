@@ -285,7 +285,18 @@ BalanceResult balance(const std::vector<BalanceStage>& stages, const BalanceMeas
     }
     // The replicas a stage should go to: desktop one more; dataflow enough to bring its load
     // down to `below`, at least one more; within its budget.
-    std::vector<std::string> at_budget;
+    // The stages at their replica budget, as data: the messages are written from it, never read back.
+    struct AtBudget {
+      std::string stage;
+      std::size_t replicas;
+      std::string label() const { return stage + " (" + std::to_string(replicas) + ")"; }
+    };
+    std::vector<AtBudget> at_budget;
+    const auto note_at_budget = [&at_budget](const std::string& stage, std::size_t replicas) {
+      for (const AtBudget& a : at_budget)
+        if (a.stage == stage) return;
+      at_budget.push_back({stage, replicas});
+    };
     auto step_for = [&](const UnitLoad& u, double below, const Replicas& reps) -> std::size_t {
       const std::size_t k = replicas_in(reps, u.stage), cap = cap_for(reps, u.stage);
       if (k >= cap) return 0;
@@ -305,7 +316,7 @@ BalanceResult balance(const std::vector<BalanceStage>& stages, const BalanceMeas
         if (u->stage.empty()) continue;
         const std::size_t to = step_for(*u, next_load, after);
         if (to == 0) {
-          at_budget.push_back(u->stage + " (" + std::to_string(replicas_in(cur.replicas, u->stage)) + ")");
+          note_at_budget(u->stage, replicas_in(cur.replicas, u->stage));
           continue;
         }
         joint.push_back({u->stage, replicas_in(cur.replicas, u->stage), to});
@@ -331,8 +342,7 @@ BalanceResult balance(const std::vector<BalanceStage>& stages, const BalanceMeas
         }
       const std::size_t to = step_for(*u, below, cur.replicas);
       if (to == 0) {
-        const std::string b = u->stage + " (" + std::to_string(replicas_in(cur.replicas, u->stage)) + ")";
-        if (std::find(at_budget.begin(), at_budget.end(), b) == at_budget.end()) at_budget.push_back(b);
+        note_at_budget(u->stage, replicas_in(cur.replicas, u->stage));
         continue;
       }
       moves.push_back({{u->stage, replicas_in(cur.replicas, u->stage), to}});
@@ -340,7 +350,7 @@ BalanceResult balance(const std::vector<BalanceStage>& stages, const BalanceMeas
     if (moves.empty()) {
       res.stop_reason = at_budget.empty() ? "nothing left to replicate: no replicable stage does any work"
                                           : "budget spent: the stages worth replicating are at their budget";
-      for (std::size_t i = 0; i < at_budget.size(); ++i) res.stop_reason += (i ? ", " : ": ") + at_budget[i];
+      for (std::size_t i = 0; i < at_budget.size(); ++i) res.stop_reason += (i ? ", " : ": ") + at_budget[i].label();
       break;
     }
     bool kept = false;
@@ -374,13 +384,13 @@ BalanceResult balance(const std::vector<BalanceStage>& stages, const BalanceMeas
       }
       const std::string bn_stage = stage_of(cur.bottleneck, stages);
       bool bn_at_budget = false;
-      for (const auto& a : at_budget) bn_at_budget = bn_at_budget || (!bn_stage.empty() && a.rfind(bn_stage + " (", 0) == 0);
+      for (const AtBudget& a : at_budget) bn_at_budget = bn_at_budget || (!bn_stage.empty() && a.stage == bn_stage);
       res.stop_reason = bn_at_budget ? "budget spent: the bottleneck '" + bn_stage + "' is at its budget; other steps do not help: "
                                      : "no step helps: ";
       res.stop_reason += tried + " (a step must save " + fmt(100.0 * o.min_gain) + "%)";
       if (!cur.bottleneck.empty() && bn_stage.empty()) res.stop_reason += "; the bottleneck '" + cur.bottleneck + "' is not a replicable stage";
       if (!bn_at_budget)
-        for (std::size_t i = 0; i < at_budget.size(); ++i) res.stop_reason += (i ? ", " : "; at their budget: ") + at_budget[i];
+        for (std::size_t i = 0; i < at_budget.size(); ++i) res.stop_reason += (i ? ", " : "; at their budget: ") + at_budget[i].label();
       break;
     }
   }
