@@ -10,6 +10,7 @@ add_executable(mcpl
   mcpl/cmd_fifo_size.cpp
   mcpl/cmd_balance.cpp
   mcpl/cmd_lower.cpp
+  mcpl/cmd_graph.cpp
   mcpl/design_args.cpp
   mcpl/output.cpp)
 target_include_directories(mcpl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -7,6 +7,7 @@ add_library(mcpl_runtime
   src/graph.cpp
   src/process.cpp
   src/profile.cpp
+  src/describe.cpp
   src/analysis.cpp
   src/analysis_json.cpp
   src/analysis_text.cpp

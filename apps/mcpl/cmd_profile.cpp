@@ -17,6 +17,7 @@ namespace mcpl::cli {
 namespace {
 struct ProfileCli : DesignArgs {
   std::string out;
+  bool full = false;
   std::size_t trace_cap = RunOptions{}.trace_event_cap;
 };
 
@@ -60,7 +61,7 @@ int run_profile(const ProfileCli& c) {
     if (run.trace->truncated)
       std::cerr << "mcpl: note: the trace reached its cap of " << run.trace->cap << " events and stops there; raise it with --trace-cap\n";
   }
-  write_file((dir / "graph.dot").string(), run.profile.to_dot());
+  write_file((dir / "graph.dot").string(), run.profile.to_dot(c.full));
   const bool svg = render_svg((dir / "graph.dot").string(), (dir / "graph.svg").string());
   std::cout << text.str();
   if (!c.quiet)
@@ -77,6 +78,7 @@ void add_profile(CLI::App& app, Command& selected) {
                                    "(report.txt, report.json, profile.json, trace.json, graph.dot/svg, occupancy.svg)");
   add_design_options(s, *c);
   s->add_option("--out", c->out, "Folder for the files")->required();
+  s->add_flag("--full", c->full, "graph.dot/svg with every process and channel (default: a box per message stream, a node per replicated stage)");
   s->add_option("--trace-cap", c->trace_cap, "Most events the trace records")->check(CLI::PositiveNumber);
   s->callback([c, &selected] { selected = [c] { return run_profile(*c); }; });
 }

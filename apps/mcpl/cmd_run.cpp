@@ -20,7 +20,7 @@ namespace mcpl::cli {
 namespace {
 struct RunCli : DesignArgs {
   std::size_t trace_cap = RunOptions{}.trace_event_cap;
-  bool json = false, fused = false;
+  bool json = false, fused = false, full = false;
   std::string profile, trace, overlay, dot, svg, record, numeric = "double";
 };
 
@@ -49,7 +49,7 @@ int run_run(const RunCli& c) {
     go.run.trace = !c.trace.empty();
     go.run.trace_event_cap = c.trace_cap;
     r = pose::estimate_graph(p, go, progress);
-    write_artefacts(*r.run, c.profile, c.trace, c.dot, c.svg);
+    write_artefacts(*r.run, c.profile, c.trace, c.dot, c.svg, c.full);
   }
   const pose::Report rep = pose::make_report(p, r);
   if (!c.overlay.empty()) pose::write_overlay(p, rep, c.overlay);
@@ -74,6 +74,7 @@ void add_run(CLI::App& app, Command& selected) {
   s->add_option("--trace-cap", c->trace_cap, "Most events the trace records")->check(CLI::PositiveNumber);
   s->add_option("--dot", c->dot, "Write the graph, coloured by stall, as Graphviz");
   s->add_option("--svg", c->svg, "Render the coloured graph to SVG (needs Graphviz)");
+  s->add_flag("--full", c->full, "--dot/--svg with every process and channel (default: a box per message stream, a node per replicated stage)");
   s->add_option("--overlay", c->overlay, "Draw the estimate over the image into this PNG");
   s->add_option("--numeric", c->numeric,
                 "Number formats of the kernels: double (the graph, or --fused), float, or fixed (synth.yaml's number_formats, the paper's "

@@ -22,6 +22,7 @@ void add_eval(CLI::App& app, Command& selected);
 void add_profile(CLI::App& app, Command& selected);
 void add_fifo_size(CLI::App& app, Command& selected);
 void add_balance(CLI::App& app, Command& selected);
+void add_graph(CLI::App& app, Command& selected);
 void add_lower(CLI::App& app, Command& selected);
 
 // LoadOptions from --package-path values.

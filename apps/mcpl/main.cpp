@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   mcpl::cli::add_profile(app, selected);
   mcpl::cli::add_fifo_size(app, selected);
   mcpl::cli::add_balance(app, selected);
+  mcpl::cli::add_graph(app, selected);
   mcpl::cli::add_lower(app, selected);
 
   try {

@@ -66,7 +66,7 @@ double process_cpu_ns() {
 }
 
 void write_artefacts(const RunResult& r, const std::string& profile_json, const std::string& trace_json, const std::string& dot,
-                     const std::string& svg) {
+                     const std::string& svg, bool full_graph) {
   if (!profile_json.empty()) {
     write_file(profile_json, r.profile.to_json());
     std::cerr << "mcpl: profile written to " << profile_json << "\n";
@@ -83,7 +83,7 @@ void write_artefacts(const RunResult& r, const std::string& profile_json, const 
   std::string dot_path = dot;
   if (dot_path.empty() && !svg.empty()) dot_path = svg + ".dot";
   if (!dot_path.empty()) {
-    write_file(dot_path, r.profile.to_dot());
+    write_file(dot_path, r.profile.to_dot(full_graph));
     if (!dot.empty()) std::cerr << "mcpl: graph written to " << dot_path << "\n";
   }
   if (!svg.empty() && render_svg(dot_path, svg)) std::cerr << "mcpl: graph picture written to " << svg << "\n";

@@ -22,6 +22,6 @@ bool render_svg(const std::string& dot_path, const std::string& svg_path);
 double process_cpu_ns();
 // Writes what was asked for; the paths may be empty.
 void write_artefacts(const RunResult& r, const std::string& profile_json, const std::string& trace_json, const std::string& dot,
-                     const std::string& svg);
+                     const std::string& svg, bool full_graph = false);
 
 }  // namespace mcpl::cli

@@ -408,6 +408,7 @@ Profile Engine::make_profile(Ticks end) const {
     ProcessProfile pp;
     pp.name = p->name();
     pp.kind = p->kind();
+    pp.cluster = graph_.cluster_of(*p);
     pp.work_ns = to_ns(static_cast<double>(p->stats_.work));
     pp.wait_in_ns = to_ns(static_cast<double>(p->stats_.wait_in));
     pp.wait_out_ns = to_ns(static_cast<double>(p->stats_.wait_out));
@@ -418,6 +419,7 @@ Profile Engine::make_profile(Ticks end) const {
     pp.wait_out_share = pp.wait_out_ns / wall;
     prof.processes.push_back(std::move(pp));
   }
+  prof.groups = graph_.groups();
   return prof;
 }
 

@@ -96,6 +96,12 @@ ChannelBase& GraphBuilder::connect_ports(PortBase& from, PortBase& to, std::size
   return *channels_.back();
 }
 
+const std::string& Graph::cluster_of(const Process& p) const {
+  static const std::string none;
+  const auto it = clusters_.find(p.name());
+  return it == clusters_.end() ? none : it->second;
+}
+
 Graph GraphBuilder::build() && {
   std::ostringstream problems;
   int count = 0;
@@ -119,6 +125,8 @@ Graph GraphBuilder::build() && {
   Graph g;
   g.name_ = name_;
   g.processes_ = std::move(processes_);
+  g.groups_ = std::move(groups_);
+  g.clusters_ = std::move(clusters_);
   g.channels_ = std::move(channels_);
   return g;
 }

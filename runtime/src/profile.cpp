@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
@@ -123,14 +124,15 @@ std::string dot_escape(const std::string& s) {
 }
 }  // namespace
 
-std::string Profile::to_dot() const {
+namespace {
+std::string flat_dot(const Profile& prof) {
   std::ostringstream o;
-  o << "digraph \"" << dot_escape(graph) << "\" {\n"
+  o << "digraph \"" << dot_escape(prof.graph) << "\" {\n"
     << "  rankdir=LR;\n  node [shape=box, style=\"rounded,filled\", fontname=\"Helvetica\", fontsize=10];\n"
     << "  edge [fontname=\"Helvetica\", fontsize=9];\n"
-    << "  label=\"" << dot_escape(graph) << " on " << executor << ", wall " << ms(wall_ns)
+    << "  label=\"" << dot_escape(prof.graph) << " on " << prof.executor << ", wall " << ms(prof.wall_ns)
     << " ms; edge colour: red = producer stalled on FULL, blue = consumer starved on EMPTY\";\n";
-  for (const auto& p : processes) {
+  for (const auto& p : prof.processes) {
     char lab[320];
     const std::string title = p.kind == p.name ? dot_escape(p.name) : dot_escape(p.name) + "\\n(" + dot_escape(p.kind) + ")";
     std::snprintf(lab, sizeof lab, "%s\\nwork %.0f%%  in %.0f%%  out %.0f%%", title.c_str(), 100 * p.work_share,
@@ -138,7 +140,7 @@ std::string Profile::to_dot() const {
     o << "  \"" << dot_escape(p.name) << "\" [label=\"" << lab << "\", fillcolor=\"" << shade(p.work_share, 255, 200, 80)
       << "\"];\n";
   }
-  for (const auto& c : channels) {
+  for (const auto& c : prof.channels) {
     const bool full = c.full_share >= c.empty_share;
     const double s = full ? c.full_share : c.empty_share;
     const std::string colour = full ? shade(s, 220, 30, 30) : shade(s, 30, 60, 220);
@@ -151,6 +153,115 @@ std::string Profile::to_dot() const {
   o << "}\n";
   return o.str();
 }
+
+std::string clustered_dot(const Profile& prof) {
+  // Each process drawn as its group (a replicated stage of more than one replica) or itself.
+  std::map<std::string, const ProcessGroup*> group_of;
+  for (const ProcessGroup& g : prof.groups) {
+    if (g.replicas.size() < 2) continue;
+    for (const std::string& r : g.replicas) group_of[r] = &g;
+    if (!g.distribute.empty()) group_of[g.distribute] = &g;
+    if (!g.collect.empty()) group_of[g.collect] = &g;
+  }
+  const auto node_of = [&](const std::string& p) { return group_of.count(p) ? group_of.at(p)->name : p; };
+  struct Node {
+    std::string label, cluster, kind;  // label: a single process's
+    const ProcessGroup* group = nullptr;
+    double work = 0;                    // a group's: the mean over its replicas
+  };
+  std::map<std::string, Node> nodes;
+  std::vector<std::string> order;
+  for (const auto& p : prof.processes) {
+    const std::string n = node_of(p.name);
+    if (!nodes.count(n)) order.push_back(n);
+    Node& node = nodes[n];
+    if (node.cluster.empty()) node.cluster = p.cluster;
+    if (group_of.count(p.name)) {
+      const ProcessGroup& g = *group_of.at(p.name);
+      node.group = &g;
+      if (std::find(g.replicas.begin(), g.replicas.end(), p.name) != g.replicas.end()) {
+        node.work += p.work_share / static_cast<double>(g.replicas.size());
+        node.kind = p.kind;
+      }
+    } else {
+      node.work = p.work_share;
+      char lab[320];
+      const std::string title = p.kind == p.name ? dot_escape(p.name) : dot_escape(p.name) + "\\n(" + dot_escape(p.kind) + ")";
+      std::snprintf(lab, sizeof lab, "%s\\nwork %.0f%%  in %.0f%%  out %.0f%%", title.c_str(), 100 * p.work_share, 100 * p.wait_in_share,
+                    100 * p.wait_out_share);
+      node.label = lab;
+    }
+  }
+  struct Edge {
+    std::uint64_t tokens = 0;
+    std::size_t channels = 0, depth_lo = SIZE_MAX, depth_hi = 0;
+    double full = 0, empty = 0;
+  };
+  std::map<std::pair<std::string, std::string>, Edge> edges;
+  for (const auto& c : prof.channels) {
+    const std::string a = node_of(c.producer), b = node_of(c.consumer);
+    if (a == b) continue;  // inside a replicated stage
+    Edge& e = edges[{a, b}];
+    e.tokens += c.tokens;
+    ++e.channels;
+    e.depth_lo = std::min(e.depth_lo, c.depth);
+    e.depth_hi = std::max(e.depth_hi, c.depth);
+    e.full = std::max(e.full, c.full_share);
+    e.empty = std::max(e.empty, c.empty_share);
+  }
+  std::ostringstream o;
+  o << "digraph \"" << dot_escape(prof.graph) << "\" {\n"
+    << "  rankdir=LR;\n  compound=true;\n  node [shape=box, style=\"rounded,filled\", fontname=\"Helvetica\", fontsize=10];\n"
+    << "  edge [fontname=\"Helvetica\", fontsize=9];\n"
+    << "  label=\"" << dot_escape(prof.graph) << " on " << prof.executor << ", wall " << ms(prof.wall_ns)
+    << " ms; a box per message stream, a node per replicated stage (x replicas); edge colour: red = producer stalled on FULL, "
+       "blue = consumer starved on EMPTY (the worst channel of the edge)\";\n";
+  std::map<std::string, std::vector<std::string>> by_cluster;
+  for (const std::string& n : order) by_cluster[nodes[n].cluster].push_back(n);
+  int k = 0;
+  for (const auto& [cluster, members] : by_cluster) {
+    const bool boxed = !cluster.empty();
+    if (boxed)
+      o << "  subgraph \"cluster_" << k++ << "\" {\n    label=\"" << dot_escape(cluster) << "\";\n    style=\"rounded\";\n    color=\"#888888\";\n";
+    for (const std::string& n : members) {
+      const Node& node = nodes[n];
+      std::string label = node.label;
+      // Inside its cluster's box a name needs no repeat of the cluster's.
+      const std::string prefix = dot_escape(cluster) + "/";
+      if (boxed && label.rfind(prefix, 0) == 0) label.erase(0, prefix.size());
+      if (node.group) {
+        char lab[320];
+        std::string name = dot_escape(node.group->name);
+        if (boxed && name.rfind(prefix, 0) == 0) name.erase(0, prefix.size());
+        std::snprintf(lab, sizeof lab, "%s\\nx %zu (%s)\\nwork %.0f%% each", name.c_str(), node.group->replicas.size(),
+                      dot_escape(node.kind).c_str(), 100 * node.work);
+        label = lab;
+      }
+      o << (boxed ? "    " : "  ") << "\"" << dot_escape(n) << "\" [label=\"" << label << "\", fillcolor=\"" << shade(node.work, 255, 200, 80) << "\"];\n";
+    }
+    if (boxed) o << "  }\n";
+  }
+  for (const auto& [ends, e] : edges) {
+    const bool full = e.full >= e.empty;
+    const double s = full ? e.full : e.empty;
+    const std::string colour = full ? shade(s, 220, 30, 30) : shade(s, 30, 60, 220);
+    char lab[200];
+    if (e.channels == 1)
+      std::snprintf(lab, sizeof lab, "d=%zu  n=%llu\\nfull %.0f%%  empty %.0f%%", e.depth_lo, static_cast<unsigned long long>(e.tokens), 100 * e.full,
+                    100 * e.empty);
+    else
+      std::snprintf(lab, sizeof lab, "%zu channels, d=%zu-%zu  n=%llu\\nfull %.0f%%  empty %.0f%%", e.channels, e.depth_lo, e.depth_hi,
+                    static_cast<unsigned long long>(e.tokens), 100 * e.full, 100 * e.empty);
+    o << "  \"" << dot_escape(ends.first) << "\" -> \"" << dot_escape(ends.second) << "\" [label=\"" << lab << "\", color=\"" << colour
+      << "\", penwidth=" << 1.0 + 4.0 * std::clamp(s, 0.0, 1.0) << "];\n";
+  }
+  o << "}\n";
+  return o.str();
+}
+
+}  // namespace
+
+std::string Profile::to_dot(bool full) const { return full ? flat_dot(*this) : clustered_dot(*this); }
 
 void Trace::write_chrome(std::ostream& os) const {
   // Written by hand, not through a JSON DOM: traces reach hundreds of thousands of events.

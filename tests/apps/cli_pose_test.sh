@@ -56,4 +56,16 @@ exists "$out/eval.md"
 check eval_json 0 '"success_rate"' -- "$mcpl" eval --scenes "$out/set" --particles 16 --iterations 2 --algorithm pf --json --quiet --table "$out/eval_pf.md"
 check eval_empty 1 "no images/ folder|no frames" -- "$mcpl" eval --scenes "$out/nbp"
 
+# mcpl graph: the design's graph as data and as a picture, without running it.
+check graph 0 "replicated stages" -- "$mcpl" graph --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene"
+check graph_stage 0 "belief_unary x 2" -- "$mcpl" graph --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene"
+check graph_json 0 '"schema": "mcpl.graph/1"' -- "$mcpl" graph --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene" \
+  --json --dot "$out/graph_structure.dot"
+check graph_json_valid 0 "" -- python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['groups'] and d['channels'][0]['depth'] > 0" \
+  "$out/graph_json.log"
+check graph_clusters 0 "subgraph \"cluster_" -- cat "$out/graph_structure.dot"
+check graph_full 0 "" -- "$mcpl" graph --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene" --full --dot "$out/graph_full.dot"
+if grep -q "cluster_" "$out/graph_full.dot"; then bad "graph --full is clustered"; else ok "graph --full is flat"; fi
+check graph_bad_scene 1 "no such file" -- "$mcpl" graph --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$out/nothing"
+
 finish

@@ -203,3 +203,57 @@ TEST(Profile, DotColoursABackpressuredChannelRedAndAStarvedOneBlue) {
 
 }  // namespace
 }  // namespace mcpl::test
+
+namespace mcpl {
+namespace {
+
+// The readable picture: a replicated stage is one node with its replica count, a cluster is a
+// box, the channels between two nodes are one edge; full keeps every process and channel.
+TEST(Profile, DotDrawsAReplicatedStageAsOneNodeInItsClusterUnlessFull) {
+  Profile p;
+  p.graph = "g";
+  p.wall_ns = 1e6;
+  const std::vector<std::string> names = {"src", "s/stage/distribute", "s/stage/0", "s/stage/1", "s/stage/2", "s/stage/collect", "sink"};
+  for (const std::string& n : names) {
+    ProcessProfile pp;
+    pp.name = n;
+    pp.kind = n.find("stage/") != std::string::npos && n.back() >= '0' && n.back() <= '9' ? "core" : n;
+    pp.cluster = n.rfind("s/", 0) == 0 ? "s" : "";
+    pp.work_share = n.rfind("s/stage/", 0) == 0 ? 0.3 : 0.1;
+    p.processes.push_back(pp);
+  }
+  p.groups = {ProcessGroup{"s/stage", {"s/stage/0", "s/stage/1", "s/stage/2"}, "s/stage/distribute", "s/stage/collect"}};
+  auto channel = [&p](const std::string& a, const std::string& b, std::size_t depth) {
+    ChannelProfile c;
+    c.name = a + ".out -> " + b + ".in";
+    c.producer = a;
+    c.consumer = b;
+    c.depth = depth;
+    c.tokens = 10;
+    p.channels.push_back(c);
+  };
+  channel("src", "s/stage/distribute", 4);
+  for (int k = 0; k < 3; ++k) {
+    channel("s/stage/distribute", "s/stage/" + std::to_string(k), 2);
+    channel("s/stage/" + std::to_string(k), "s/stage/collect", 2);
+  }
+  channel("s/stage/collect", "sink", 4);
+  channel("src", "sink", 8);
+  const std::string dot = p.to_dot();
+  EXPECT_NE(dot.find("subgraph \"cluster_0\" {\n    label=\"s\";"), std::string::npos) << dot;
+  EXPECT_NE(dot.find("stage\\nx 3 (core)\\nwork 30% each"), std::string::npos) << dot;
+  EXPECT_EQ(dot.find("s/stage/1"), std::string::npos) << dot;  // the replicas are the stage's node
+  EXPECT_NE(dot.find("\"src\" -> \"s/stage\""), std::string::npos) << dot;
+  EXPECT_NE(dot.find("\"s/stage\" -> \"sink\""), std::string::npos) << dot;
+  std::size_t edges = 0;
+  for (std::size_t at = dot.find(" -> "); at != std::string::npos; at = dot.find(" -> ", at + 1)) ++edges;
+  EXPECT_EQ(edges, 3u) << dot;
+  const std::string full = p.to_dot(true);
+  std::size_t full_edges = 0;
+  for (std::size_t at = full.find("\" -> \""); at != std::string::npos; at = full.find("\" -> \"", at + 1)) ++full_edges;
+  EXPECT_EQ(full_edges, p.channels.size()) << full;
+  EXPECT_NE(full.find("\"s/stage/1\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mcpl

@@ -453,8 +453,7 @@ void link_sets(GraphBuilder& b, const Problem& p, Out<T>& from, In<T>& to) {
 
 }  // namespace
 
-EstimateResult estimate_graph(const Problem& p, const GraphOptions& o, const Progress& progress) {
-  EstimateResult r;
+Graph build_graph(const Problem& p, EstimateResult& r, const Progress& progress) {
   GraphBuilder g(to_string(p.design.synth.algorithm) + ":" + p.model.name());
   const std::size_t streams = p.streams.size();
   const auto R = static_cast<std::size_t>(p.design.synth.raster_cores);
@@ -475,15 +474,25 @@ EstimateResult estimate_graph(const Problem& p, const GraphOptions& o, const Pro
     const std::string S = s.name + "/";
     BeliefSampler& bs = g.add<BeliefSampler>(S + "belief_sampler", p, e);
     samplers[e] = &bs;
+    // The stream's processes are drawn together (Profile::to_dot).
+    const auto cluster = [&g, &s](const Process& q) { g.set_cluster(q, s.name); };
+    const auto cluster_stage = [&cluster](const auto& stage) {
+      for (const Process* q : stage.members()) cluster(*q);
+    };
+    cluster(bs);
     const auto R_of = [&](const std::string& stage) { return static_cast<std::size_t>(stage_replicas(p, stage, static_cast<int>(R))); };
     auto bu = replicate<raster::RasterCoreProcess>(g, S + "belief_unary", R_of(S + "belief_unary"), internal_depth, p.nodes[s.to].unary);
+    cluster_stage(bu);
     link(g, p, bs.ds0, bu.in);
     WeightMerger& wm = g.add<WeightMerger>(S + "weight_merger", p, e);
+    cluster(wm);
     link(g, p, bu.out, wm.belief_unary);
     if (s.pairwise) {
       PairwiseSampler& ps = g.add<PairwiseSampler>(S + "pairwise_sampler", p, e);
+      cluster(ps);
       link(g, p, *bs.ds1, ps.in);
       auto mu = replicate<raster::RasterCoreProcess>(g, S + "message_unary", R_of(S + "message_unary"), internal_depth, p.nodes[s.from].unary);
+      cluster_stage(mu);
       link(g, p, ps.out, mu.in);
       link(g, p, mu.out, *wm.message_unary);
     }
@@ -491,17 +500,24 @@ EstimateResult estimate_graph(const Problem& p, const GraphOptions& o, const Pro
       const int P = stage_replicas(p, S + "pairwise_core", P_all);
       NeighbourFetch& nf = g.add<NeighbourFetch>(S + "neighbour_fetch", p, e, P);
       fetches[e] = &nf;
+      cluster(nf);
       link(g, p, *bs.ds2, nf.mu);
       AdderTree& at = g.add<AdderTree>(S + "adder_tree", p, e, P);
+      cluster(at);
+      ProcessGroup cores{S + "pairwise_core", {}, "", ""};
       for (int c = 0; c < P; ++c) {
         PairwiseCore& pc = g.add<PairwiseCore>(S + "pairwise_core/" + std::to_string(c), p, e, c, P);
+        cluster(pc);
+        cores.replicas.push_back(pc.name());
         link(g, p, *nf.cores[static_cast<std::size_t>(c)], pc.in);
         link(g, p, pc.out, *at.cores[static_cast<std::size_t>(c)]);
       }
+      g.add_group(std::move(cores));  // the cores split every job (no distribute or collect)
       link(g, p, at.out, *wm.neighbour);
     }
     MessageMemory& mm = g.add<MessageMemory>(S + "message_memory", p, e, readers[e].size());
     memories[e] = &mm;
+    cluster(mm);
     link(g, p, bs.mu, mm.mu);
     link(g, p, wm.out, mm.weight);
   }
@@ -522,7 +538,12 @@ EstimateResult estimate_graph(const Problem& p, const GraphOptions& o, const Pro
     const auto out = Resampler::outgoing(p, n);
     for (std::size_t k = 0; k < out.size(); ++k) link_sets(g, p, *rs.to_neighbours[k], *samplers[out[k]]->neighbour_belief);
   }
-  Graph graph = std::move(g).build();
+  return std::move(g).build();
+}
+
+EstimateResult estimate_graph(const Problem& p, const GraphOptions& o, const Progress& progress) {
+  EstimateResult r;
+  Graph graph = build_graph(p, r, progress);
   RunOptions ro = o.run;
   ro.seed = p.seed();
   RunResult run_result = run(graph, ro);

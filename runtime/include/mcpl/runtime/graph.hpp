@@ -10,11 +10,13 @@
 #include <utility>
 #include <vector>
 
+#include "mcpl/runtime/group.hpp"
 #include "mcpl/runtime/process.hpp"
 
 namespace mcpl {
 
 inline constexpr std::size_t kDefaultDepth = 2;  // hls::stream's default inside a dataflow region
+
 
 class Graph {
  public:
@@ -29,6 +31,10 @@ class Graph {
   ChannelBase& channel(std::string_view name) const;
   // Channel by either end, "proc.port".
   ChannelBase& channel_at(std::string_view port) const;
+  // The replicated stages, and each process's cluster (a label the graph's builder gives
+  // processes that belong together, such as a message stream; empty for none).
+  const std::vector<ProcessGroup>& groups() const noexcept { return groups_; }
+  const std::string& cluster_of(const Process& p) const;
   bool has_run() const noexcept { return has_run_; }
 
  private:
@@ -36,6 +42,8 @@ class Graph {
   std::string name_;
   std::vector<std::unique_ptr<Process>> processes_;
   std::vector<std::unique_ptr<ChannelBase>> channels_;
+  std::vector<ProcessGroup> groups_;
+  std::map<std::string, std::string, std::less<>> clusters_;
   bool has_run_ = false;
   friend class GraphBuilder;
   friend class detail::Engine;
@@ -66,6 +74,9 @@ class GraphBuilder {
   PortBase& port(std::string_view full_name, bool want_input) const;
   // Marks a process as a replica of a stage: it draws from the stage's random streams.
   void set_stream_name(Process& p, std::string stream_name) { p.stream_name_ = std::move(stream_name); }
+  // Declares a replicated stage (replicate() does) and puts processes in a cluster.
+  void add_group(ProcessGroup g) { groups_.push_back(std::move(g)); }
+  void set_cluster(const Process& p, std::string cluster) { clusters_[p.name()] = std::move(cluster); }
 
   // Validates (every port connected, a body for every FnProcess) and freezes the graph.
   Graph build() &&;
@@ -77,6 +88,8 @@ class GraphBuilder {
   std::string name_;
   std::vector<std::unique_ptr<Process>> processes_;
   std::vector<std::unique_ptr<ChannelBase>> channels_;
+  std::vector<ProcessGroup> groups_;
+  std::map<std::string, std::string, std::less<>> clusters_;
   std::map<std::string, Process*, std::less<>> by_name_;
 };
 

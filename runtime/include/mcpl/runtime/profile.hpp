@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "mcpl/runtime/group.hpp"
+
 namespace mcpl {
 
 struct ChannelProfile {
@@ -28,6 +30,7 @@ struct ChannelProfile {
 struct ProcessProfile {
   std::string name;
   std::string kind;
+  std::string cluster;     // the graph's cluster of it (Graph::cluster_of), or empty
   double work_ns = 0;      // running its body
   double wait_in_ns = 0;   // parked on an empty input
   double wait_out_ns = 0;  // parked on a full output
@@ -43,6 +46,7 @@ struct Profile {
   double wall_ns = 0;
   std::vector<ChannelProfile> channels;
   std::vector<ProcessProfile> processes;
+  std::vector<ProcessGroup> groups;  // the graph's replicated stages
 
   const ChannelProfile& channel(const std::string& name) const;
   const ProcessProfile& process(const std::string& name) const;
@@ -53,7 +57,10 @@ struct Profile {
   std::string to_text() const;
   // Graphviz: processes as boxes, channels as edges coloured by stall (red: producer blocked
   // on full, i.e. backpressure; blue: consumer starved on empty), labelled with occupancy.
-  std::string to_dot() const;
+  // By default each cluster (a message stream) is a box of its own and each replicated stage
+  // one node marked with its replica count, the channels between two nodes merged; full: every
+  // process and channel in one flat layout.
+  std::string to_dot(bool full = false) const;
 };
 
 // Chrome trace event format (Perfetto and chrome://tracing open it): one thread track per

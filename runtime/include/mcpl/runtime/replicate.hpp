@@ -84,6 +84,15 @@ struct Replicated {
   In<InT>& in;     // connect the stage's input here
   Out<OutT>& out;  // and its output from here
   std::vector<P*> replicas;
+  Process* distribute = nullptr;  // with more than one replica
+  Process* collect = nullptr;
+  // Every process of the stage, to put them in a cluster.
+  std::vector<const Process*> members() const {
+    std::vector<const Process*> m(replicas.begin(), replicas.end());
+    if (distribute) m.push_back(distribute);
+    if (collect) m.push_back(collect);
+    return m;
+  }
 };
 
 // The depth of each internal channel, by the port it leaves (e.g. "stage/distribute.out2",
@@ -101,6 +110,7 @@ Replicated<P> replicate(GraphBuilder& b, const std::string& name, std::size_t k,
   if (k == 0) throw GraphError("replicate '" + name + "': the number of replicas must be at least 1");
   if (k == 1) {
     P& only = b.add<P>(name, args...);
+    b.add_group({name, {name}, "", ""});
     return R{only.in, only.out, {&only}};
   }
   auto& dist = b.add<Distribute<InT>>(name + "/distribute", k);
@@ -114,7 +124,10 @@ Replicated<P> replicate(GraphBuilder& b, const std::string& name, std::size_t k,
     b.connect(r.out, *coll.ins[j], depth(r.out));
     reps.push_back(&r);
   }
-  return R{dist.in, coll.out, std::move(reps)};
+  ProcessGroup group{name, {}, dist.name(), coll.name()};
+  for (const P* r : reps) group.replicas.push_back(r->name());
+  b.add_group(std::move(group));
+  return R{dist.in, coll.out, std::move(reps), &dist, &coll};
 }
 
 template <class P, class... Args>

@@ -53,6 +53,10 @@ struct GraphOptions {
 // Throws DeadlockError when the graph deadlocks (a FIFO depth too small for the design).
 EstimateResult estimate_graph(const Problem& p, const GraphOptions& o, const Progress& progress = {});
 
+// The graph estimate_graph runs, built and not run: its sink writes the estimates into `r` and
+// calls `progress` (both must outlive a run of it). What `mcpl graph` describes.
+Graph build_graph(const Problem& p, EstimateResult& r, const Progress& progress);
+
 // What the first paper says of this design's critical path, for the profile analysis to check
 // (AnalysisOptions::claim): for NBP, Section 5.2's "the raster cores are the critical path";
 // nothing for the particle filters, of which it claims nothing.
