@@ -126,7 +126,7 @@ namespace {
 
 std::string num(double x) {
   char b[32];
-  std::snprintf(b, sizeof b, "%g", x);
+  std::snprintf(b, sizeof b, "%.10g", x);  // whole bounds in full (1048576, not 1.04858e+06)
   return b;
 }
 

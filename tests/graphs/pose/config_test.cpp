@@ -84,7 +84,7 @@ TEST(ConfigFiles, BadValuesAreRejectedNamingTheFileAndTheKey) {
     std::ofstream(rt) << "urdf: x.urdf\n" << text;
     return error_of([&] { read_runtime(rt); });
   };
-  EXPECT_HAS(runtime_with("particles: 0\n"), "runtime.yaml: 'particles' = 0 is outside [1, 1.04858e+06]");
+  EXPECT_HAS(runtime_with("particles: 0\n"), "runtime.yaml: 'particles' = 0 is outside [1, 1048576]");
   EXPECT_HAS(runtime_with("iterations: 2.5\n"), "'iterations' must be a whole number");
   EXPECT_HAS(runtime_with("likelihood:\n  depth_lambda: .nan\n"), "'likelihood.depth_lambda' is not a finite number");
   EXPECT_HAS(runtime_with("pairwise:\n  beta: lots\n"), "'pairwise.beta' is not a valid value: 'lots'");
@@ -102,6 +102,18 @@ TEST(ConfigFiles, BadValuesAreRejectedNamingTheFileAndTheKey) {
   EXPECT_HAS(error_of([&] { read_synth(sy); }), "'replicas.a->b/belief_unary' must be a whole number");
   std::ofstream(sy) << "algorithm: nbp\nurdf: x.urdf\nreplicas: [1, 2]\n";
   EXPECT_HAS(error_of([&] { read_synth(sy); }), "'replicas' must be a map of stage name to count");
+  // Number formats: widths and mode names as Vitis has them.
+  const auto formats_with = [&](const std::string& f) {
+    std::ofstream(sy) << "algorithm: nbp\nurdf: x.urdf\nnumber_formats:\n  pose: " << f << "\n";
+    return error_of([&] { read_synth(sy); });
+  };
+  EXPECT_HAS(formats_with("ap_fixed<0,2>"), "'number_formats.pose' = 'ap_fixed<0,2>': the width W must be a whole number from 1 to 1024");
+  EXPECT_HAS(formats_with("ap_fixed<16>"), "takes 2 to 5 arguments");
+  EXPECT_HAS(formats_with("ap_fixed<16,4,AP_ROUND>"), "unknown quantisation mode 'AP_ROUND'");
+  EXPECT_HAS(formats_with("ap_ufixed<12,2,AP_RND,AP_CLAMP>"), "unknown overflow mode 'AP_CLAMP'");
+  EXPECT_HAS(formats_with("half"), "not a number format");
+  std::ofstream(sy) << "algorithm: nbp\nurdf: x.urdf\nnumber_formats:\n  pose: ap_fixed<18, 6, AP_RND, AP_SAT>\n  weight: float\n";
+  EXPECT_EQ(read_synth(sy).number_formats.at("pose"), "ap_fixed<18, 6, AP_RND, AP_SAT>");
   EXPECT_HAS(error_of([&] { read_synth(d / "none.yaml"); }), "none.yaml: no such file");
   fs::remove_all(d);
 }
