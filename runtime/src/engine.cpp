@@ -1,5 +1,7 @@
 #include "engine.hpp"
 
+#include "mcpl/runtime/describe.hpp"
+
 #include <algorithm>
 #include <map>
 #include <sstream>
@@ -377,22 +379,17 @@ std::uint64_t Engine::ns_since_start(Ticks t) const {
 }
 
 Profile Engine::make_profile(Ticks end) const {
-  Profile prof;
-  prof.graph = graph_.name();
+  // The graph's structure (describe.cpp), then what this run did on it, channel by channel and
+  // process by process in the graph's order.
+  Profile prof = structure_of(graph_);
   prof.executor = executor_name_;
   prof.threads = threads_;
   const double wall_ticks = static_cast<double>(end - start_);
   prof.wall_ns = to_ns(wall_ticks);
   const double wall = prof.wall_ns > 0 ? prof.wall_ns : 1.0;
-  for (const auto& c : graph_.channels_) {
-    const auto k = c->counters(end);
-    ChannelProfile cp;
-    cp.name = c->name();
-    cp.producer = c->producer().name();
-    cp.consumer = c->consumer().name();
-    cp.type = c->type_name();
-    cp.depth = c->depth();
-    cp.initial_depth = c->initial_depth();
+  for (std::size_t i = 0; i < graph_.channels_.size(); ++i) {
+    const auto k = graph_.channels_[i]->counters(end);
+    ChannelProfile& cp = prof.channels[i];
     cp.tokens = k.tokens;
     cp.high_water = k.high_water;
     cp.mean_occupancy = wall_ticks > 0 ? k.occupancy_area / wall_ticks : 0.0;
@@ -402,24 +399,19 @@ Profile Engine::make_profile(Ticks end) const {
     cp.empty_waits = k.empty_waits;
     cp.full_share = cp.full_wait_ns / wall;
     cp.empty_share = cp.empty_wait_ns / wall;
-    prof.channels.push_back(std::move(cp));
   }
-  for (const auto& p : graph_.processes_) {
-    ProcessProfile pp;
-    pp.name = p->name();
-    pp.kind = p->kind();
-    pp.cluster = graph_.cluster_of(*p);
-    pp.work_ns = to_ns(static_cast<double>(p->stats_.work));
-    pp.wait_in_ns = to_ns(static_cast<double>(p->stats_.wait_in));
-    pp.wait_out_ns = to_ns(static_cast<double>(p->stats_.wait_out));
-    pp.ready_ns = to_ns(static_cast<double>(p->stats_.ready));
-    pp.slices = p->stats_.slices;
+  for (std::size_t i = 0; i < graph_.processes_.size(); ++i) {
+    const Process& p = *graph_.processes_[i];
+    ProcessProfile& pp = prof.processes[i];
+    pp.work_ns = to_ns(static_cast<double>(p.stats_.work));
+    pp.wait_in_ns = to_ns(static_cast<double>(p.stats_.wait_in));
+    pp.wait_out_ns = to_ns(static_cast<double>(p.stats_.wait_out));
+    pp.ready_ns = to_ns(static_cast<double>(p.stats_.ready));
+    pp.slices = p.stats_.slices;
     pp.work_share = pp.work_ns / wall;
     pp.wait_in_share = pp.wait_in_ns / wall;
     pp.wait_out_share = pp.wait_out_ns / wall;
-    prof.processes.push_back(std::move(pp));
   }
-  prof.groups = graph_.groups();
   return prof;
 }
 

@@ -3,7 +3,8 @@
 // (graphs/pose/kernels/mcpl/pose/region.hpp), every number in its role's format. The problem's
 // double data (meshes, observation, masks, configuration, the initial beliefs) is brought into
 // the formats once; every iteration then computes in them, and the beliefs are read back in
-// double for the report. In double it gives the fused loop's bits (NumericTest checks it).
+// double for the report. In double it is the fused loop (estimate_fused), whose bits are the
+// graph's (Estimator.GraphMatchesTheFusedLoopOnEveryExecutorAndCoreCount).
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -15,7 +16,7 @@
 #include "mcpl/nbp/cpu_bounds.hpp"
 #include "mcpl/nbp/neighbour.hpp"
 #include "mcpl/pose/numeric.hpp"
-#include "mcpl/pose/region.hpp"
+#include "mcpl/pose/steps.hpp"
 
 namespace mcpl::pose {
 

@@ -1,8 +1,8 @@
 // `mcpl run --record`: what every call of the lowered region reads and writes, from a CPU run.
 // The file is a sequence of named entries (format below), each the bytes of plain data in the
 // region's own token and configuration types at number_t = double; the lowered project's
-// testbench (tb/record.h) reads them back. The run is the fused loop, whose bits are the graph's
-// (EstimatorTest checks output_hash of both on every design).
+// testbench (tb/record.h) reads them back. The run is the formats' loop (in double the fused
+// loop, whose bits are the graph's: the Estimator tests check output_hash of both).
 //
 // Format: "MCPLREC1", then entries: u32 name length, name, u64 byte count, bytes (little-endian,
 // as the machine that writes them: the testbench runs on the same kind of host).
@@ -105,7 +105,7 @@ EstimateResult record_run(const Problem& p, const std::filesystem::path& file, i
       w.put(N + ".estimate_out", hr::Estimate<D>{r.estimates_out[n]});
     }
   };
-  EstimateResult result = numeric == Numeric::double_ ? estimate_fused(p, threads, {}, tap) : estimate_numeric(p, numeric, threads, {}, tap);
+  EstimateResult result = estimate_numeric(p, numeric, threads, {}, tap);
   w.close();
   nlohmann::json manifest = {{"schema", "mcpl.record/1"},
                              {"object", p.model.name()},

@@ -59,8 +59,9 @@ INSTANTIATE_TEST_SUITE_P(SixTools, Accuracy,
                            return std::get<0>(i.param) + "_" + to_string(std::get<1>(i.param));
                          });
 
-// The loop in double is the fused loop, bit for bit: the formats are the only difference.
-TEST(Numeric, TheLoopInDoubleIsTheFusedLoopBitForBit) {
+// The formats' loop in double (the fused loop) is the graph, bit for bit, for every algorithm:
+// the formats are the only difference a float or fixed run has.
+TEST(Numeric, TheLoopInDoubleIsTheGraphBitForBit) {
   for (const Algorithm a : {Algorithm::nbp, Algorithm::rigid_pf, Algorithm::parts_pf}) {
     const fs::path urdf = kSource / "data/objects/grey_pliers/grey_pliers.urdf";
     ConfigureOptions o;
@@ -70,8 +71,9 @@ TEST(Numeric, TheLoopInDoubleIsTheFusedLoopBitForBit) {
     o.pairwise_cores = 2;
     Design d = configure(model::load_urdf(urdf), urdf, o);
     const Problem p = make_problem(d, urdf.parent_path(), scene::read_toolparts(kSource / "data/scenes/annotations/grey_pliers_0000000000_poses.yaml"));
-    EXPECT_EQ(estimate_numeric(p, Numeric::double_, 2).output_hash, estimate_fused(p, 2).output_hash) << to_string(a);
-    EXPECT_NE(estimate_numeric(p, Numeric::float_, 2).output_hash, estimate_fused(p, 2).output_hash) << to_string(a);
+    const std::uint64_t graph = estimate_graph(p, GraphOptions{}).output_hash;
+    EXPECT_EQ(estimate_numeric(p, Numeric::double_, 2).output_hash, graph) << to_string(a);
+    EXPECT_NE(estimate_numeric(p, Numeric::float_, 2).output_hash, graph) << to_string(a);
   }
 }
 
