@@ -24,12 +24,13 @@ int run_lower(const LowerCli& c) {
   if (numeric == pose::Numeric::fixed) pose::check_fixed_formats(p);  // before anything is written
   pose::LowerOptions o;
   o.out = c.out;
+  o.numeric = numeric;
   const char* env = std::getenv("MCPL_SOURCE_DIR");
   o.source_dir = env && *env ? env : MCPL_SOURCE_DIR;
   pose::write_project(p, o);
   const std::string region = (std::filesystem::path(c.out) / "src/region.cpp").string();
   std::cout << "lowered: " << c.out << " (" << region << ", run_hls.tcl, README.md)\n";
-  const pose::EstimateResult r = pose::record_run(p, std::filesystem::path(c.out) / "tb/record.bin", c.threads, pose::parse_numeric(c.numeric));
+  const pose::EstimateResult r = pose::record_run(p, std::filesystem::path(c.out) / "tb/record.bin", c.threads, numeric);
   std::cout << "recorded: " << p.iterations() << " calls of the CPU run in " << c.numeric << " on '" << p.frame.id << "' in " << c.out << "/tb/record.bin (output hash "
             << std::hex << r.output_hash << std::dec << ")\n"
             << "simulate: scripts/csim.sh " << c.out << " [--concurrent]\n";

@@ -30,6 +30,8 @@ lower_and_simulate clamp_parts_pf "$src/data/objects/clamp/clamp.urdf" parts-pf 
 lower_and_simulate clamp_8x2 "$src/data/objects/clamp/clamp.urdf" nbp "$ann/clamp_0000000000_poses.yaml" --raster-cores 8 --pairwise-cores 2
 numeric=double lower_and_simulate clamp_double "$src/data/objects/clamp/clamp.urdf" nbp "$ann/clamp_0000000000_poses.yaml" --raster-cores 2
 numeric=float lower_and_simulate screwdriver_float "$src/data/objects/screwdriver/screwdriver.urdf" pf "$ann/screwdriver_0000000000_poses.yaml" --raster-cores 3
+check double_tcl 0 "MCPL_NUMERIC_DOUBLE" -- grep -m1 "set cflags" "$out/clamp_double.prj/run_hls.tcl"
+check fixed_tcl 1 "" -- grep -q "MCPL_NUMERIC" "$out/clamp_nbp.prj/run_hls.tcl"
 check fixed_sizes 0 "Numbers<ap_fixed<16,4>, float, ap_fixed<16,4>, ap_fixed<48,20>, ap_ufixed<12,2> >" -- grep -m1 "Numbers<ap_fixed" "$out/clamp_nbp.prj/src/sizes.h"
 # The design has 8 raster cores per unary unit and 2 pairwise cores per stream with neighbours.
 check clamp_8x2.cores 0 "belief_unary/7\"" -- grep -m1 "belief_unary/7\"" "$out/clamp_8x2.prj/region.json"
@@ -103,6 +105,11 @@ mkdir -p "$out/someone_elses" && echo "keep me" >"$out/someone_elses/notes.txt"
 check out_not_a_project 1 "not a lowered project" -- "$mcpl" lower --synth "$out/clamp_nbp/synth.yaml" \
   --runtime "$out/clamp_nbp/runtime.yaml" --scene "$ann/clamp_0000000000_poses.yaml" --out "$out/someone_elses"
 exists "$out/someone_elses/notes.txt"
+# Lowering onto an existing project replaces it, and leaves nothing beside it.
+check relower 0 "recorded" -- "$mcpl" lower --synth "$out/clamp_pf/synth.yaml" --runtime "$out/clamp_pf/runtime.yaml" \
+  --scene "$ann/clamp_0000000000_poses.yaml" --out "$out/clamp_pf.prj" --quiet
+check relower_csim 0 "tb: PASS" -- "$csim" "$out/clamp_pf.prj"
+if ls -d "$out"/*.old-* >/dev/null 2>&1; then bad "a lowering left the old project beside the new"; else ok "no old project left"; fi
 if ls -d "$out"/*.partial-* >/dev/null 2>&1; then bad "a failed lowering left a partial folder"; else ok "no partial folder left"; fi
 for p in bad_format.prj bad_depth.prj; do if [ -e "$out/$p" ]; then bad "$p written"; else ok "$p not written"; fi; done
 check csim_not_a_project 1 "not a project of mcpl lower" -- "$csim" "$out/someone_elses"

@@ -283,19 +283,24 @@ std::string testbench(const hw::Region& r) {
 }
 
 std::string tcl(const Problem& p, const LowerOptions& o) {
+  // The recording's formats, as scripts/csim.sh builds them (sizes.h: fixed is the default).
+  const std::string define = o.numeric == Numeric::double_ ? " -DMCPL_NUMERIC_DOUBLE" : o.numeric == Numeric::float_ ? " -DMCPL_NUMERIC_FLOAT" : "";
   std::ostringstream os;
   os << "# Written by mcpl lower. With Vitis HLS: vitis_hls -f run_hls.tcl (from this folder).\n"
+     << "# The testbench's recording is in " << to_string(o.numeric) << (define.empty() ? "" : "; the region is built in it too (" + define.substr(1) + ")")
+     << ". Paths are made absolute: Vitis runs the testbench in the solution's folder.\n"
+     << "set here [file normalize [file dirname [info script]]]\n"
+     << "set cflags \"-std=c++14 -I$here/include -I$here/src" << define << "\"\n"
      << "open_project -reset mcpl_" << hw::c_identifier(p.model.name()) << "\n"
      << "set_top mcpl_region\n"
-     << "add_files src/region.cpp -cflags \"-std=c++14 -Iinclude -Isrc\"\n"
-     << "add_files -tb tb/tb.cpp -cflags \"-std=c++14 -Iinclude -Isrc\"\n"
-     << "add_files -tb tb/record.bin\n"
+     << "add_files $here/src/region.cpp -cflags $cflags\n"
+     << "add_files -tb $here/tb/tb.cpp -cflags $cflags\n"
      << "open_solution -reset solution1 -flow_target vivado\n"
      << "set_part {" << o.part << "}\n"
      << "create_clock -period " << 1000.0 / o.clock_mhz << " -name default\n"
-     << "csim_design -argv tb/record.bin\n"
+     << "csim_design -argv $here/tb/record.bin\n"
      << "csynth_design\n"
-     << "cosim_design -argv tb/record.bin\n"
+     << "cosim_design -argv $here/tb/record.bin\n"
      << "export_design -format ip_catalog\n"
      << "exit\n";
   return os.str();
@@ -362,13 +367,17 @@ void write_project(const Problem& p, const LowerOptions& o) {
     write_file(tmp / "README.md", readme(p, r, o));
     write_file(tmp / "region.json", region_json(r).dump(1) + "\n");
     copy_headers(o.source_dir, tmp);
-    fs::remove_all(out);
-    fs::rename(tmp, out);
   } catch (...) {
     std::error_code ec;
     fs::remove_all(tmp, ec);
     throw;
   }
+  // The old project stays until the new one is in place.
+  const fs::path old = out.string() + ".old-" + std::to_string(::getpid());
+  if (fs::exists(out)) fs::rename(out, old);
+  fs::rename(tmp, out);
+  std::error_code ec;
+  fs::remove_all(old, ec);
 }
 
 }  // namespace mcpl::pose

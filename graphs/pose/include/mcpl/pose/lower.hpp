@@ -22,6 +22,7 @@ struct LowerOptions {
   std::filesystem::path source_dir;  // the mcpl source tree whose headers the project copies
   std::string part = "xczu9eg-ffvb1156-2-e";  // the ZCU102's
   double clock_mhz = 200;
+  Numeric numeric = Numeric::fixed;  // the formats of the testbench's recording (run_hls.tcl builds in them)
 };
 
 // Checks the region against the dataflow rules (hw::DataflowError naming each break) and writes
