@@ -17,6 +17,25 @@ ChannelBase::ChannelBase(std::string name, PortBase& out, PortBase& in, std::siz
   name_ = std::move(name);
 }
 
+void ChannelBase::reset_for_run() {
+  head_.store(0, std::memory_order_relaxed);
+  tail_.store(0, std::memory_order_relaxed);
+  depth_ = initial_depth_;
+  resize_buffer(capacity_for(depth_));  // empty now: a fresh ring, the old tokens released
+  head_cache_ = tail_cache_ = 0;
+  area_p_ = area_c_ = 0;
+  last_p_ = last_c_ = 0;
+  high_water_ = 0;
+  full_wait_ = empty_wait_ = 0;
+  full_waits_ = empty_waits_ = 0;
+  reader_deferred_at_ = writer_deferred_at_ = 0;
+  reader_wake_deferred_ = writer_wake_deferred_ = false;
+  reader_waiting_.store(0, std::memory_order_relaxed);
+  writer_waiting_.store(0, std::memory_order_relaxed);
+  closed_.store(false, std::memory_order_relaxed);
+  ctx_ = nullptr;
+}
+
 void ChannelBase::close() {
   if (closed_.exchange(true, std::memory_order_seq_cst)) return;
   if (ctx_ == nullptr) return;

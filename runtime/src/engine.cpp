@@ -31,7 +31,7 @@ void Engine::wake(Process& p) {
 }
 
 RunResult Engine::run() {
-  if (graph_.has_run_) throw GraphError("graph '" + graph_.name() + "' has already run; build it again to run it again");
+  if (graph_.has_run_) graph_.reset_run_state();  // a graph runs again as it ran the first time
   graph_.has_run_ = true;
   const std::size_t n = graph_.processes_.size();
   if (options_.trace) {

@@ -137,6 +137,11 @@ Graph::~Graph() {
     if (p) p->task_.reset();
 }
 
+void Graph::reset_run_state() {
+  for (auto& c : channels_) c->reset_for_run();
+  for (auto& p : processes_) p->reset_for_run();
+}
+
 Process& Graph::process(std::string_view name) const {
   for (const auto& p : processes_)
     if (p->name() == name) return *p;

@@ -36,6 +36,23 @@ void Process::declare_work(std::chrono::nanoseconds d) noexcept {
   log.declared += static_cast<Ticks>(std::max<std::int64_t>(0, d.count()));
 }
 
+void Process::reset_for_run() {
+  task_.reset();
+  resume_point_ = {};
+  wait_channel_ = nullptr;
+  wait_kind_ = WaitKind::none;
+  wait_since_ = slice_begin_ = 0;
+  woken_at_.store(0, std::memory_order_relaxed);
+  deferred_.clear();
+  done_ = started_ = false;
+  stats_ = {};
+  ctx_ = nullptr;
+  trace_slices_ = nullptr;
+  trace_counters_ = nullptr;
+  for (PortBase* q : inputs_) q->reset_for_run();
+  for (PortBase* q : outputs_) q->reset_for_run();
+}
+
 Task FnProcess::run() { return body_(); }
 
 }  // namespace mcpl

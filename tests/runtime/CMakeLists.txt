@@ -5,8 +5,9 @@ mcpl_test(runtime_tests
   deadlock_test.cpp
   failure_test.cpp
   virtual_time_test.cpp
-  record_replicas_test.cpp)
-target_link_libraries(runtime_tests PRIVATE mcpl::runtime)
+  record_replicas_test.cpp
+  adapters_test.cpp)
+target_link_libraries(runtime_tests PRIVATE mcpl::runtime nlohmann_json::nlohmann_json)
 
 # The profile tests: stall shares on known rate mismatches, in virtual time (exact), and one
 # wall-clock run each that checks only what load cannot change: they need no cores of their own.

@@ -182,15 +182,19 @@ TEST_P(ChannelTest, MoveOnlyTokensTravel) {
   EXPECT_EQ(sum, 10);
 }
 
-TEST(Graph, RunsOnlyOnce) {
-  GraphBuilder b("once");
+TEST(Graph, RunsAgainWithTheSameTokens) {
+  GraphBuilder b("again");
   std::vector<std::int64_t> got;
   auto& src = b.add<Counter<>>("src", 2);
   auto& dst = b.add<Collector<>>("dst", &got);
   b.connect(src.out, dst.in);
   Graph g = std::move(b).build();
   ASSERT_TRUE(run(g).ok());
-  EXPECT_THROW((void)run(g), GraphError);
+  EXPECT_TRUE(g.has_run());
+  const RunResult again = run(g);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(got, (std::vector<std::int64_t>{0, 1, 0, 1}));
+  EXPECT_EQ(again.profile.channel("src.out -> dst.in").tokens, 2u);  // this run's, not both
 }
 
 INSTANTIATE_TEST_SUITE_P(Executors, ChannelTest, testing::ValuesIn(all_executors()), exec_name);

@@ -11,6 +11,7 @@
 // Datastream0 is belief_unary, Datastream1 pairwise_sampler + message_unary, Datastream2
 // neighbour_fetch + pairwise cores + adder tree (Section 4.1). The particle filters use the same
 // processes with Datastream0 only (Fig. 5).
+#include <array>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -59,6 +60,11 @@ struct EstimateToken {
 
 std::size_t count(const Problem& p) { return static_cast<std::size_t>(p.particles()); }
 
+// The set-level processes fire once per iteration: a whole set or message on their set ports,
+// M particles on their particle ports.
+Rate per_set() { return Rate(1); }
+Rate per_particle_set(const Problem& p) { return Rate(static_cast<std::int64_t>(count(p))); }
+
 // Draws mu_ts from bel_s with the annealed jitter and sends it down the three datastreams.
 class BeliefSampler final : public Process {
  public:
@@ -73,6 +79,8 @@ class BeliefSampler final : public Process {
       ds1 = std::make_unique<Out<raster::ParticleToken>>(this, "ds1");
     }
     if (!p.streams[e].neighbours.empty()) ds2 = std::make_unique<Out<raster::ParticleToken>>(this, "ds2");
+    for (PortBase* q : inputs()) q->set_rate(per_set());
+    for (PortBase* q : outputs()) q->set_rate(per_particle_set(p));
   }
   std::string kind() const override { return "belief_sampler"; }
   Task run() override {
@@ -101,26 +109,15 @@ class BeliefSampler final : public Process {
 };
 
 // Datastream1's first stage: a pose of t compatible with mu_ts under the joint.
-class PairwiseSampler final : public Process {
- public:
-  In<raster::ParticleToken> in{this, "in"};
-  Out<raster::ParticleToken> out{this, "out"};
-  PairwiseSampler(const Problem& p, std::size_t e) : p_(p), e_(e) {}
-  std::string kind() const override { return "pairwise_sampler"; }
-  Task run() override {
-    const std::size_t m = count(p_);
-    std::size_t k = 0;
-    while (auto t = co_await in.read()) {
-      const int it = static_cast<int>(k / m) + 1;
-      co_await out.write(raster::ParticleToken{t->index, sample_compatible(p_, e_, it, t->index, t->pose)});
-      ++k;
-    }
+struct PairwiseSamplerKernel {
+  const Problem* p;
+  std::size_t e;
+  raster::ParticleToken operator()(const raster::ParticleToken& t, Firing& at) const {
+    const int it = static_cast<int>(at.index / count(*p)) + 1;
+    return raster::ParticleToken{t.index, sample_compatible(*p, e, it, t.index, t.pose)};
   }
-
- private:
-  const Problem& p_;
-  std::size_t e_;
 };
+using PairwiseSampler = Map<raster::ParticleToken, raster::ParticleToken, PairwiseSamplerKernel>;
 
 // Datastream2's fetch: the previous messages of the streams u -> t, then every mu_ts to each
 // pairwise-potential core.
@@ -133,6 +130,9 @@ class NeighbourFetch final : public Process {
     for (std::size_t u = 0; u < p.streams[e].neighbours.size(); ++u)
       messages.push_back(std::make_unique<In<MessageToken>>(this, "message" + std::to_string(u)));
     for (int c = 0; c < n_cores; ++c) cores.push_back(std::make_unique<Out<PairJob>>(this, "core" + std::to_string(c)));
+    for (PortBase* q : inputs()) q->set_rate(per_set());
+    mu.set_rate(per_particle_set(p));
+    for (PortBase* q : outputs()) q->set_rate(per_particle_set(p));
   }
   std::string kind() const override { return "neighbour_fetch"; }
   Task run() override {
@@ -167,107 +167,64 @@ std::chrono::nanoseconds pairwise_work(std::size_t pairs) {
 }
 
 // One pairwise-potential core: w_ut^(j) psi(mu_ts, mu_ut^(j)) over its partition of j.
-class PairwiseCore final : public Process {
- public:
-  In<PairJob> in{this, "in"};
-  Out<PairTerms> out{this, "out"};
-  PairwiseCore(const Problem& p, std::size_t e, int core, int cores) : p_(p), e_(e), core_(core), cores_(cores) {}
-  std::string kind() const override { return "pairwise_core"; }
-  Task run() override {
-    const Stream& s = p_.streams[e_];
-    const PairwiseParams& pw = p_.design.runtime.pairwise;
-    std::vector<double> slots;
-    while (auto job = co_await in.read()) {
-      PairTerms t;
-      t.index = job->index;
-      std::size_t pairs = 0;
-      for (const auto& m : *job->neighbours) {
-        const int n = static_cast<int>(m->particles.size());
-        const nbp::Partition part = nbp::partition(n, core_, cores_);
-        slots.assign(m->particles.size(), 0.0);
-        nbp::pairwise_core<nbp::kCpuMaxParticles>(s.joint, s.s_is_parent, job->mu, m->particles.data(), m->weights.data(), part, pw.rotation_weight,
-                                                  pw.beta, slots.data());
-        t.terms.insert(t.terms.end(), slots.begin() + part.begin, slots.begin() + part.end);
-        pairs += static_cast<std::size_t>(part.end - part.begin);
-      }
-      declare_work(pairwise_work(pairs));
-      co_await out.write(std::move(t));
+struct PairwiseCoreKernel {
+  const Problem* p;
+  std::size_t e;
+  int core, cores;
+  std::vector<double> slots;  // scratch, kept between jobs
+  PairTerms operator()(const PairJob& job, Firing& at) {
+    const Stream& s = p->streams[e];
+    const PairwiseParams& pw = p->design.runtime.pairwise;
+    PairTerms t;
+    t.index = job.index;
+    std::size_t pairs = 0;
+    for (const auto& m : *job.neighbours) {
+      const int n = static_cast<int>(m->particles.size());
+      const nbp::Partition part = nbp::partition(n, core, cores);
+      slots.assign(m->particles.size(), 0.0);
+      nbp::pairwise_core<nbp::kCpuMaxParticles>(s.joint, s.s_is_parent, job.mu, m->particles.data(), m->weights.data(), part, pw.rotation_weight,
+                                                pw.beta, slots.data());
+      t.terms.insert(t.terms.end(), slots.begin() + part.begin, slots.begin() + part.end);
+      pairs += static_cast<std::size_t>(part.end - part.begin);
     }
+    at.declare(pairwise_work(pairs));
+    return t;
   }
-
- private:
-  const Problem& p_;
-  std::size_t e_;
-  int core_, cores_;
 };
+using PairwiseCore = Map<PairJob, PairTerms, PairwiseCoreKernel>;
 
 // The adder tree: the cores' terms back into the M slots, summed in the fixed order, the
 // product over the neighbour messages: w_neigh.
-class AdderTree final : public Process {
- public:
-  std::vector<std::unique_ptr<In<PairTerms>>> cores;
-  Out<NeighbourToken> out{this, "out"};
-  AdderTree(const Problem& p, std::size_t e, int n_cores) : p_(p), e_(e) {
-    for (int c = 0; c < n_cores; ++c) cores.push_back(std::make_unique<In<PairTerms>>(this, "core" + std::to_string(c)));
-  }
-  std::string kind() const override { return "adder_tree"; }
-  Task run() override {
-    const std::size_t m = count(p_), neighbours = p_.streams[e_].neighbours.size(), k = cores.size();
-    std::vector<PairTerms> parts(k);
-    std::vector<double> slots(m);
-    for (;;) {
+struct AdderTreeKernel {
+  std::size_t m, neighbours;
+  std::vector<double> slots;  // scratch: the M slots of one neighbour message
+  NeighbourToken operator()(const std::vector<PairTerms>& parts, Firing&) {
+    const std::size_t k = parts.size();
+    slots.resize(m);
+    double w = 1.0;
+    for (std::size_t u = 0; u < neighbours; ++u) {
       for (std::size_t c = 0; c < k; ++c) {
-        auto t = co_await cores[c]->read();
-        if (!t) co_return;
-        parts[c] = std::move(*t);
+        const nbp::Partition part = nbp::partition(static_cast<int>(m), static_cast<int>(c), static_cast<int>(k));
+        const int len = part.end - part.begin;
+        std::copy_n(parts[c].terms.begin() + static_cast<std::ptrdiff_t>(u) * len, len, slots.begin() + part.begin);
       }
-      double w = 1.0;
-      for (std::size_t u = 0; u < neighbours; ++u) {
-        for (std::size_t c = 0; c < k; ++c) {
-          const nbp::Partition part = nbp::partition(static_cast<int>(m), static_cast<int>(c), static_cast<int>(k));
-          const int len = part.end - part.begin;
-          std::copy_n(parts[c].terms.begin() + static_cast<std::ptrdiff_t>(u) * len, len, slots.begin() + part.begin);
-        }
-        w *= nbp::adder_tree<nbp::kCpuMaxParticles>(slots.data(), static_cast<int>(m));
-      }
-      co_await out.write(NeighbourToken{parts[0].index, w});
+      w *= nbp::adder_tree<nbp::kCpuMaxParticles>(slots.data(), static_cast<int>(m));
     }
-  }
-
- private:
-  const Problem& p_;
-  std::size_t e_;
-};
-
-// w_ts = w_unary * w_neigh, with the belief unary riding along for the belief update.
-class WeightMerger final : public Process {
- public:
-  In<raster::UnaryToken> belief_unary{this, "belief_unary"};
-  std::unique_ptr<In<raster::UnaryToken>> message_unary;
-  std::unique_ptr<In<NeighbourToken>> neighbour;
-  Out<WeightToken> out{this, "out"};
-  WeightMerger(const Problem& p, std::size_t e) {
-    if (p.streams[e].pairwise) message_unary = std::make_unique<In<raster::UnaryToken>>(this, "message_unary");
-    if (!p.streams[e].neighbours.empty()) neighbour = std::make_unique<In<NeighbourToken>>(this, "w_neigh");
-  }
-  std::string kind() const override { return "weight_merger"; }
-  Task run() override {
-    while (auto b = co_await belief_unary.read()) {
-      double w_unary = 1.0, w_neigh = 1.0;
-      if (message_unary) {
-        auto u = co_await message_unary->read();
-        if (!u) co_return;
-        w_unary = u->phi;
-      }
-      if (neighbour) {
-        auto n = co_await neighbour->read();
-        if (!n) co_return;
-        w_neigh = n->w_neigh;
-      }
-      co_await out.write(WeightToken{b->index, w_unary * w_neigh, b->phi});
-    }
+    return NeighbourToken{parts[0].index, w};
   }
 };
+using AdderTree = Gather<PairTerms, NeighbourToken, AdderTreeKernel>;
+
+// w_ts = w_unary * w_neigh, with the belief unary riding along for the belief update. A stream
+// without Datastream1 or Datastream2 has no such input (w_unary, w_neigh = 1).
+struct WeightMergerKernel {
+  WeightToken operator()(std::optional<raster::UnaryToken>&& belief_unary, std::optional<raster::UnaryToken>&& message_unary,
+                         std::optional<NeighbourToken>&& neighbour, Firing&) const {
+    const double w_unary = message_unary ? message_unary->phi : 1.0, w_neigh = neighbour ? neighbour->w_neigh : 1.0;
+    return WeightToken{belief_unary->index, w_unary * w_neigh, belief_unary->phi};
+  }
+};
+using WeightMerger = Zip<WeightToken, WeightMergerKernel, raster::UnaryToken, raster::UnaryToken, NeighbourToken>;
 
 // The message memory of one stream: assembles m_ts^n, normalises it, and serves it to the
 // belief update of s and (one iteration later) to the neighbour fetches that read it.
@@ -279,6 +236,9 @@ class MessageMemory final : public Process {
   std::vector<std::unique_ptr<Out<MessageToken>>> to_fetch;
   MessageMemory(const Problem& p, std::size_t e, std::size_t readers) : p_(p), e_(e) {
     for (std::size_t r = 0; r < readers; ++r) to_fetch.push_back(std::make_unique<Out<MessageToken>>(this, "to_fetch" + std::to_string(r)));
+    mu.set_rate(per_particle_set(p));
+    weight.set_rate(per_particle_set(p));
+    for (PortBase* q : outputs()) q->set_rate(per_set());  // to_fetch: the first ahead of iteration 1, none after the last
   }
   std::string kind() const override { return "message_memory"; }
   Task run() override {
@@ -337,6 +297,8 @@ class Resampler final : public Process {
     }
     for (std::size_t k = 0; k < outgoing(p, node).size(); ++k)
       to_neighbours.push_back(std::make_unique<Out<BeliefToken>>(this, "to_neighbour" + std::to_string(k)));
+    for (PortBase* q : inputs()) q->set_rate(per_set());
+    for (PortBase* q : outputs()) q->set_rate(per_set());
   }
   // The streams whose belief sampler also reads this node's belief (t = this node, t != s).
   static std::vector<std::size_t> outgoing(const Problem& p, std::size_t node) {
@@ -400,12 +362,14 @@ class Estimates final : public Process {
   std::vector<std::unique_ptr<In<EstimateToken>>> nodes;
   Estimates(const Problem& p, EstimateResult& r, const Progress& progress) : p_(p), r_(r), progress_(progress) {
     for (std::size_t n = 0; n < p.nodes.size(); ++n) nodes.push_back(std::make_unique<In<EstimateToken>>(this, "node" + std::to_string(n)));
+    for (PortBase* q : inputs()) q->set_rate(per_set());
   }
   std::string kind() const override { return "estimates"; }
   Task run() override {
     auto last = std::chrono::steady_clock::now();
     std::vector<Particle> est(nodes.size());
     r_.beliefs.assign(nodes.size(), {});
+    r_.iteration_ms.clear();  // a graph may run again
     for (int it = 1; it <= p_.iterations(); ++it) {
       for (std::size_t n = 0; n < nodes.size(); ++n) {
         auto t = co_await nodes[n]->read();
@@ -481,20 +445,22 @@ Graph build_graph(const Problem& p, EstimateResult& r, const Progress& progress)
     };
     cluster(bs);
     const auto R_of = [&](const std::string& stage) { return static_cast<std::size_t>(stage_replicas(p, stage, static_cast<int>(R))); };
-    auto bu = replicate<raster::RasterCoreProcess>(g, S + "belief_unary", R_of(S + "belief_unary"), internal_depth, p.nodes[s.to].unary);
+    auto bu = replicate<raster::RasterCoreProcess>(g, S + "belief_unary", R_of(S + "belief_unary"), internal_depth, "raster_core", raster::RasterCoreKernel(p.nodes[s.to].unary));
     cluster_stage(bu);
     link(g, p, bs.ds0, bu.in);
-    WeightMerger& wm = g.add<WeightMerger>(S + "weight_merger", p, e);
+    WeightMerger& wm = g.add<WeightMerger>(S + "weight_merger", "weight_merger",
+                                           std::array<std::string, 3>{"belief_unary", s.pairwise ? "message_unary" : "", s.neighbours.empty() ? "" : "w_neigh"},
+                                           WeightMergerKernel{});
     cluster(wm);
-    link(g, p, bu.out, wm.belief_unary);
+    link(g, p, bu.out, wm.input<0>());
     if (s.pairwise) {
-      PairwiseSampler& ps = g.add<PairwiseSampler>(S + "pairwise_sampler", p, e);
+      PairwiseSampler& ps = g.add<PairwiseSampler>(S + "pairwise_sampler", "pairwise_sampler", PairwiseSamplerKernel{&p, e});
       cluster(ps);
       link(g, p, *bs.ds1, ps.in);
-      auto mu = replicate<raster::RasterCoreProcess>(g, S + "message_unary", R_of(S + "message_unary"), internal_depth, p.nodes[s.from].unary);
+      auto mu = replicate<raster::RasterCoreProcess>(g, S + "message_unary", R_of(S + "message_unary"), internal_depth, "raster_core", raster::RasterCoreKernel(p.nodes[s.from].unary));
       cluster_stage(mu);
       link(g, p, ps.out, mu.in);
-      link(g, p, mu.out, *wm.message_unary);
+      link(g, p, mu.out, wm.input<1>());
     }
     if (!s.neighbours.empty()) {
       const int P = stage_replicas(p, S + "pairwise_core", P_all);
@@ -502,18 +468,19 @@ Graph build_graph(const Problem& p, EstimateResult& r, const Progress& progress)
       fetches[e] = &nf;
       cluster(nf);
       link(g, p, *bs.ds2, nf.mu);
-      AdderTree& at = g.add<AdderTree>(S + "adder_tree", p, e, P);
+      AdderTree& at = g.add<AdderTree>(S + "adder_tree", "adder_tree", static_cast<std::size_t>(P), "core",
+                                       AdderTreeKernel{count(p), s.neighbours.size(), {}});
       cluster(at);
       ProcessGroup cores{S + "pairwise_core", {}, "", ""};
       for (int c = 0; c < P; ++c) {
-        PairwiseCore& pc = g.add<PairwiseCore>(S + "pairwise_core/" + std::to_string(c), p, e, c, P);
+        PairwiseCore& pc = g.add<PairwiseCore>(S + "pairwise_core/" + std::to_string(c), "pairwise_core", PairwiseCoreKernel{&p, e, c, P, {}});
         cluster(pc);
         cores.replicas.push_back(pc.name());
         link(g, p, *nf.cores[static_cast<std::size_t>(c)], pc.in);
-        link(g, p, pc.out, *at.cores[static_cast<std::size_t>(c)]);
+        link(g, p, pc.out, *at.ins[static_cast<std::size_t>(c)]);
       }
       g.add_group(std::move(cores));  // the cores split every job (no distribute or collect)
-      link(g, p, at.out, *wm.neighbour);
+      link(g, p, at.out, wm.input<2>());
     }
     MessageMemory& mm = g.add<MessageMemory>(S + "message_memory", p, e, readers[e].size());
     memories[e] = &mm;

@@ -330,7 +330,7 @@ nlohmann::json region_json(const hw::Region& r) {
   nlohmann::json j = {{"schema", "mcpl.region/1"}, {"top", r.top}};
   for (const hw::Argument& a : r.arguments)
     j["arguments"].push_back({{"name", a.name}, {"type", a.type}, {"kind", kind_name(a.kind)}, {"elements", a.elements}, {"bundle", a.bundle}, {"record", a.record}});
-  for (const hw::Stream& s : r.streams) j["streams"].push_back({{"name", s.name}, {"type", s.type}, {"depth", s.depth}, {"lowers", s.origin}});
+  for (const hw::Stream& s : r.streams) j["streams"].push_back({{"name", s.name}, {"type", s.type}, {"depth", s.depth}, {"lowers", s.origin}, {"unrolled", s.unrolled}, {"preload", s.preload}});
   for (const hw::Process& p : r.processes) {
     nlohmann::json ports = nlohmann::json::array();
     for (const hw::Port& q : p.ports) ports.push_back({{"name", q.name}, {"dir", q.dir == hw::Port::Dir::in ? "in" : "out"}, {"tokens", q.tokens}});
@@ -345,6 +345,16 @@ void write_project(const Problem& p, const LowerOptions& o) {
   std::string processes;
   const hw::Region r = lower_region(p, &processes);
   hw::require_dataflow(r);
+  {  // the region is the CPU graph's, stream for channel
+    EstimateResult unused;
+    const Graph g = build_graph(p, unused, {});
+    const std::vector<std::string> bad = lowering_mismatches(r, g);
+    if (!bad.empty()) {
+      std::string m = "lower: the region does not match the graph it lowers (a bug in the lowering; please report it):";
+      for (const std::string& b : bad) m += "\n  " + b;
+      throw std::logic_error(m);
+    }
+  }
   const fs::path out = o.out;
   if (fs::exists(out) && !fs::is_directory(out)) throw std::runtime_error(out.string() + ": exists and is not a folder; choose another --out");
   if (fs::is_directory(out) && !fs::is_empty(out) && !fs::exists(out / "region.json"))

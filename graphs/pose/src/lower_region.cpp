@@ -59,8 +59,8 @@ class Builder {
     r_.arguments.push_back({name, type, in ? Argument::Kind::memory_in : Argument::Kind::memory_out, std::max(1L, elements), bundle, record});
     return name;
   }
-  std::string stream(const std::string& name, const std::string& type, int depth, const std::string& origin) {
-    r_.streams.push_back({name, type, depth, origin});
+  std::string stream(const std::string& name, const std::string& type, int depth, const std::string& origin, long unrolled = 1, long preload = 0) {
+    r_.streams.push_back({name, type, depth, origin, unrolled, preload});
     return name;
   }
   const Argument& arg(const std::string& name) const {
@@ -220,9 +220,12 @@ class Builder {
         return static_cast<long>(part.end - part.begin);
       };
       for (int c = 0; c < cores; ++c) {
-        fetch.push_back(stream(id + "_fetch" + std::to_string(c), tok("FetchTok"), depth_of(p_, nf + ".core" + std::to_string(c)), nf + ".core" + std::to_string(c)));
+        // The core's partition of every neighbour message first (the CPU job points to them).
+        fetch.push_back(stream(id + "_fetch" + std::to_string(c), tok("FetchTok"), depth_of(p_, nf + ".core" + std::to_string(c)), nf + ".core" + std::to_string(c), 1,
+                               K * len(c)));
         const std::string core = P + "pairwise_core/" + std::to_string(c);
-        terms.push_back(stream(hw::c_identifier(core) + "_out", kNum, depth_of(p_, core + ".out"), core + ".out"));
+        // A CPU token holds the job's K x len terms, the stream one each.
+        terms.push_back(stream(hw::c_identifier(core) + "_out", kNum, depth_of(p_, core + ".out"), core + ".out", K * len(c)));
       }
       {
         std::vector<Port> ports;
@@ -283,7 +286,8 @@ class Builder {
     }
     const std::string mm = P + "message_memory", mmid = hw::c_identifier(mm);
     const std::string msg_out = memory(mmid + "_message", tok("MessageSlot"), m_, false, "call{call}." + S + ".message_out", "gmem_iter");
-    const std::string to_res = stream(mmid + "_to_resampler", tok("MessageSlot"), depth_of(p_, mm + ".to_belief", 2), mm + ".to_belief");
+    // The CPU sends the message whole, the stream slot by slot.
+    const std::string to_res = stream(mmid + "_to_resampler", tok("MessageSlot"), depth_of(p_, mm + ".to_belief", 2), mm + ".to_belief", m_);
     {
       std::ostringstream b;
       b << "  hls_region::message_memory<numbers_t, kM>(" << mu << ", " << weight << ", " << msg_out << ", " << to_res << ");\n";

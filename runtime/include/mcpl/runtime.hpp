@@ -1,8 +1,10 @@
 #pragma once
 // The whole public runtime API.
+#include "mcpl/runtime/adapters.hpp"
 #include "mcpl/runtime/analysis.hpp"
 #include "mcpl/runtime/balance.hpp"
 #include "mcpl/runtime/channel.hpp"
+#include "mcpl/runtime/describe.hpp"
 #include "mcpl/runtime/errors.hpp"
 #include "mcpl/runtime/executor.hpp"
 #include "mcpl/runtime/fifo_sizing.hpp"

@@ -14,6 +14,8 @@
 #include "mcpl/geometry/eigen.hpp"
 #include "mcpl/geometry/random.hpp"
 #include "mcpl/pose/estimator.hpp"
+#include "mcpl/pose/lower.hpp"
+#include "mcpl/runtime/describe.hpp"
 #include "mcpl/pose/report.hpp"
 #include "mcpl/scene/toolparts.hpp"
 
@@ -136,6 +138,57 @@ TEST(Estimator, GraphHasTheProcessesOfFigure2) {
   bool named = false;
   for (const auto& proc : r.run->profile.processes) named = named || proc.name == s + "/belief_unary/0";
   EXPECT_TRUE(named) << "expected " << s << "/belief_unary/0";
+}
+
+// The graph's declared rates solve to what a run moves on every channel (tokens per iteration
+// x iterations; a replica's share of a stream rounds either way), for every algorithm and with
+// core counts that do not divide the particles; the same graph runs again to the same bits.
+TEST(Graph, DeclaredRatesPredictTheRunAndTheGraphRunsAgain) {
+  for (Algorithm a : {Algorithm::nbp, Algorithm::rigid_pf, Algorithm::parts_pf}) {
+    const Problem p = problem(small_design("clamp", a, 10, 3, 3, a == Algorithm::nbp ? 2 : 0), "clamp");
+    EstimateResult r;
+    Graph g = build_graph(p, r, {});
+    const GraphRates rates = rates_of(g);
+    ASSERT_TRUE(rates.consistent) << to_string(a) << ": " << rates.problem;
+    const RunResult first = run(g, {});
+    ASSERT_TRUE(first.ok());
+    const std::uint64_t hash = belief_hash(r.beliefs);
+    for (std::size_t c = 0; c < g.channels().size(); ++c) {
+      const ChannelBase& ch = *g.channels()[c];
+      ASSERT_TRUE(rates.tokens[c].declared()) << to_string(a) << ": " << ch.name();
+      const double want = rates.tokens[c].value() * p.iterations();
+      EXPECT_LT(std::abs(static_cast<double>(first.profile.channel(ch.name()).tokens) - want), 1.0) << to_string(a) << ": " << ch.name() << " declared "
+                                                                                                  << rates.tokens[c].str() << " per iteration";
+    }
+    RunOptions o;
+    o.executor = ExecutorKind::sequential;
+    ASSERT_TRUE(run(g, o).ok());
+    EXPECT_EQ(belief_hash(r.beliefs), hash) << to_string(a) << ": the second run of one graph";
+    EXPECT_EQ(r.iteration_ms.size(), static_cast<std::size_t>(p.iterations()));
+  }
+}
+
+// The lowered region is the graph's, stream for channel, and the check that says so fails when
+// they part: a depth changed, a stream dropped.
+TEST(Lower, TheRegionMatchesTheGraphItLowers) {
+  for (Algorithm a : {Algorithm::nbp, Algorithm::rigid_pf, Algorithm::parts_pf}) {
+    const Problem p = problem(small_design("clamp", a, 8, 1, 2, a == Algorithm::nbp ? 2 : 0), "clamp");
+    EstimateResult r;
+    const Graph g = build_graph(p, r, {});
+    hw::Region region = lower_region(p);
+    const auto none = lowering_mismatches(region, g);
+    EXPECT_TRUE(none.empty()) << to_string(a) << ": " << (none.empty() ? "" : none.front());
+    region.streams[0].depth += 1;
+    auto bad = lowering_mismatches(region, g);
+    ASSERT_EQ(bad.size(), 1u) << to_string(a);
+    EXPECT_NE(bad[0].find("'" + region.streams[0].name + "' has depth"), std::string::npos) << bad[0];
+    const std::string dropped = region.streams.back().origin;
+    region.streams.pop_back();
+    bad = lowering_mismatches(region, g);
+    bool named = false;
+    for (const auto& b : bad) named = named || (b.find(dropped) != std::string::npos && b.find("not in the region") != std::string::npos);
+    EXPECT_TRUE(named) << to_string(a) << ": expected '" << dropped << "' reported";
+  }
 }
 
 // The likelihood the estimators climb: at the true pose each part scores higher than at poses

@@ -58,7 +58,7 @@ std::vector<UnaryToken> run_unit(const Fixture& f, std::size_t cores, ExecutorKi
   src.body([&]() -> Task {
     for (const auto& p : f.particles) co_await out.write(p);
   });
-  auto cores_stage = replicate<RasterCoreProcess>(b, "raster_core", cores, 4, std::shared_ptr<const UnarySetup>(f.setup));
+  auto cores_stage = replicate<RasterCoreProcess>(b, "raster_core", cores, 4, "raster_core", RasterCoreKernel(f.setup));
   auto& snk = b.add<FnProcess>("weights");
   auto& in = snk.input<UnaryToken>("in");
   snk.body([&]() -> Task {

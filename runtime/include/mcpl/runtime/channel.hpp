@@ -183,6 +183,9 @@ class ChannelBase {
  protected:
   ChannelBase(std::string name, PortBase& out, PortBase& in, std::size_t depth);
   virtual void resize_buffer(std::size_t new_capacity) = 0;
+  // Between runs: drops what a run left behind (tokens, counters, a grown depth) so the next
+  // run starts as the first did.
+  void reset_for_run();
   static std::size_t capacity_for(std::size_t depth) noexcept {
     std::size_t c = 1;
     while (c < depth) c <<= 1;
@@ -309,6 +312,8 @@ class Channel final : public ChannelBase {
 
  private:
   // Only while no process runs (between runs, or at quiescence when growing a full channel).
+  // Tokens still held (a run that deadlocked or failed) move over; reset_for_run empties the
+  // ring first, so they are released.
   void resize_buffer(std::size_t new_capacity) override {
     std::unique_ptr<T[]> fresh(new T[new_capacity]);
     const std::uint64_t h = head_.load(std::memory_order_relaxed);

@@ -35,10 +35,13 @@ class Graph {
   // processes that belong together, such as a message stream; empty for none).
   const std::vector<ProcessGroup>& groups() const noexcept { return groups_; }
   const std::string& cluster_of(const Process& p) const;
+  // Whether it has run; a graph runs any number of times, each run from the state it was built
+  // in (channels empty at their built depth, processes' counters zero, bodies started afresh).
   bool has_run() const noexcept { return has_run_; }
 
  private:
   Graph() = default;
+  void reset_run_state();
   std::string name_;
   std::vector<std::unique_ptr<Process>> processes_;
   std::vector<std::unique_ptr<ChannelBase>> channels_;

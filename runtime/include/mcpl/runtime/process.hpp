@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "mcpl/runtime/channel.hpp"
+#include "mcpl/runtime/rate.hpp"
 #include "mcpl/runtime/rng.hpp"
 #include "mcpl/runtime/task.hpp"
 
@@ -49,6 +50,12 @@ class PortBase {
   // "process.port", the name used in messages and in GraphBuilder::connect.
   std::string full_name() const;
 
+  // Declared rate: tokens this port moves per firing of its process (a rational, so a
+  // distribute over k replicas writes 1/k per output). Undeclared ports have rate 0; the graph's
+  // description (describe.hpp) solves the firings per iteration from the declared ones.
+  const Rate& rate() const noexcept { return rate_; }
+  void set_rate(Rate r) noexcept { rate_ = r; }
+
  protected:
   PortBase(Process* owner, std::string name, bool is_input, std::type_index type, std::string type_name);
   // Output ports make the channel of their token type.
@@ -60,8 +67,13 @@ class PortBase {
   std::type_index type_;
   std::string type_name_;
   ChannelBase* channel_ = nullptr;
+  Rate rate_{0, 1};
+
+  // Between runs of the graph: what the port counted in the last run.
+  virtual void reset_for_run() noexcept {}
 
   friend class GraphBuilder;
+  friend class Process;
 };
 
 namespace detail {
@@ -153,6 +165,8 @@ class Process {
 
  private:
   void add_port(PortBase* p) { (p->is_input() ? inputs_ : outputs_).push_back(p); }
+  // Between runs (Graph::reset_run_state): the engine's bookkeeping back to a built process's.
+  void reset_for_run();
 
   std::string name_;
   std::string stream_name_;  // set for replicas: the name of the replicated stage
@@ -269,6 +283,7 @@ class In final : public PortBase {
  private:
   Channel<T>& chan() const noexcept { return *static_cast<Channel<T>*>(channel_); }
   std::unique_ptr<ChannelBase> make_channel(std::string, PortBase&, std::size_t) override { return nullptr; }
+  void reset_for_run() noexcept override { count_ = 0; }
   std::uint64_t count_ = 0;
   std::uint64_t offset_ = 0;
   std::uint64_t stride_ = 1;

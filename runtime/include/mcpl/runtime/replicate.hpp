@@ -22,7 +22,12 @@ class Distribute final : public Process {
   In<T> in{this, "in"};
   std::vector<std::unique_ptr<Out<T>>> outs;
   explicit Distribute(std::size_t k) {
-    for (std::size_t j = 0; j < k; ++j) outs.push_back(std::make_unique<Out<T>>(this, "out" + std::to_string(j)));
+    // A firing moves one token: in at 1, each output at 1/k.
+    in.set_rate(Rate(1));
+    for (std::size_t j = 0; j < k; ++j) {
+      outs.push_back(std::make_unique<Out<T>>(this, "out" + std::to_string(j)));
+      outs.back()->set_rate(Rate(1, static_cast<std::int64_t>(k)));
+    }
   }
   std::string kind() const override { return "distribute"; }
   Task run() override {
@@ -41,7 +46,11 @@ class Collect final : public Process {
   std::vector<std::unique_ptr<In<T>>> ins;
   Out<T> out{this, "out"};
   explicit Collect(std::size_t k) {
-    for (std::size_t j = 0; j < k; ++j) ins.push_back(std::make_unique<In<T>>(this, "in" + std::to_string(j)));
+    out.set_rate(Rate(1));
+    for (std::size_t j = 0; j < k; ++j) {
+      ins.push_back(std::make_unique<In<T>>(this, "in" + std::to_string(j)));
+      ins.back()->set_rate(Rate(1, static_cast<std::int64_t>(k)));
+    }
   }
   std::string kind() const override { return "collect"; }
   Task run() override {

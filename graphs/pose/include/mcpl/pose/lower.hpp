@@ -6,6 +6,7 @@
 // output bit for bit.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "mcpl/hw/dataflow.hpp"
 #include "mcpl/pose/estimator.hpp"
@@ -16,6 +17,11 @@ namespace mcpl::pose {
 
 // The region of the design, checked or not; `processes` receives the process functions' code.
 hw::Region lower_region(const Problem& p, std::string* processes = nullptr);
+
+// Where the region and the CPU graph of the same design disagree (lower_check.cpp): a stream
+// that lowers no channel, or at another depth or rate; a channel of the graph that is neither a
+// stream nor iteration memory. Empty when they agree; write_project refuses a region that does not.
+std::vector<std::string> lowering_mismatches(const hw::Region& r, const Graph& g);
 
 struct LowerOptions {
   std::filesystem::path out;         // the project's folder (created; an existing project is replaced)

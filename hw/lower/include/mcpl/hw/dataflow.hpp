@@ -30,6 +30,12 @@ struct Stream {
   std::string name, type;  // C identifier; token type
   int depth = 2;
   std::string origin;      // the CPU graph's port this stream lowers ("stream/process.port"), for messages
+  // How its tokens relate to the CPU channel's, per call of the region: a CPU token that holds
+  // a vector (a message, a core's terms) is `unrolled` into that many stream tokens, and
+  // `preload` tokens per call carry what the CPU shares by pointer (the neighbour messages a
+  // pairwise core holds). Tokens per call = CPU tokens per iteration x unrolled + preload.
+  long unrolled = 1;
+  long preload = 0;
 };
 
 struct Port {

@@ -11,7 +11,7 @@
 #include "mcpl/geometry/dual_quat.hpp"
 #include "mcpl/raster/raster_core.hpp"
 #include "mcpl/raster/unary.hpp"
-#include "mcpl/runtime/process.hpp"
+#include "mcpl/runtime/adapters.hpp"
 
 namespace mcpl::raster {
 
@@ -73,24 +73,18 @@ inline std::chrono::nanoseconds raster_work(std::size_t vertices, const RasterCo
   return std::chrono::nanoseconds(static_cast<std::int64_t>(ns));
 }
 
-// One raster core: reads particles, writes their unary likelihoods, in order.
-class RasterCoreProcess final : public Process {
- public:
-  In<ParticleToken> in{this, "in"};
-  Out<UnaryToken> out{this, "out"};
-  explicit RasterCoreProcess(std::shared_ptr<const UnarySetup> setup) : setup_(std::move(setup)), mem_(setup_->window) {}
-  std::string kind() const override { return "raster_core"; }
-  Task run() override {
-    while (auto p = co_await in.read()) {
-      UnaryToken t = evaluate_unary(*setup_, *p, mem_);  // named: GCC 12 and temporaries in co_await
-      declare_work(raster_work(setup_->vertices.size(), t.counts));
-      co_await out.write(std::move(t));
-    }
+// One raster core as a process: a map from particles to their unary likelihoods, in order, with
+// its own depth buffer (each replica's copy of the kernel has one).
+struct RasterCoreKernel {
+  explicit RasterCoreKernel(std::shared_ptr<const UnarySetup> s) : setup(std::move(s)), mem(setup->window) {}
+  UnaryToken operator()(const ParticleToken& p, Firing& at) {
+    UnaryToken t = evaluate_unary(*setup, p, mem);
+    at.declare(raster_work(setup->vertices.size(), t.counts));
+    return t;
   }
-
- private:
-  std::shared_ptr<const UnarySetup> setup_;
-  RasterMemory<double> mem_;
+  std::shared_ptr<const UnarySetup> setup;
+  RasterMemory<double> mem;
 };
+using RasterCoreProcess = Map<ParticleToken, UnaryToken, RasterCoreKernel>;
 
 }  // namespace mcpl::raster
