@@ -63,6 +63,14 @@ check graph_json 0 '"schema": "mcpl.graph/1"' -- "$mcpl" graph --synth "$out/nbp
   --json --dot "$out/graph_structure.dot"
 check graph_json_valid 0 "" -- python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['groups'] and d['channels'][0]['depth'] > 0" \
   "$out/graph_json.log"
+# Rates: consistent, every channel's tokens per iteration known, one firing of each resampler.
+check graph_json_rates 0 "" -- python3 -c "
+import json,sys
+d=json.load(open(sys.argv[1]))
+assert d['rates']['consistent'], d['rates']
+assert all(c['tokens_per_iteration'] for c in d['channels']), [c['name'] for c in d['channels'] if not c['tokens_per_iteration']]
+assert all(p['firings_per_iteration'] == '1' for p in d['processes'] if p['kind'] == 'resampler')
+" "$out/graph_json.log"
 check graph_clusters 0 "subgraph \"cluster_" -- cat "$out/graph_structure.dot"
 check graph_full 0 "" -- "$mcpl" graph --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene" --full --dot "$out/graph_full.dot"
 if grep -q "cluster_" "$out/graph_full.dot"; then bad "graph --full is clustered"; else ok "graph --full is flat"; fi
