@@ -13,10 +13,11 @@ pose::GraphOptions DesignArgs::graph_options() const {
   return go;
 }
 
-void add_design_options(CLI::App* s, DesignArgs& a) {
+void add_design_options(CLI::App* s, DesignArgs& a, bool scene_required) {
   s->add_option("--synth", a.synth, "synth.yaml")->required()->check(CLI::ExistingFile);
   s->add_option("--runtime", a.runtime, "runtime.yaml")->required()->check(CLI::ExistingFile);
-  s->add_option("--scene", a.scene, "The frame: any of its files (rgb, depth, poses, labels) or its prefix")->required();
+  auto* scene = s->add_option("--scene", a.scene, "The frame: any of its files (rgb, depth, poses, labels) or its prefix");
+  if (scene_required) scene->required();
   s->add_option("--executor", a.executor, "tbb or sequential")->check(CLI::IsMember({"tbb", "sequential"}));
   s->add_option("--threads", a.threads, "Worker threads (0: one per core)")->check(CLI::NonNegativeNumber);
   s->add_flag("--quiet", a.quiet, "No progress lines");

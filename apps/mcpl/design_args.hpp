@@ -24,7 +24,8 @@ struct DesignArgs {
   pose::GraphOptions graph_options() const;
 };
 
-// --synth --runtime --scene --executor --threads --quiet --package-path.
-void add_design_options(CLI::App* s, DesignArgs& a);
+// --synth --runtime --scene --executor --threads --quiet --package-path (--scene optional for a
+// command that can make its own frame).
+void add_design_options(CLI::App* s, DesignArgs& a, bool scene_required = true);
 
 }  // namespace mcpl::cli

@@ -105,9 +105,10 @@ mkdir -p "$out/someone_elses" && echo "keep me" >"$out/someone_elses/notes.txt"
 check out_not_a_project 1 "not a lowered project" -- "$mcpl" lower --synth "$out/clamp_nbp/synth.yaml" \
   --runtime "$out/clamp_nbp/runtime.yaml" --scene "$ann/clamp_0000000000_poses.yaml" --out "$out/someone_elses"
 exists "$out/someone_elses/notes.txt"
-# Lowering onto an existing project replaces it, and leaves nothing beside it.
-check relower 0 "recorded" -- "$mcpl" lower --synth "$out/clamp_pf/synth.yaml" --runtime "$out/clamp_pf/runtime.yaml" \
-  --scene "$ann/clamp_0000000000_poses.yaml" --out "$out/clamp_pf.prj" --quiet
+# Lowering onto an existing project replaces it, and leaves nothing beside it; without --scene
+# the recording is made on a frame rendered of the object, and simulates as well.
+check relower 0 "recorded: 3 calls .* on 'clamp_rendered'" -- "$mcpl" lower --synth "$out/clamp_pf/synth.yaml" --runtime "$out/clamp_pf/runtime.yaml" \
+  --out "$out/clamp_pf.prj" --quiet
 check relower_csim 0 "tb: PASS" -- "$csim" "$out/clamp_pf.prj"
 if ls -d "$out"/*.old-* >/dev/null 2>&1; then bad "a lowering left the old project beside the new"; else ok "no old project left"; fi
 if ls -d "$out"/*.partial-* >/dev/null 2>&1; then bad "a failed lowering left a partial folder"; else ok "no partial folder left"; fi

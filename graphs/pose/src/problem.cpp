@@ -145,11 +145,21 @@ void check_consistent(const Design& d, const std::string& where) {
 
 }  // namespace
 
-Problem make_problem(const fs::path& synth_file, const fs::path& runtime_file, const fs::path& scene_path, const model::LoadOptions& load) {
+Design read_design(const fs::path& synth_file, const fs::path& runtime_file) {
   Design d;
   d.synth = read_synth(synth_file);
   d.runtime = read_runtime(runtime_file);
   check_consistent(d, runtime_file.string());
+  return d;
+}
+
+fs::path urdf_of(const Design& d, const fs::path& runtime_file) {
+  fs::path urdf = d.runtime.urdf;
+  return urdf.is_relative() ? runtime_file.parent_path() / urdf : urdf;
+}
+
+Problem make_problem(const fs::path& synth_file, const fs::path& runtime_file, const fs::path& scene_path, const model::LoadOptions& load) {
+  const Design d = read_design(synth_file, runtime_file);
   scene::Frame f = scene::read_toolparts(scene_path);
   Problem p = make_problem(d, runtime_file.parent_path(), f, load);
   p.synth_file = synth_file;

@@ -90,6 +90,10 @@ Problem make_problem(const std::filesystem::path& synth_file, const std::filesys
                      const std::filesystem::path& scene, const model::LoadOptions& load = {});
 Problem make_problem(const Design& design, const std::filesystem::path& design_dir, const scene::Frame& frame,
                      const model::LoadOptions& load = {});
+// The design's two files, checked against each other, and its object's URDF (resolved as above),
+// without a frame: for commands that make the frame themselves (`mcpl lower` without --scene).
+Design read_design(const std::filesystem::path& synth_file, const std::filesystem::path& runtime_file);
+std::filesystem::path urdf_of(const Design& d, const std::filesystem::path& runtime_file);
 
 // A stage the design may replicate: its name (as the graph names it), the kind of its cores,
 // the synth.yaml key that sets it for every stage and that key's count, and its count in this
