@@ -112,6 +112,11 @@ void ServiceLog::op(Ticks now, int channel, std::uint8_t kind) noexcept {
     return;
   }
   const Ticks t = clock(now);
+  if (has_pending) {
+    counted.push_back({static_cast<std::uint32_t>(ops.size()), pending});
+    pending = {};
+    has_pending = false;
+  }
   ops.push_back({take_work(acc + stretch(t)), static_cast<std::int32_t>(channel), kind});
   acc = 0;
   mark = t;

@@ -436,7 +436,10 @@ ServiceRecord Engine::make_service(bool completed) const {
   ServiceRecord r;
   r.truncated = service_truncated_.load();
   r.completed = completed;
-  for (const auto& p : graph_.processes_) r.processes.push_back(p->name());
+  for (const auto& p : graph_.processes_) {
+    r.processes.push_back(p->name());
+    r.kinds.push_back(p->kind());
+  }
   for (const auto& c : graph_.channels_) {
     ServiceRecord::ChannelInfo ci;
     ci.name = c->name();
@@ -454,6 +457,10 @@ ServiceRecord Engine::make_service(bool completed) const {
     const auto op_ns = [&](Ticks t) { return l.cpu_clock ? static_cast<std::uint64_t>(t) : ns(t); };
     for (const auto& o : l.ops) ops.push_back({op_ns(o.work), o.channel, static_cast<ServiceRecord::OpKind>(o.kind)});
     r.ops.push_back(std::move(ops));
+    std::vector<ServiceRecord::Counted> counts;
+    counts.reserve(l.counted.size());
+    for (const auto& c : l.counted) counts.push_back({c.op, c.n});
+    r.counts.push_back(std::move(counts));
     r.tail_ns.push_back(l.declared_mode ? l.declared : op_ns(l.acc));
   }
   return r;

@@ -53,6 +53,13 @@ void Process::reset_for_run() {
   for (PortBase* q : outputs_) q->reset_for_run();
 }
 
+void Process::declare_counts(const std::array<std::uint32_t, 4>& n) noexcept {
+  if (ctx_ == nullptr || ctx_->service == nullptr) return;
+  detail::ServiceLog& log = ctx_->service[static_cast<std::size_t>(index_)];
+  for (std::size_t i = 0; i < n.size(); ++i) log.pending[i] += n[i];
+  log.has_pending = true;
+}
+
 Task FnProcess::run() { return body_(); }
 
 }  // namespace mcpl

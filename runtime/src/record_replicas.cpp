@@ -27,6 +27,10 @@ struct StageProcs {
   std::size_t replicas() const { return single >= 0 ? 1 : numbered.size(); }
 };
 
+std::string kind_of(const ServiceRecord& rec, int p) {
+  return p >= 0 && static_cast<std::size_t>(p) < rec.kinds.size() ? rec.kinds[static_cast<std::size_t>(p)] : "";
+}
+
 StageProcs find_stage(const ServiceRecord& rec, const std::string& stage) {
   StageProcs s;
   std::map<std::size_t, int> numbered;
@@ -123,6 +127,7 @@ struct Rebuild {
       if (in_stage[p]) continue;
       proc_of[p] = static_cast<int>(out.processes.size());
       out.processes.push_back(rec.processes[p]);
+      out.kinds.push_back(p < rec.kinds.size() ? rec.kinds[p] : "");
     }
     for (std::size_t c = 0; c < rec.channels.size(); ++c) {
       if (dropped[c]) continue;
@@ -144,8 +149,10 @@ struct Rebuild {
       }
     }
   }
-  int add_process(const std::string& name) {
+  // (Counts, ServiceRecord::counts, do not carry over: price them before rewriting a record.)
+  int add_process(const std::string& name, const std::string& kind) {
     out.processes.push_back(name);
+    out.kinds.push_back(kind);
     out.ops.emplace_back();
     out.tail_ns.push_back(0);
     return static_cast<int>(out.processes.size() - 1);
@@ -224,6 +231,7 @@ ServiceRecord round_robin(const ServiceRecord& rec, const std::string& stage, co
     c_tail = rec.tail_ns[static_cast<std::size_t>(s.collect)];
   }
 
+  const std::string stage_kind = kind_of(rec, s.single >= 0 ? s.single : (s.numbered.empty() ? -1 : s.numbered[0]));
   Rebuild rb(rec, s.all, internal);
   ServiceRecord& out = rb.out;
   const int in_c = rb.chan_of[static_cast<std::size_t>(cin)], out_c = rb.chan_of[static_cast<std::size_t>(cout)];
@@ -233,7 +241,7 @@ ServiceRecord round_robin(const ServiceRecord& rec, const std::string& stage, co
   const std::string downstream = after_arrow(rec.channels[static_cast<std::size_t>(cout)].name);
   auto op = [](std::uint64_t w, int c, Kind kind) { return Op{w, c, kind}; };
   if (to == 1) {
-    const int p = rb.add_process(stage);
+    const int p = rb.add_process(stage, stage_kind);
     auto& ops = out.ops[static_cast<std::size_t>(p)];
     for (std::size_t i = 0; i < n; ++i) {
       ops.push_back(op(rr[i], in_c, Kind::read));
@@ -248,10 +256,10 @@ ServiceRecord round_robin(const ServiceRecord& rec, const std::string& stage, co
     cout_info().name = cout_info().out_port + " -> " + downstream;
     return out;
   }
-  const int dist = rb.add_process(stage + "/distribute");
+  const int dist = rb.add_process(stage + "/distribute", "distribute");
   std::vector<int> rep(to);
-  for (std::size_t j = 0; j < to; ++j) rep[j] = rb.add_process(stage + "/" + std::to_string(j));
-  const int coll = rb.add_process(stage + "/collect");
+  for (std::size_t j = 0; j < to; ++j) rep[j] = rb.add_process(stage + "/" + std::to_string(j), stage_kind);
+  const int coll = rb.add_process(stage + "/collect", "collect");
   std::vector<int> d2r(to), r2c(to);
   for (std::size_t j = 0; j < to; ++j) {
     const std::string r = stage + "/" + std::to_string(j);
@@ -336,7 +344,8 @@ ServiceRecord split(const ServiceRecord& rec, const std::string& stage, const St
   const std::string feed_port = strip_digits(rec.channels[static_cast<std::size_t>(in[0])].out_port);
   const std::string drain_port = strip_digits(after_arrow(rec.channels[static_cast<std::size_t>(outc[0])].name));
   std::vector<int> nin(to), nout(to), ncore(to);
-  for (std::size_t c = 0; c < to; ++c) ncore[c] = rb.add_process(stage + "/" + std::to_string(c));
+  const std::string core_kind = kind_of(rec, cores.empty() ? -1 : cores[0]);
+  for (std::size_t c = 0; c < to; ++c) ncore[c] = rb.add_process(stage + "/" + std::to_string(c), core_kind);
   for (std::size_t c = 0; c < to; ++c) {
     const std::string core = stage + "/" + std::to_string(c);
     nin[c] = rb.add_channel(feed_port + std::to_string(c), core + ".in", f, ncore[c], depth);

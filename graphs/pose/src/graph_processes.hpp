@@ -181,6 +181,7 @@ struct PairwiseCoreKernel {
       pairs += static_cast<std::size_t>(part.end - part.begin);
     }
     at.declare(pairwise_work(pairs));
+    at.count(static_cast<std::uint32_t>(pairs));  // psi evaluations, for the FPGA's cycle model
     return t;
   }
 };

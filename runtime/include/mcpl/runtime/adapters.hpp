@@ -28,12 +28,26 @@ namespace mcpl {
 
 // What a kernel call sees of its process: the token's index in the stage's input stream (its
 // position before a replicate() split it) and where to declare the firing's work, for the
-// service record's declared clock.
+// service record's declared clock, and the counts of what it did (for models of other hardware).
 struct Firing {
   std::uint64_t index = 0;
   std::chrono::nanoseconds work{0};
+  std::array<std::uint32_t, 4> counts{};  // Process::declare_counts
+  bool counted = false;
   void declare(std::chrono::nanoseconds d) noexcept { work += d; }
+  void count(std::uint32_t a, std::uint32_t b = 0, std::uint32_t c = 0, std::uint32_t d = 0) noexcept {
+    counts = {a, b, c, d};
+    counted = true;
+  }
 };
+
+namespace detail {
+// What every adapter does after its kernel call.
+inline void finish_firing(Process& p, const Firing& at) {
+  p.declare_work(at.work);
+  if (at.counted) p.declare_counts(at.counts);
+}
+}  // namespace detail
 
 template <class I, class O, class F>
 class Map final : public Process {
@@ -49,7 +63,7 @@ class Map final : public Process {
     while (auto v = co_await in.read()) {
       Firing at{in.index()};
       O o = f_(std::move(*v), at);  // named: GCC 12 mishandles non-trivial temporaries in co_await
-      declare_work(at.work);
+      detail::finish_firing(*this, at);
       co_await out.write(std::move(o));
     }
   }
@@ -105,7 +119,7 @@ class Zip final : public Process {
         }
       Firing at{index};
       O o = std::apply([&](auto&&... x) { return f_(std::move(x)..., at); }, std::move(v));
-      declare_work(at.work);
+      detail::finish_firing(*this, at);
       co_await out.write(std::move(o));
     }
   }
@@ -144,7 +158,7 @@ class Gather final : public Process {
       }
       Firing at{ins[0]->index()};
       O o = f_(v, at);
-      declare_work(at.work);
+      detail::finish_firing(*this, at);
       co_await out.write(std::move(o));
     }
   }

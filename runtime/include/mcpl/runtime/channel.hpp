@@ -22,6 +22,7 @@
 // one byte whether or not anything is recorded, and a recorded operation takes the out-of-line
 // path of the wake: off, the recording adds no instruction to the hot path and no field to the
 // channel or the process (the logs hang off the run's context).
+#include <array>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -81,8 +82,16 @@ struct ServiceOpRaw {
   std::int32_t channel;
   std::uint8_t kind;  // 0 read, 1 write, 2 read of end-of-stream
 };
+// A firing's counts (Process::declare_counts) attached to the operation that follows them.
+struct CountedOpRaw {
+  std::uint32_t op;  // index into ops
+  std::array<std::uint32_t, 4> n;
+};
 struct alignas(64) ServiceLog {
   std::vector<ServiceOpRaw> ops;
+  std::vector<CountedOpRaw> counted;
+  std::array<std::uint32_t, 4> pending{};  // declared since the last operation
+  bool has_pending = false;
   // Both in ticks, or both in thread CPU nanoseconds (cpu_clock).
   Ticks mark = 0;  // start of the current stretch of work
   Ticks acc = 0;   // work since the last operation in earlier slices

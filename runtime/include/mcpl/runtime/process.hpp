@@ -14,6 +14,7 @@
 // `read()` yields std::nullopt once the stream is closed and drained. The body never sees the
 // scheduler: a blocking read or write suspends the coroutine and the executor resumes it when
 // the channel changes state.
+#include <array>
 #include <chrono>
 #include <coroutine>
 #include <cstdint>
@@ -151,6 +152,12 @@ class Process {
   // clock measures the machine too. Does not take time or change the schedule; one test when
   // the run records nothing.
   void declare_work(std::chrono::nanoseconds d) noexcept;
+  // Up to four counts of what the firing did (a raster core: vertices posed, triangles set up,
+  // triangles rasterised, fragments shaded), added up until the next channel operation and
+  // recorded with it (ServiceRecord::counts), for models that price work on another machine
+  // (hw/model: the FPGA's cycles). Their meaning is the process kind's; recorded on any
+  // service clock, ignored when the run records nothing.
+  void declare_counts(const std::array<std::uint32_t, 4>& n) noexcept;
 
   // Used by the awaiters of the ports.
   void suspend_on(std::coroutine_handle<> h, ChannelBase* ch, WaitKind kind) noexcept {

@@ -1,6 +1,7 @@
 #pragma once
 // What a run measured. Always collected (the counters cost one clock read per channel
 // operation); the trace (slices and occupancy samples over time) only when asked for.
+#include <array>
 #include <cstdint>
 #include <iosfwd>
 #include <string>
@@ -107,9 +108,16 @@ struct ServiceRecord {
     std::size_t depth = 0;       // as built
     std::size_t high_water = 0;  // largest occupancy seen in the recorded run
   };
+  // Process::declare_counts: what a firing did, attached to the operation after it.
+  struct Counted {
+    std::uint32_t op = 0;  // index into the process's ops
+    std::array<std::uint32_t, 4> n{};
+  };
   std::vector<std::string> processes;
+  std::vector<std::string> kinds;  // per process, Process::kind()
   std::vector<ChannelInfo> channels;
   std::vector<std::vector<Op>> ops;       // per process, in order
+  std::vector<std::vector<Counted>> counts;  // per process, by op (empty when it declared none)
   std::vector<std::uint64_t> tail_ns;     // per process: work after its last operation
   bool truncated = false;  // the op cap was reached: the record is a prefix, not replayable
   bool completed = true;   // the recorded run completed (did not deadlock)

@@ -80,6 +80,10 @@ struct RasterCoreKernel {
   UnaryToken operator()(const ParticleToken& p, Firing& at) {
     UnaryToken t = evaluate_unary(*setup, p, mem);
     at.declare(raster_work(setup->vertices.size(), t.counts));
+    // For the FPGA's cycle model (hw/model): vertices posed, triangles set up, triangles
+    // rasterised, fragments shaded.
+    at.count(static_cast<std::uint32_t>(setup->vertices.size()), static_cast<std::uint32_t>(setup->triangles.size()), t.counts.triangles,
+             t.counts.fragments);
     return t;
   }
   std::shared_ptr<const UnarySetup> setup;
