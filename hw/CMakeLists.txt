@@ -17,3 +17,11 @@ add_library(mcpl_hw_lower STATIC lower/src/dataflow.cpp)
 add_library(mcpl::hw_lower ALIAS mcpl_hw_lower)
 target_include_directories(mcpl_hw_lower PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lower/include)
 mcpl_warnings(mcpl_hw_lower)
+
+# The hardware model: the device, the replay of a CPU run's record in the FPGA's cycles
+# (docs/hardware-model.md).
+add_library(mcpl_hw_model STATIC model/src/device.cpp model/src/timing.cpp)
+add_library(mcpl::hw_model ALIAS mcpl_hw_model)
+target_include_directories(mcpl_hw_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/model/include)
+target_link_libraries(mcpl_hw_model PUBLIC mcpl::runtime)
+mcpl_warnings(mcpl_hw_model)

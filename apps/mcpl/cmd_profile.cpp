@@ -10,13 +10,14 @@
 #include "mcpl/design_args.hpp"
 #include "mcpl/output.hpp"
 #include "mcpl/pose/estimator.hpp"
+#include "mcpl/pose/hw_model.hpp"
 #include "mcpl/pose/problem.hpp"
 
 namespace mcpl::cli {
 
 namespace {
 struct ProfileCli : DesignArgs {
-  std::string out;
+  std::string out, model;
   bool full = false;
   std::size_t trace_cap = RunOptions{}.trace_event_cap;
 };
@@ -48,6 +49,15 @@ int run_profile(const ProfileCli& c) {
   text << "design: " << algo << " on '" << p.frame.id << "' (" << p.model.name() << "), " << p.particles() << " particles, "
        << p.iterations() << " iterations; " << c.synth << ", " << c.runtime << "\n";
   text << "time per iteration (median): " << pose::median(r.iteration_ms) << " ms\n\n" << rep.to_text();
+  if (c.model == "fpga") {
+    // The same design as the lowered accelerator would run it: a second, recorded run priced in
+    // the FPGA's cycles (docs/hardware-model.md).
+    if (!c.quiet) std::cerr << "mcpl: predicting the FPGA's time (a recorded run on the sequential executor)\n";
+    const pose::HardwareTiming hwt = pose::predict_hardware(p);
+    text << "\n" << hwt.to_text();
+    const auto stages = hwt.critical_stages();
+    if (!stages.empty()) text << "bottleneck on the FPGA: " << stages.front().first << "; on the CPU: see above\n";
+  }
 
   const fs::path dir(c.out);
   write_file((dir / "report.txt").string(), text.str());
@@ -80,6 +90,8 @@ void add_profile(CLI::App& app, Command& selected) {
   s->add_option("--out", c->out, "Folder for the files")->required();
   s->add_flag("--full", c->full, "graph.dot/svg with every process and channel (default: a box per message stream, a node per replicated stage)");
   s->add_option("--trace-cap", c->trace_cap, "Most events the trace records")->check(CLI::PositiveNumber);
+  s->add_option("--model", c->model, "Also predict the design on the FPGA (fpga: the lowered design's cycles at 200 MHz; docs/hardware-model.md)")
+      ->check(CLI::IsMember({"fpga"}));
   s->callback([c, &selected] { selected = [c] { return run_profile(*c); }; });
 }
 

@@ -48,6 +48,9 @@ ReplayResult replay(const ServiceRecord& rec, const std::vector<std::size_t>& de
 
   ReplayResult r;
   r.high_water.assign(nc, 0);
+  r.full_ns.assign(nc, 0);
+  r.empty_ns.assign(nc, 0);
+  std::vector<std::uint64_t> blocked_since(np, 0);
   std::priority_queue<Event, std::vector<Event>, std::greater<>> q;
   std::uint64_t seq = 0;
   // Schedules p's next step: the work before its next operation (or its tail), from time t.
@@ -76,6 +79,11 @@ ReplayResult replay(const ServiceRecord& rec, const std::vector<std::size_t>& de
   // process whose operation `by_op` woke it.
   auto wake = [&](int& slot, std::uint64_t t, int by, std::size_t by_op) {
     if (slot < 0) return;
+    const auto w = static_cast<std::size_t>(slot);
+    if (waits_on[w] >= 0) {  // the blocked stretch, on the channel it waited on
+      const auto c = static_cast<std::size_t>(waits_on[w]);
+      (rec.ops[w][next[w]].kind == Kind::write ? r.full_ns : r.empty_ns)[c] += t - blocked_since[w];
+    }
     q.push({t, seq++, slot});
     waits_on[static_cast<std::size_t>(slot)] = -1;
     woken_by[static_cast<std::size_t>(slot)] = {by, static_cast<std::uint32_t>(by_op)};
@@ -136,11 +144,15 @@ ReplayResult replay(const ServiceRecord& rec, const std::vector<std::size_t>& de
       schedule_next(e.process, now);
     } else {
       waits_on[p] = op.channel;
+      blocked_since[p] = now;
     }
   }
   if (live > 0) {
     r.deadlocked = true;
     r.makespan_ns = now;
+    for (std::size_t p = 0; p < np; ++p)
+      if (!done[p] && waits_on[p] >= 0)
+        (rec.ops[p][next[p]].kind == Kind::write ? r.full_ns : r.empty_ns)[static_cast<std::size_t>(waits_on[p])] += now - blocked_since[p];
     std::ostringstream m;
     m << "replay deadlocks: " << live << " process" << (live == 1 ? "" : "es") << " cannot go on\n";
     for (std::size_t p = 0; p < np; ++p) {

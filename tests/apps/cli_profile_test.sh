@@ -25,6 +25,12 @@ if command -v python3 >/dev/null; then
 fi
 check profile_sequential 0 "BOTTLENECK" -- "$mcpl" profile --synth "$out/d/synth.yaml" --runtime "$out/d/runtime.yaml" --scene "$scene" \
   --out "$out/ps" --executor sequential --quiet
+# The FPGA's prediction beside the CPU's profile: a time per iteration, the bottleneck, in the report too.
+check profile_fpga 0 "predicted on the FPGA at 200.* ms per iteration" -- "$mcpl" profile --synth "$out/d/synth.yaml" --runtime "$out/d/runtime.yaml" \
+  --scene "$scene" --out "$out/pf" --model fpga --quiet
+check profile_fpga_bottleneck 0 "bottleneck on the FPGA: .*_unary" -- cat "$out/pf/report.txt"
+check profile_bad_model 2 "model" -- "$mcpl" profile --synth "$out/d/synth.yaml" --runtime "$out/d/runtime.yaml" --scene "$scene" \
+  --out "$out/pf2" --model gpu
 
 # Bad input: one clear message, exit 1 (2 for a command line not understood).
 check profile_missing_scene 1 "no such|cannot|not found|missing" -- "$mcpl" profile --synth "$out/d/synth.yaml" \

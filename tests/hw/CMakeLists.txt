@@ -57,3 +57,8 @@ endif()
 # The canonical form's rules on regions that break them one at a time.
 mcpl_test(hw_dataflow_rules_tests dataflow_rules_test.cpp)
 target_link_libraries(hw_dataflow_rules_tests PRIVATE mcpl::hw_lower)
+
+# The hardware model: hand-worked cases, the device, and the pose graph's prediction.
+mcpl_test(hw_model_tests hardware_model_test.cpp)
+target_link_libraries(hw_model_tests PRIVATE mcpl::hw_model mcpl::pose)
+target_compile_definitions(hw_model_tests PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -45,6 +45,9 @@ struct ReplayResult {
   // it). The entries add up to makespan_ns. Speeding up a process shortens the run by at most
   // its entry; one with none on the path cannot shorten it at all.
   std::vector<std::uint64_t> critical_ns;
+  // Per channel: time its producer spent blocked on it full, its consumer blocked on it empty
+  // (in the record's unit; until the end for a process still blocked at a deadlock).
+  std::vector<std::uint64_t> full_ns, empty_ns;
 };
 
 // depths: one per channel of the record (kUnboundedDepth for no bound). Throws

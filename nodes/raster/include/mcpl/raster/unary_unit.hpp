@@ -80,10 +80,11 @@ struct RasterCoreKernel {
   UnaryToken operator()(const ParticleToken& p, Firing& at) {
     UnaryToken t = evaluate_unary(*setup, p, mem);
     at.declare(raster_work(setup->vertices.size(), t.counts));
-    // For the FPGA's cycle model (hw/model): vertices posed, triangles set up, triangles
-    // rasterised, fragments shaded.
-    at.count(static_cast<std::uint32_t>(setup->vertices.size()), static_cast<std::uint32_t>(setup->triangles.size()), t.counts.triangles,
-             t.counts.fragments);
+    // For the FPGA's cycle model (graphs/pose hw_pricing): vertices posed, triangles set up (all
+    // of them: each is culled or rasterised), fragments shaded, and the cells of the W x W
+    // window memory the core clears and counts.
+    at.count(static_cast<std::uint32_t>(setup->vertices.size()), static_cast<std::uint32_t>(setup->triangles.size()), t.counts.fragments,
+             static_cast<std::uint32_t>(setup->window * setup->window));
     return t;
   }
   std::shared_ptr<const UnarySetup> setup;

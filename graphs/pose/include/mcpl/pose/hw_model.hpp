@@ -1,0 +1,68 @@
+#pragma once
+// The pose graph on the FPGA before synthesis (docs/hardware-model.md): a CPU run of the graph
+// records every process's channel operations and what its firings did; each operation is priced
+// in the lowered design's cycles (the kernels' pipelines: a raster core poses a vertex, sets up a
+// triangle, shades a fragment, clears and counts a window cell per cycle; a pairwise core takes
+// a pair per cycle; every other stream operation is one token per cycle); the priced record is
+// replayed through synth.yaml's FIFO depths, every process its own circuit.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mcpl/hw/device.hpp"
+#include "mcpl/hw/timing.hpp"
+#include "mcpl/pose/problem.hpp"
+
+namespace mcpl::pose {
+
+// The cycle prices. Initiation intervals of one are what `#pragma HLS PIPELINE II=1` gives each
+// loop of the kernels (region.hpp); the per-firing latencies are the pipelines' depths. Where a
+// price is fitted to the paper's measured times, docs/hardware-model.md says so and how.
+struct CycleModel {
+  // Raster core, per particle: latency + vertices + triangles + fragments + window cells.
+  double raster_latency = 100;       // the pose transform's and the rasteriser's pipeline depth
+  double per_vertex = 1;             // II=1: one vertex posed per cycle
+  double per_triangle = 1;           // II=1: one triangle set up (or culled) per cycle
+  double per_fragment = 1;           // II=1: one fragment shaded and compared per cycle
+  double per_window_cell = 1;        // II=1: the W x W memory cleared, then counted, one cell per cycle
+  double window_passes = 2;          // clear and count: two passes over the window
+  // Pairwise core, per job: latency + pairs.
+  double pairwise_latency = 60;      // the dual-quaternion product and the distance's depth
+  double per_pair = 1;               // II=1: one psi per cycle
+  // Every other stream operation (samplers, fetch, merger, adder tree, distribute, collect): II=1.
+  double per_token = 1;
+  // A whole particle set or message moved between a process and the iteration memory: M slots,
+  // one per cycle; the resampler adds its cumulative sum and its draws (2 M) per node.
+  double per_set_slot = 1;
+  double resample_passes = 2;
+  // Per call of the region (one iteration): its start and the host's swap of the memories.
+  double startup = 2000;
+};
+
+struct HardwareTiming {
+  hw::TimingPrediction timing;
+  std::vector<std::string> processes;  // per entry of timing.critical_cycles
+  std::vector<std::string> kinds;
+  double clock_mhz = 200;
+  int iterations = 0;
+  // The stages on the critical path, largest first: (stage, cycles), replicas summed as their
+  // stage (".../belief_unary/3" counts for ".../belief_unary").
+  std::vector<std::pair<std::string, std::uint64_t>> critical_stages() const;
+  std::string to_text(std::size_t top = 6) const;
+};
+
+// The pricing rules (hw_pricing.cpp) for a record whose processes have `kinds` and whose
+// channels carry whole sets where `set_channel` says so, at M particles.
+hw::PriceFn pose_pricer(const std::vector<std::string>& kinds, const std::vector<char>& set_channel, double particles, const CycleModel& m);
+
+// Prices the service record of a run of build_graph(p) (RunOptions::record_service) and replays
+// it at synth.yaml's depths (the record's, as built) on `device`'s clock.
+ServiceRecord price_record(const Problem& p, const ServiceRecord& cpu, const CycleModel& m = {});
+HardwareTiming predict_hardware(const Problem& p, const ServiceRecord& cpu, const CycleModel& m = {}, const hw::Device& device = hw::xczu9eg());
+
+// Runs the graph once on the sequential executor recording its service (the declared clock: the
+// run's own speed does not matter) and predicts it. Throws DeadlockError if the CPU graph itself
+// deadlocks at synth.yaml's depths.
+HardwareTiming predict_hardware(const Problem& p, const CycleModel& m = {}, const hw::Device& device = hw::xczu9eg());
+
+}  // namespace mcpl::pose
