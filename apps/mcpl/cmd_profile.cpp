@@ -54,7 +54,7 @@ int run_profile(const ProfileCli& c) {
     // the FPGA's cycles (docs/hardware-model.md).
     if (!c.quiet) std::cerr << "mcpl: predicting the FPGA's time (a recorded run on the sequential executor)\n";
     const pose::HardwareTiming hwt = pose::predict_hardware(p);
-    text << "\n" << hwt.to_text();
+    text << "\n" << hwt.to_text() << pose::predict_resources(p).to_text();
     const auto stages = hwt.critical_stages();
     if (!stages.empty()) text << "bottleneck on the FPGA: " << stages.front().first << "; on the CPU: see above\n";
   }

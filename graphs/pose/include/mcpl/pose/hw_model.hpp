@@ -6,6 +6,7 @@
 // a pair per cycle; every other stream operation is one token per cycle); the priced record is
 // replayed through synth.yaml's FIFO depths, every process its own circuit.
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -64,5 +65,16 @@ HardwareTiming predict_hardware(const Problem& p, const ServiceRecord& cpu, cons
 // run's own speed does not matter) and predicts it. Throws DeadlockError if the CPU graph itself
 // deadlocks at synth.yaml's depths.
 HardwareTiming predict_hardware(const Problem& p, const CycleModel& m = {}, const hw::Device& device = hw::xczu9eg());
+
+// The lowered design's resources (hw_resources.cpp): per process kind and in all, and what
+// overflows the device.
+struct DesignResources {
+  hw::Device device;
+  hw::Resources total;
+  std::map<std::string, hw::Resources> by_kind;  // and "streams", the FIFOs
+  std::vector<hw::Overflow> overflows;          // empty: it fits
+  std::string to_text() const;
+};
+DesignResources predict_resources(const Problem& p, const hw::Device& device = hw::xczu9eg());
 
 }  // namespace mcpl::pose
