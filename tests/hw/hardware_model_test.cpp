@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "mcpl/hw/device.hpp"
+#include "mcpl/hw/operators.hpp"
 #include "mcpl/hw/timing.hpp"
 #include "mcpl/pose/config.hpp"
 #include "mcpl/pose/estimator.hpp"
@@ -158,12 +159,29 @@ TEST(Device, TheXczu9egAndWhatOverflowsIt) {
   EXPECT_EQ(o[0].message(), "BRAM18: 2100 used, 1824 available (276 over, 115 %)");
 }
 
+TEST(Operators, MultipliersMemoriesAndFifosByHand) {
+  EXPECT_EQ(hw::multiply(16, 16).dsp, 1);  // fits 27 x 18
+  EXPECT_EQ(hw::multiply(27, 18).dsp, 1);
+  EXPECT_EQ(hw::multiply(18, 27).dsp, 1);  // the wider operand goes on the 27-bit port
+  EXPECT_EQ(hw::multiply(28, 16).dsp, 2);
+  EXPECT_EQ(hw::multiply(48, 48).dsp, 6);  // ceil(48/27) x ceil(48/18)
+  EXPECT_EQ(hw::bram18(1024, 18), 1);
+  EXPECT_EQ(hw::bram18(1025, 18), 2);
+  EXPECT_EQ(hw::bram18(512, 36), 1);
+  EXPECT_EQ(hw::bram18(150 * 150, 12), 18);  // the paper's 150 x 150 window at 12-bit depth: 4K x 4, three wide, six deep
+  EXPECT_EQ(hw::bram18(0, 12), 0);
+  EXPECT_EQ(hw::fifo(2, 160).bram18, 0);  // shallow: shift registers
+  EXPECT_EQ(hw::fifo(1024, 160).bram18, hw::bram18(1024, 160));
+}
+
 namespace fs = std::filesystem;
 const fs::path kSource = MCPL_SOURCE_DIR;
 
-pose::Problem clamp(int raster_cores, int pairwise_cores) {
+pose::Problem clamp(int raster_cores, int pairwise_cores, int raster_memory = 0, pose::Algorithm a = pose::Algorithm::nbp) {
   const fs::path urdf = kSource / "data/objects/clamp/clamp.urdf";
   pose::ConfigureOptions o;
+  o.algorithm = a;
+  o.raster_memory = raster_memory;
   o.particles = 16;
   o.iterations = 2;
   o.raster_cores = raster_cores;
@@ -197,6 +215,20 @@ TEST(HardwareModel, ThePoseGraphsPredictionIsDeterministicAndRasterBound) {
   EXPECT_TRUE(stages.front().first.find("_unary") != std::string::npos) << stages.front().first;
   const pose::HardwareTiming more = pose::predict_hardware(clamp(4, 1));
   EXPECT_LT(more.timing.cycles, a.timing.cycles);
+}
+
+// The window memory sets the raster cores' BRAM: a rigid filter of the clamp with 16 cores fits
+// with a 100 x 100 window and overflows BRAM18 with a 400 x 400 one, by what the cores add.
+TEST(HardwareModel, ALargeWindowOverflowsBramAndTheReportNamesIt) {
+  const pose::DesignResources small = pose::predict_resources(clamp(16, 0, 100, pose::Algorithm::rigid_pf));
+  EXPECT_TRUE(small.overflows.empty()) << small.to_text();
+  const pose::DesignResources big = pose::predict_resources(clamp(16, 0, 400, pose::Algorithm::rigid_pf));
+  ASSERT_FALSE(big.overflows.empty()) << big.to_text();
+  EXPECT_EQ(big.overflows[0].resource, "BRAM18");
+  // Each core's window grows from bram18(100^2, 12) to bram18(400^2, 12) BRAM18.
+  EXPECT_DOUBLE_EQ(big.by_kind.at("raster_core").bram18 - small.by_kind.at("raster_core").bram18, 16 * (hw::bram18(160000, 12) - hw::bram18(10000, 12)));
+  EXPECT_NE(big.to_text().find("DOES NOT FIT"), std::string::npos);
+  EXPECT_NE(big.to_text().find("BRAM18: "), std::string::npos);
 }
 
 }  // namespace
