@@ -53,10 +53,14 @@ int run_profile(const ProfileCli& c) {
     // The same design as the lowered accelerator would run it: a second, recorded run priced in
     // the FPGA's cycles (docs/hardware-model.md).
     if (!c.quiet) std::cerr << "mcpl: predicting the FPGA's time (a recorded run on the sequential executor)\n";
-    const pose::HardwareTiming hwt = pose::predict_hardware(p);
-    text << "\n" << hwt.to_text() << pose::predict_resources(p).to_text();
-    const auto stages = hwt.critical_stages();
-    if (!stages.empty()) text << "bottleneck on the FPGA: " << stages.front().first << "; on the CPU: see above\n";
+    // Both mappings of the streams to hardware, from one recorded run.
+    const ServiceRecord rec = pose::record_for_hardware(p);
+    for (pose::Architecture a : {pose::Architecture::per_stream, pose::Architecture::shared}) {
+      const pose::HardwareTiming hwt = pose::predict_hardware(p, rec, {}, hw::xczu9eg(), a);
+      text << "\n" << hwt.to_text() << pose::predict_resources(p, hw::xczu9eg(), a).to_text();
+      const auto stages = hwt.critical_stages();
+      if (!stages.empty()) text << "bottleneck on the FPGA (" << pose::to_string(a) << "): " << stages.front().first << "\n";
+    }
   }
 
   const fs::path dir(c.out);
@@ -90,7 +94,7 @@ void add_profile(CLI::App& app, Command& selected) {
   s->add_option("--out", c->out, "Folder for the files")->required();
   s->add_flag("--full", c->full, "graph.dot/svg with every process and channel (default: a box per message stream, a node per replicated stage)");
   s->add_option("--trace-cap", c->trace_cap, "Most events the trace records")->check(CLI::PositiveNumber);
-  s->add_option("--model", c->model, "Also predict the design on the FPGA (fpga: the lowered design's cycles at 200 MHz; docs/hardware-model.md)")
+  s->add_option("--model", c->model, "Also predict the design on the FPGA (fpga: its cycles at 200 MHz and its resources, each stream its own datapath as mcpl lower writes it, and one datapath shared by the streams as the first paper's; docs/hardware-model.md)")
       ->check(CLI::IsMember({"fpga"}));
   s->callback([c, &selected] { selected = [c] { return run_profile(*c); }; });
 }

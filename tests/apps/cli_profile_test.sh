@@ -28,7 +28,8 @@ check profile_sequential 0 "BOTTLENECK" -- "$mcpl" profile --synth "$out/d/synth
 # The FPGA's prediction beside the CPU's profile: a time per iteration, the bottleneck, in the report too.
 check profile_fpga 0 "predicted on the FPGA at 200.* ms per iteration" -- "$mcpl" profile --synth "$out/d/synth.yaml" --runtime "$out/d/runtime.yaml" \
   --scene "$scene" --out "$out/pf" --model fpga --quiet
-check profile_fpga_bottleneck 0 "bottleneck on the FPGA: .*_unary" -- cat "$out/pf/report.txt"
+check profile_fpga_bottleneck 0 "bottleneck on the FPGA \(per-stream\): .*_unary" -- cat "$out/pf/report.txt"
+check profile_fpga_shared 0 "predicted on the FPGA \(shared datapath\)" -- cat "$out/pf/report.txt"
 check profile_bad_model 2 "model" -- "$mcpl" profile --synth "$out/d/synth.yaml" --runtime "$out/d/runtime.yaml" --scene "$scene" \
   --out "$out/pf2" --model gpu
 

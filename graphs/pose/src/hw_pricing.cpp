@@ -98,12 +98,70 @@ ServiceRecord price_record(const Problem& p, const ServiceRecord& cpu, const Cyc
   return hw::priced_in_cycles(cpu, pose_pricer(cpu.kinds, set_channels(p, cpu), p.particles(), m));
 }
 
-HardwareTiming predict_hardware(const Problem& p, const ServiceRecord& cpu, const CycleModel& m, const hw::Device& device) {
+std::string to_string(Architecture a) { return a == Architecture::shared ? "shared" : "per-stream"; }
+
+namespace {
+
+// The shared datapath: each stream's processes replayed alone (the datapath takes the streams
+// in turn), then every node's resampler; the times add up.
+hw::TimingPrediction predict_shared(const Problem& p, const ServiceRecord& priced, double clock_mhz, std::uint64_t startup) {
+  const std::size_t np = priced.processes.size();
+  hw::TimingPrediction t;
+  t.critical_cycles.assign(np, 0);
+  for (const auto& c : priced.channels) t.channels.push_back({c.name, 0, 0, c.depth, 0});
+  std::uint64_t total = 0;
+  for (const Stream& s : p.streams) {
+    const std::string prefix = s.name + "/";
+    std::vector<char> keep(np, 0);
+    std::vector<std::size_t> back;  // sub-record process -> record process
+    for (std::size_t q = 0; q < np; ++q)
+      if (priced.processes[q].rfind(prefix, 0) == 0 && priced.kinds[q] != "resampler" && priced.kinds[q] != "estimates") {
+        keep[q] = 1;
+        back.push_back(q);
+      }
+    const ServiceRecord sub = hw::sub_record(priced, keep);
+    std::vector<std::size_t> depths;
+    for (const auto& c : sub.channels) depths.push_back(c.depth);
+    const ReplayResult rr = replay(sub, depths, /*critical_path=*/true);
+    if (rr.deadlocked) {
+      t.deadlocked = true;
+      t.deadlock += "stream " + s.name + ": " + rr.message;
+      continue;
+    }
+    total += rr.makespan_ns;
+    for (std::size_t k = 0; k < back.size(); ++k) t.critical_cycles[back[k]] += rr.critical_ns[k];
+    for (std::size_t c = 0; c < sub.channels.size(); ++c)
+      for (auto& whole : t.channels)
+        if (whole.name == sub.channels[c].name) {
+          whole.full_cycles += rr.full_ns[c];
+          whole.empty_cycles += rr.empty_ns[c];
+          whole.high_water = std::max(whole.high_water, rr.high_water[c]);
+        }
+  }
+  for (std::size_t q = 0; q < np; ++q)
+    if (priced.kinds[q] == "resampler") {
+      const std::uint64_t w = hw::total_work(priced, q);
+      total += w;
+      t.critical_cycles[q] += w;
+    }
+  t.cycles = total + startup * static_cast<std::uint64_t>(p.iterations());
+  t.ms_per_iteration = static_cast<double>(t.cycles) / p.iterations() / (clock_mhz * 1e3);
+  return t;
+}
+
+}  // namespace
+
+HardwareTiming predict_hardware(const Problem& p, const ServiceRecord& cpu, const CycleModel& m, const hw::Device& device, Architecture a) {
   const ServiceRecord priced = price_record(p, cpu, m);
-  std::vector<std::size_t> depths;
-  for (const auto& c : priced.channels) depths.push_back(c.depth);
   HardwareTiming h;
-  h.timing = hw::predict_timing(priced, depths, p.iterations(), device.clock_mhz, cycles(m.startup));
+  h.architecture = a;
+  if (a == Architecture::shared) {
+    h.timing = predict_shared(p, priced, device.clock_mhz, cycles(m.startup));
+  } else {
+    std::vector<std::size_t> depths;
+    for (const auto& c : priced.channels) depths.push_back(c.depth);
+    h.timing = hw::predict_timing(priced, depths, p.iterations(), device.clock_mhz, cycles(m.startup));
+  }
   h.processes = priced.processes;
   h.kinds = priced.kinds;
   h.clock_mhz = device.clock_mhz;
@@ -111,7 +169,7 @@ HardwareTiming predict_hardware(const Problem& p, const ServiceRecord& cpu, cons
   return h;
 }
 
-HardwareTiming predict_hardware(const Problem& p, const CycleModel& m, const hw::Device& device) {
+ServiceRecord record_for_hardware(const Problem& p) {
   EstimateResult r;
   Graph g = build_graph(p, r, {});
   RunOptions o;
@@ -122,7 +180,11 @@ HardwareTiming predict_hardware(const Problem& p, const CycleModel& m, const hw:
   RunResult run_result = run(g, o);
   if (!run_result.ok()) throw DeadlockError(*run_result.deadlock);
   if (!run_result.service) throw std::logic_error("hardware model: the run recorded no service");
-  return predict_hardware(p, *run_result.service, m, device);
+  return std::move(*run_result.service);
+}
+
+HardwareTiming predict_hardware(const Problem& p, const CycleModel& m, const hw::Device& device, Architecture a) {
+  return predict_hardware(p, record_for_hardware(p), m, device, a);
 }
 
 std::vector<std::pair<std::string, std::uint64_t>> HardwareTiming::critical_stages() const {
@@ -149,10 +211,10 @@ std::string HardwareTiming::to_text(std::size_t top) const {
   os.setf(std::ios::fixed);
   os.precision(3);
   if (timing.deadlocked) {
-    os << "predicted on the FPGA: DEADLOCK at synth.yaml's depths (the hardware would hang where co-simulation does)\n" << timing.deadlock;
+    os << "predicted on the FPGA (" << to_string(architecture) << " datapath): DEADLOCK at synth.yaml's depths (the hardware would hang where co-simulation does)\n" << timing.deadlock;
     return os.str();
   }
-  os << "predicted on the FPGA at " << clock_mhz << " MHz: " << timing.ms_per_iteration << " ms per iteration (" << timing.cycles << " cycles for "
+  os << "predicted on the FPGA (" << to_string(architecture) << " datapath) at " << clock_mhz << " MHz: " << timing.ms_per_iteration << " ms per iteration (" << timing.cycles << " cycles for "
      << iterations << " iterations)\n";
   std::uint64_t total = 0;
   for (auto c : timing.critical_cycles) total += c;

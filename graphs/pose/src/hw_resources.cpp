@@ -88,7 +88,7 @@ int particle_bits(const Widths& w) { return 8 * w.pose; }
 
 }  // namespace
 
-DesignResources predict_resources(const Problem& p, const hw::Device& device) {
+DesignResources predict_resources(const Problem& p, const hw::Device& device, Architecture arch) {
   const auto f = design_formats(p);
   const Widths w{width_of(f, "pose"), width_of(f, "coord"), width_of(f, "depth"), width_of(f, "screen"), width_of(f, "weight"), is_float(f, "weight")};
   const long M = p.particles();
@@ -106,11 +106,20 @@ DesignResources predict_resources(const Problem& p, const hw::Device& device) {
     const bool numbered = !last.empty() && std::all_of(last.begin(), last.end(), [](char c) { return c >= '0' && c <= '9'; });
     return numbered ? name.substr(0, slash) : name;
   };
-  DesignResources d;
-  d.device = device;
-  const auto add_to = [&d](const std::string& kind, const Resources& r) {
-    d.by_kind[kind] += r;
-    d.total += r;
+  // Each process's and stream's resources, with the message stream it belongs to (-1: none, a
+  // resampler; a message memory counts as none too: every stream's message is kept, shared
+  // datapath or not).
+  struct Item {
+    std::string kind;
+    int stream;
+    Resources r;
+  };
+  std::vector<Item> items;
+  const auto stream_of = [&p](const std::string& name, const std::string& kind) {
+    if (kind == "resampler" || kind == "message_memory" || kind == "estimates") return -1;
+    for (std::size_t e = 0; e < p.streams.size(); ++e)
+      if (name.rfind(p.streams[e].name + "/", 0) == 0) return static_cast<int>(e);
+    return -1;
   };
   for (const auto& proc : g.processes()) {
     const std::string kind = proc->kind();
@@ -145,13 +154,32 @@ DesignResources predict_resources(const Problem& p, const hw::Device& device) {
     } else if (kind == "estimates") {
       continue;  // the host's
     }
-    add_to(kind, r);
+    items.push_back({kind, stream_of(proc->name(), kind), r});
   }
   // The streams: FIFOs of the channels that stay streams (sets live in the memories above).
   const std::set<std::string> set_types{type_name<stages::BeliefToken>(), type_name<stages::MessageToken>(), type_name<stages::EstimateToken>()};
   for (const auto& c : g.channels()) {
     if (set_types.count(c->type_name())) continue;
-    add_to("streams", hw::fifo(static_cast<long>(c->depth()), particle_bits(w) + 32));
+    items.push_back({"streams", stream_of(c->producer().name(), c->producer().kind()), hw::fifo(static_cast<long>(c->depth()), particle_bits(w) + 32)});
+  }
+  // Per stream: all of them (per_stream), or only the largest stream's datapath (shared), by
+  // its DSPs, then BRAM.
+  int keep_stream = -2;  // -2: every stream
+  if (arch == Architecture::shared) {
+    std::vector<Resources> per(p.streams.size());
+    for (const Item& it : items)
+      if (it.stream >= 0) per[static_cast<std::size_t>(it.stream)] += it.r;
+    keep_stream = 0;
+    for (std::size_t e = 1; e < per.size(); ++e)
+      if (per[e].dsp + per[e].bram18 > per[static_cast<std::size_t>(keep_stream)].dsp + per[static_cast<std::size_t>(keep_stream)].bram18) keep_stream = static_cast<int>(e);
+  }
+  DesignResources d;
+  d.device = device;
+  d.architecture = arch;
+  for (const Item& it : items) {
+    if (keep_stream != -2 && it.stream >= 0 && it.stream != keep_stream) continue;
+    d.by_kind[it.kind] += it.r;
+    d.total += it.r;
   }
   d.overflows = hw::overflows(d.total, device);
   return d;
@@ -162,7 +190,7 @@ std::string DesignResources::to_text() const {
   os.setf(std::ios::fixed);
   os.precision(0);
   const auto pct = [](double u, double a) { return 100.0 * u / a; };
-  os << "resources on " << device.name << " (estimated from the kernels' operators; docs/hardware-model.md):\n";
+  os << "resources of the " << to_string(architecture) << " datapath on " << device.name << " (estimated from the kernels' operators; docs/hardware-model.md):\n";
   os << "  DSP " << total.dsp << " (" << pct(total.dsp, device.capacity.dsp) << " %), BRAM18 " << total.bram18 << " (" << pct(total.bram18, device.capacity.bram18)
      << " %), LUT " << total.lut << " (" << pct(total.lut, device.capacity.lut) << " %), FF " << total.ff << " (" << pct(total.ff, device.capacity.ff) << " %)\n";
   for (const auto& [kind, r] : by_kind)

@@ -39,3 +39,54 @@ TimingPrediction predict_timing(const ServiceRecord& rec, const std::vector<std:
 }
 
 }  // namespace mcpl::hw
+
+namespace mcpl::hw {
+
+ServiceRecord sub_record(const ServiceRecord& r, const std::vector<char>& keep) {
+  if (keep.size() != r.processes.size()) throw std::invalid_argument("sub_record: one flag per process");
+  ServiceRecord s;
+  s.truncated = r.truncated;
+  s.completed = r.completed;
+  std::vector<int> proc(r.processes.size(), -1), chan(r.channels.size(), -1);
+  for (std::size_t p = 0; p < r.processes.size(); ++p)
+    if (keep[p]) {
+      proc[p] = static_cast<int>(s.processes.size());
+      s.processes.push_back(r.processes[p]);
+      s.kinds.push_back(p < r.kinds.size() ? r.kinds[p] : "");
+    }
+  for (std::size_t c = 0; c < r.channels.size(); ++c) {
+    const auto& ci = r.channels[c];
+    if (ci.producer < 0 || ci.consumer < 0 || proc[static_cast<std::size_t>(ci.producer)] < 0 || proc[static_cast<std::size_t>(ci.consumer)] < 0) continue;
+    chan[c] = static_cast<int>(s.channels.size());
+    ServiceRecord::ChannelInfo n = ci;
+    n.producer = proc[static_cast<std::size_t>(ci.producer)];
+    n.consumer = proc[static_cast<std::size_t>(ci.consumer)];
+    s.channels.push_back(n);
+  }
+  s.ops.resize(s.processes.size());
+  s.tail_ns.assign(s.processes.size(), 0);
+  for (std::size_t p = 0; p < r.processes.size(); ++p) {
+    if (!keep[p]) continue;
+    const auto np = static_cast<std::size_t>(proc[p]);
+    std::uint64_t carried = 0;
+    for (const auto& o : r.ops[p]) {
+      const int c = o.channel >= 0 ? chan[static_cast<std::size_t>(o.channel)] : -1;
+      if (c < 0) {
+        carried += o.work_ns;
+        continue;
+      }
+      s.ops[np].push_back({o.work_ns + carried, c, o.kind});
+      carried = 0;
+    }
+    s.tail_ns[np] = r.tail_ns[p] + carried;
+  }
+  return s;
+}
+
+std::uint64_t total_work(const ServiceRecord& r, std::size_t p) {
+  std::uint64_t w = r.tail_ns.at(p);
+  for (const auto& o : r.ops.at(p)) w += o.work_ns;
+  return w;
+}
+
+}  // namespace mcpl::hw

@@ -40,7 +40,18 @@ struct CycleModel {
   double startup = 2000;
 };
 
+// How the design's message streams map to hardware:
+//   per_stream  every message stream its own datapath (unary units, samplers, pairwise cores),
+//               all streams at once: the design `mcpl lower` writes;
+//   shared      one datapath that takes the streams one after another each iteration, its units
+//               sized as synth.yaml says (the first paper's accelerator: "8 raster cores per
+//               unary unit + 1 pairwise potential core" in all), the message memories and the
+//               resamplers of every node beside it.
+enum class Architecture { per_stream, shared };
+std::string to_string(Architecture a);
+
 struct HardwareTiming {
+  Architecture architecture = Architecture::per_stream;
   hw::TimingPrediction timing;
   std::vector<std::string> processes;  // per entry of timing.critical_cycles
   std::vector<std::string> kinds;
@@ -59,22 +70,27 @@ hw::PriceFn pose_pricer(const std::vector<std::string>& kinds, const std::vector
 // Prices the service record of a run of build_graph(p) (RunOptions::record_service) and replays
 // it at synth.yaml's depths (the record's, as built) on `device`'s clock.
 ServiceRecord price_record(const Problem& p, const ServiceRecord& cpu, const CycleModel& m = {});
-HardwareTiming predict_hardware(const Problem& p, const ServiceRecord& cpu, const CycleModel& m = {}, const hw::Device& device = hw::xczu9eg());
+HardwareTiming predict_hardware(const Problem& p, const ServiceRecord& cpu, const CycleModel& m = {}, const hw::Device& device = hw::xczu9eg(),
+                                Architecture a = Architecture::per_stream);
 
 // Runs the graph once on the sequential executor recording its service (the declared clock: the
 // run's own speed does not matter) and predicts it. Throws DeadlockError if the CPU graph itself
 // deadlocks at synth.yaml's depths.
-HardwareTiming predict_hardware(const Problem& p, const CycleModel& m = {}, const hw::Device& device = hw::xczu9eg());
+HardwareTiming predict_hardware(const Problem& p, const CycleModel& m = {}, const hw::Device& device = hw::xczu9eg(),
+                                Architecture a = Architecture::per_stream);
+// The recorded run itself, for predicting several architectures or prices from one run.
+ServiceRecord record_for_hardware(const Problem& p);
 
 // The lowered design's resources (hw_resources.cpp): per process kind and in all, and what
 // overflows the device.
 struct DesignResources {
   hw::Device device;
+  Architecture architecture = Architecture::per_stream;
   hw::Resources total;
   std::map<std::string, hw::Resources> by_kind;  // and "streams", the FIFOs
   std::vector<hw::Overflow> overflows;          // empty: it fits
   std::string to_text() const;
 };
-DesignResources predict_resources(const Problem& p, const hw::Device& device = hw::xczu9eg());
+DesignResources predict_resources(const Problem& p, const hw::Device& device = hw::xczu9eg(), Architecture a = Architecture::per_stream);
 
 }  // namespace mcpl::pose

@@ -48,3 +48,16 @@ TimingPrediction predict_timing(const ServiceRecord& cycles, const std::vector<s
                                 std::uint64_t startup_cycles);
 
 }  // namespace mcpl::hw
+
+namespace mcpl::hw {
+
+// The part of a record that `keep` selects (one flag per process): its processes, the channels
+// between two of them, and their operations; an operation on a channel to a dropped process is
+// dropped and its work (the cycles before it) moves to the process's next operation, so a
+// process's work is kept whole. What a datapath shared by several streams does with one of them.
+ServiceRecord sub_record(const ServiceRecord& r, const std::vector<char>& keep);
+
+// The total work of a process in a priced record (its operations' and its tail's).
+std::uint64_t total_work(const ServiceRecord& r, std::size_t process);
+
+}  // namespace mcpl::hw
