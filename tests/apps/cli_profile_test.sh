@@ -26,7 +26,7 @@ fi
 check profile_sequential 0 "BOTTLENECK" -- "$mcpl" profile --synth "$out/d/synth.yaml" --runtime "$out/d/runtime.yaml" --scene "$scene" \
   --out "$out/ps" --executor sequential --quiet
 # The FPGA's prediction beside the CPU's profile: a time per iteration, the bottleneck, in the report too.
-check profile_fpga 0 "predicted on the FPGA at 200.* ms per iteration" -- "$mcpl" profile --synth "$out/d/synth.yaml" --runtime "$out/d/runtime.yaml" \
+check profile_fpga 0 "predicted on the FPGA \(per-stream datapath\) at 200.* ms per iteration" -- "$mcpl" profile --synth "$out/d/synth.yaml" --runtime "$out/d/runtime.yaml" \
   --scene "$scene" --out "$out/pf" --model fpga --quiet
 check profile_fpga_bottleneck 0 "bottleneck on the FPGA \(per-stream\): .*_unary" -- cat "$out/pf/report.txt"
 check profile_fpga_shared 0 "predicted on the FPGA \(shared datapath\)" -- cat "$out/pf/report.txt"
