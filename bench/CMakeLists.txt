@@ -27,3 +27,13 @@ if(NOT MCPL_RUNTIME_ONLY)
   target_compile_definitions(nbp_bench PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   mcpl_warnings(nbp_bench)
 endif()
+
+# hw_calibration: the hardware model's free constants fitted to the first paper's times, and its
+# predictions for what the fit did not see (docs/hardware-model.md).
+#   ./bench/hw_calibration [--json] [--iterations N] [--particles M]
+if(NOT MCPL_RUNTIME_ONLY)
+  add_executable(hw_calibration hw_calibration.cpp)
+  target_link_libraries(hw_calibration PRIVATE mcpl::pose nlohmann_json::nlohmann_json)
+  target_compile_definitions(hw_calibration PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  mcpl_warnings(hw_calibration)
+endif()

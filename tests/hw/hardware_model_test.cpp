@@ -115,6 +115,8 @@ TEST(HardwareModel, ARasterCoreWithOneTriangleCostsWhatTheFormulaSays) {
   pose::CycleModel m;
   m.raster_latency = 100;
   m.per_fragment = 1.5;
+  m.per_window_cell = 1;
+  m.window_passes = 2;
   ServiceRecord r;
   r.processes = {"core"};
   r.kinds = {"raster_core"};

@@ -20,13 +20,16 @@ namespace mcpl::pose {
 // loop of the kernels (region.hpp); the per-firing latencies are the pipelines' depths. Where a
 // price is fitted to the paper's measured times, docs/hardware-model.md says so and how.
 struct CycleModel {
-  // Raster core, per particle: latency + vertices + triangles + fragments + window cells.
-  double raster_latency = 100;       // the pose transform's and the rasteriser's pipeline depth
+  // Raster core, per particle: latency + vertices + triangles + fragments + window cells. The
+  // latency, the price of a fragment and of a window cell are fitted to the first paper's times
+  // (bench/hw_calibration, 2026-12-18: docs/hardware-model.md); the rest are the II=1 of the
+  // kernels' pipelined loops.
+  double raster_latency = 956;       // fitted: per particle, beyond its loops
   double per_vertex = 1;             // II=1: one vertex posed per cycle
   double per_triangle = 1;           // II=1: one triangle set up (or culled) per cycle
-  double per_fragment = 1;           // II=1: one fragment shaded and compared per cycle
-  double per_window_cell = 1;        // II=1: the W x W memory cleared, then counted, one cell per cycle
-  double window_passes = 2;          // clear and count: two passes over the window
+  double per_fragment = 6.47;        // fitted: a fragment's depth test is a read-modify-write of the window memory
+  double per_window_cell = 0.080;    // fitted: the window's clear and count, banked (about 12 cells a cycle)
+  double window_passes = 1;          // the fit prices both passes as one
   // Pairwise core, per job: latency + pairs.
   double pairwise_latency = 60;      // the dual-quaternion product and the distance's depth
   double per_pair = 1;               // II=1: one psi per cycle
