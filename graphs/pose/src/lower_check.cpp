@@ -39,8 +39,12 @@ std::vector<std::string> lowering_mismatches(const hw::Region& r, const Graph& g
       out.push_back("channel '" + c->name() + "' declares no rate");
       continue;
     }
+    // A share of a round-robin stream that the particles do not divide evenly (16 particles on
+    // 3 cores: 16/3 per iteration) is the floor or the ceiling in each call: the region's
+    // distribute starts its round at every call, the CPU's runs on across iterations.
     const Rate want = t * Rate(s.unrolled);
-    if (!(want.den == 1 && want.num + s.preload == calls))
+    const long lo = static_cast<long>(want.num / want.den), hi = lo + (want.den == 1 ? 0 : 1);
+    if (calls < lo + s.preload || calls > hi + s.preload)
       out.push_back("stream '" + s.name + "' moves " + std::to_string(calls) + " tokens per call, the graph's channel '" + c->name() + "' " + t.str() +
                     " per iteration (x " + std::to_string(s.unrolled) + " unrolled + " + std::to_string(s.preload) + " preloaded)");
   }

@@ -172,7 +172,8 @@ TEST(Graph, DeclaredRatesPredictTheRunAndTheGraphRunsAgain) {
 // they part: a depth changed, a stream dropped.
 TEST(Lower, TheRegionMatchesTheGraphItLowers) {
   for (Algorithm a : {Algorithm::nbp, Algorithm::rigid_pf, Algorithm::parts_pf}) {
-    const Problem p = problem(small_design("clamp", a, 8, 1, 2, a == Algorithm::nbp ? 2 : 0), "clamp");
+    // 10 particles on 3 raster cores: shares of 4, 3 and 3 per call, 10/3 per iteration.
+    const Problem p = problem(small_design("clamp", a, 10, 1, 3, a == Algorithm::nbp ? 2 : 0), "clamp");
     EstimateResult r;
     const Graph g = build_graph(p, r, {});
     hw::Region region = lower_region(p);
