@@ -383,7 +383,7 @@ class Estimates final : public Process {
  private:
   const Problem& p_;
   EstimateResult& r_;
-  const Progress& progress_;
+  Progress progress_;  // a copy: callers may pass a temporary
 };
 
 }  // namespace mcpl::pose::stages

@@ -54,7 +54,7 @@ struct GraphOptions {
 EstimateResult estimate_graph(const Problem& p, const GraphOptions& o, const Progress& progress = {});
 
 // The graph estimate_graph runs, built and not run: its sink writes the estimates into `r` and
-// calls `progress` (both must outlive a run of it). What `mcpl graph` describes.
+// calls (a copy of) `progress`; `r` must outlive a run of it. What `mcpl graph` describes.
 Graph build_graph(const Problem& p, EstimateResult& r, const Progress& progress);
 
 // What the first paper says of this design's critical path, for the profile analysis to check
