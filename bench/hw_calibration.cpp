@@ -11,6 +11,12 @@
 // NBP times per tool, and NBP with 1, 2 and 4 pairwise cores. The paper's accelerator is the
 // shared datapath (mcpl/pose/hw_model.hpp: one datapath takes the streams in turn).
 //
+// Power: the static part and the dynamic coefficient (mcpl/hw/power.hpp) solved from the NBP
+// fixed design's 4.7 W (Table 2) and the rigid filter's 3.1 W (Table 4), each on the mean of its
+// six tools' resources; checked on the part-based filter (3.1 W in the paper); then the energy
+// saving of each tool's own configuration (its window) over the fixed design (Table 3, Fig. 11:
+// 20-30 % in the paper).
+//
 //   ./bench/hw_calibration [--json] [--iterations N] [--particles M] [--rounds R]
 #include <nlohmann/json.hpp>
 
@@ -20,6 +26,7 @@
 #include <iomanip>
 #include <iostream>
 
+#include "mcpl/hw/power.hpp"
 #include "mcpl/pose/config.hpp"
 #include "mcpl/pose/hw_model.hpp"
 #include "mcpl/scene/toolparts.hpp"
@@ -165,10 +172,51 @@ int main(int argc, char** argv) {
     cores.push_back({{"pairwise_cores", pc}, {"model_ms", ms(d, c)}});
   }
   out["clamp_nbp_pairwise_cores"] = cores;
+  // Power.
+  const auto mean_units = [&](const std::vector<Design>& ds) {
+    hw::PowerModel pm;
+    double u = 0;
+    for (const auto& d : ds) u += pm.units(pose::predict_resources(d.problem, hw::xczu9eg(), d.arch).total) / static_cast<double>(ds.size());
+    return u;
+  };
+  const double u_nbp = mean_units(nbp), u_pf = mean_units(pf), u_parts = mean_units(parts);
+  hw::PowerModel pm;
+  if (!(u_nbp > u_pf)) {
+    std::cerr << "hw_calibration: the NBP design does not use more resources than the filter's; cannot fit power\n";
+    return 1;
+  }
+  pm.dynamic_w_per_unit = (4.7 - 3.1) / (u_nbp - u_pf);
+  pm.static_w = 3.1 - pm.dynamic_w_per_unit * u_pf;
+  out["power_fitted"] = {{"static_w", pm.static_w}, {"dynamic_w_per_unit", pm.dynamic_w_per_unit}, {"nbp_units", u_nbp}, {"pf_units", u_pf}};
+  out["parts_pf_power_predicted_w"] = pm.static_w + pm.dynamic_w_per_unit * u_parts;
+  // Table 3: each tool's own window against the fixed design's one.
+  nlohmann::json saving = nlohmann::json::array();
+  for (std::size_t i = 0; i < kTools.size(); ++i) {
+    const Design& fixed = nbp[i];
+    Design own{kTools[i], "nbp", problem(kTools[i], pose::Algorithm::nbp, particles, iterations, 8, -1, 0), {}};
+    own.record = pose::record_for_hardware(own.problem);
+    const auto energy = [&](const Design& d) {
+      const double w = pm.watts(pose::predict_resources(d.problem, hw::xczu9eg(), d.arch).total, 200);
+      return std::pair{w, w * ms(d, c)};  // mJ
+    };
+    const auto [wf, ef] = energy(fixed);
+    const auto [wo, eo] = energy(own);
+    saving.push_back({{"tool", kTools[i]},
+                      {"fixed_window", fixed.problem.design.synth.raster_memory},
+                      {"own_window", own.problem.design.synth.raster_memory},
+                      {"fixed_w", wf},
+                      {"fixed_mj", ef},
+                      {"own_w", wo},
+                      {"own_mj", eo},
+                      {"saving", 1 - eo / ef}});
+  }
+  out["table3_energy_saving"] = saving;
   if (json) {
     std::cout << out.dump(1) << "\n";
     return 0;
   }
+  std::cout << "power: " << out["power_fitted"].dump() << ", part-based PF predicted " << out["parts_pf_power_predicted_w"].get<double>() << " W (paper 3.1)\n";
+  for (const auto& r : saving) std::cout << "  energy saving " << r["tool"].get<std::string>() << ": " << r["saving"].get<double>() * 100 << " %\n";
   std::cout << std::fixed << std::setprecision(2) << "fitted: " << out["fitted"].dump() << "\n";
   for (const char* k : {"rigid_pf_fit", "parts_pf_predicted", "nbp_fixed"}) {
     std::cout << k << ":\n";

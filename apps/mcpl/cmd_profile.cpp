@@ -10,6 +10,7 @@
 #include "mcpl/design_args.hpp"
 #include "mcpl/output.hpp"
 #include "mcpl/pose/estimator.hpp"
+#include "mcpl/hw/power.hpp"
 #include "mcpl/pose/hw_model.hpp"
 #include "mcpl/pose/problem.hpp"
 
@@ -57,7 +58,14 @@ int run_profile(const ProfileCli& c) {
     const ServiceRecord rec = pose::record_for_hardware(p);
     for (pose::Architecture a : {pose::Architecture::per_stream, pose::Architecture::shared}) {
       const pose::HardwareTiming hwt = pose::predict_hardware(p, rec, {}, hw::xczu9eg(), a);
-      text << "\n" << hwt.to_text() << pose::predict_resources(p, hw::xczu9eg(), a).to_text();
+      const pose::DesignResources res = pose::predict_resources(p, hw::xczu9eg(), a);
+      const hw::PowerModel pm;
+      const double watts = pm.watts(res.total, hw::xczu9eg().clock_mhz);
+      text << "\n" << hwt.to_text() << res.to_text();
+      char line[200];
+      std::snprintf(line, sizeof line, "power: %.2f W (static %.2f W, dynamic %.2f W); energy per iteration: %.2f mJ\n", watts, pm.static_w,
+                    watts - pm.static_w, watts * hwt.timing.ms_per_iteration);
+      text << line;
       const auto stages = hwt.critical_stages();
       if (!stages.empty()) text << "bottleneck on the FPGA (" << pose::to_string(a) << "): " << stages.front().first << "\n";
     }

@@ -30,6 +30,7 @@ check profile_fpga 0 "predicted on the FPGA \(per-stream datapath\) at 200.* ms 
   --scene "$scene" --out "$out/pf" --model fpga --quiet
 check profile_fpga_bottleneck 0 "bottleneck on the FPGA \(per-stream\): .*_unary" -- cat "$out/pf/report.txt"
 check profile_fpga_shared 0 "predicted on the FPGA \(shared datapath\)" -- cat "$out/pf/report.txt"
+check profile_fpga_power 0 "power: [0-9.]+ W \(static .*energy per iteration: [0-9.]+ mJ" -- cat "$out/pf/report.txt"
 check profile_bad_model 2 "model" -- "$mcpl" profile --synth "$out/d/synth.yaml" --runtime "$out/d/runtime.yaml" --scene "$scene" \
   --out "$out/pf2" --model gpu
 

@@ -9,6 +9,7 @@
 
 #include "mcpl/hw/device.hpp"
 #include "mcpl/hw/operators.hpp"
+#include "mcpl/hw/power.hpp"
 #include "mcpl/hw/timing.hpp"
 #include "mcpl/pose/config.hpp"
 #include "mcpl/pose/estimator.hpp"
@@ -174,6 +175,17 @@ TEST(Operators, MultipliersMemoriesAndFifosByHand) {
   EXPECT_EQ(hw::bram18(0, 12), 0);
   EXPECT_EQ(hw::fifo(2, 160).bram18, 0);  // shallow: shift registers
   EXPECT_EQ(hw::fifo(1024, 160).bram18, hw::bram18(1024, 160));
+}
+
+TEST(Power, StaticPlusWeightedResourcesScaledByTheClock) {
+  hw::PowerModel m;
+  m.static_w = 2;
+  m.dynamic_w_per_unit = 1e-4;
+  const hw::Resources r{10, 10, 100, 300};
+  EXPECT_DOUBLE_EQ(m.units(r), 10 * 100 + 10 * 100 + 100 + 0.33 * 300);
+  EXPECT_DOUBLE_EQ(m.watts(r, 200), 2 + 1e-4 * m.units(r));
+  EXPECT_DOUBLE_EQ(m.dynamic_w(r, 400), 2 * m.dynamic_w(r, 200));  // twice the clock, twice the switching
+  EXPECT_DOUBLE_EQ(m.watts(hw::Resources{}, 200), 2);
 }
 
 namespace fs = std::filesystem;

@@ -1,0 +1,24 @@
+#pragma once
+// Power of a design on the device: a static part and a dynamic part that grows with the
+// resources it uses and the clock. The dynamic part weighs each resource by its relative
+// switching power (a DSP48E2 slice and a BRAM18 block cost about a hundred LUTs' worth each, a
+// FF a third of a LUT: the proportions of the device family's power estimates, an assumption
+// stated in docs/hardware-model.md) and scales one coefficient, fitted with the static part to
+// the first paper's measured designs (bench/hw_calibration).
+#include "mcpl/hw/device.hpp"
+
+namespace mcpl::hw {
+
+struct PowerModel {
+  double static_w = 2.07;           // fitted (bench/hw_calibration, 2026-12-18)
+  double dynamic_w_per_unit = 3.63e-6;  // fitted: watts per weighted resource unit at 200 MHz
+  double dsp_weight = 100, bram18_weight = 100, lut_weight = 1, ff_weight = 0.33;
+  double reference_mhz = 200;
+
+  // Weighted resource units.
+  double units(const Resources& r) const { return dsp_weight * r.dsp + bram18_weight * r.bram18 + lut_weight * r.lut + ff_weight * r.ff; }
+  double dynamic_w(const Resources& r, double clock_mhz) const { return dynamic_w_per_unit * units(r) * clock_mhz / reference_mhz; }
+  double watts(const Resources& r, double clock_mhz) const { return static_w + dynamic_w(r, clock_mhz); }
+};
+
+}  // namespace mcpl::hw
