@@ -185,9 +185,22 @@ int main(int argc, char** argv) {
     std::cerr << "hw_calibration: the NBP design does not use more resources than the filter's; cannot fit power\n";
     return 1;
   }
+  // The line through both points; a static part below zero is not a device, so then the static
+  // part is held at zero and the coefficient is the least-squares one through the origin.
   pm.dynamic_w_per_unit = (4.7 - 3.1) / (u_nbp - u_pf);
   pm.static_w = 3.1 - pm.dynamic_w_per_unit * u_pf;
-  out["power_fitted"] = {{"static_w", pm.static_w}, {"dynamic_w_per_unit", pm.dynamic_w_per_unit}, {"nbp_units", u_nbp}, {"pf_units", u_pf}};
+  const double two_point_static = pm.static_w;
+  if (pm.static_w < 0) {
+    pm.static_w = 0;
+    pm.dynamic_w_per_unit = (4.7 * u_nbp + 3.1 * u_pf) / (u_nbp * u_nbp + u_pf * u_pf);
+  }
+  out["power_fitted"] = {{"static_w", pm.static_w},
+                         {"dynamic_w_per_unit", pm.dynamic_w_per_unit},
+                         {"two_point_static_w", two_point_static},
+                         {"nbp_units", u_nbp},
+                         {"pf_units", u_pf},
+                         {"nbp_w", pm.static_w + pm.dynamic_w_per_unit * u_nbp},
+                         {"pf_w", pm.static_w + pm.dynamic_w_per_unit * u_pf}};
   out["parts_pf_power_predicted_w"] = pm.static_w + pm.dynamic_w_per_unit * u_parts;
   // Table 3: each tool's own window against the fixed design's one.
   nlohmann::json saving = nlohmann::json::array();
