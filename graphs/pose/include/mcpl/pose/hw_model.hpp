@@ -1,10 +1,10 @@
 #pragma once
 // The pose graph on the FPGA before synthesis (docs/hardware-model.md): a CPU run of the graph
 // records every process's channel operations and what its firings did; each operation is priced
-// in the lowered design's cycles (the kernels' pipelines: a raster core poses a vertex, sets up a
-// triangle, shades a fragment, clears and counts a window cell per cycle; a pairwise core takes
-// a pair per cycle; every other stream operation is one token per cycle); the priced record is
-// replayed through synth.yaml's FIFO depths, every process its own circuit.
+// in the lowered design's cycles (a raster core poses a vertex and sets up a triangle per cycle,
+// its prices per fragment, per window cell and per particle fitted to the first paper's times; a
+// pairwise core takes a pair per cycle; every other stream operation is one token per cycle);
+// the priced record is replayed through synth.yaml's FIFO depths, every process its own circuit.
 #include <cstdint>
 #include <map>
 #include <string>
