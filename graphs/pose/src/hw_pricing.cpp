@@ -22,6 +22,7 @@
 #include "graph_processes.hpp"
 #include "mcpl/pose/hw_model.hpp"
 #include "mcpl/runtime/errors.hpp"
+#include "mcpl/runtime/record_replicas.hpp"
 
 namespace mcpl::pose {
 
@@ -152,7 +153,20 @@ hw::TimingPrediction predict_shared(const Problem& p, const ServiceRecord& price
 }  // namespace
 
 HardwareTiming predict_hardware(const Problem& p, const ServiceRecord& cpu, const CycleModel& m, const hw::Device& device, Architecture a) {
-  const ServiceRecord priced = price_record(p, cpu, m);
+  return predict_priced(p, price_record(p, cpu, m), m, device, a);
+}
+
+ServiceRecord with_design_cores(const Problem& target, const ServiceRecord& priced) {
+  ServiceRecord rec = priced;
+  for (const ReplicableStage& st : replicable_stages(target)) {
+    const StageShape shape = st.split ? StageShape::split : StageShape::round_robin;
+    const std::size_t want = static_cast<std::size_t>(st.replicas);
+    if (replicas_in_record(rec, st.name, shape) != want) rec = with_replicas(rec, st.name, shape, want);
+  }
+  return rec;
+}
+
+HardwareTiming predict_priced(const Problem& p, const ServiceRecord& priced, const CycleModel& m, const hw::Device& device, Architecture a) {
   HardwareTiming h;
   h.architecture = a;
   if (a == Architecture::shared) {

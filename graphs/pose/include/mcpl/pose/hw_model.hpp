@@ -76,6 +76,16 @@ ServiceRecord price_record(const Problem& p, const ServiceRecord& cpu, const Cyc
 HardwareTiming predict_hardware(const Problem& p, const ServiceRecord& cpu, const CycleModel& m = {}, const hw::Device& device = hw::xczu9eg(),
                                 Architecture a = Architecture::per_stream);
 
+// The same from a record already priced (price_record): what design-space exploration replays
+// for each configuration.
+HardwareTiming predict_priced(const Problem& p, const ServiceRecord& priced, const CycleModel& m = {}, const hw::Device& device = hw::xczu9eg(),
+                              Architecture a = Architecture::per_stream);
+// A priced record of a run of one design rewritten for `target`'s raster and pairwise cores
+// (with_replicas, stage by stage): a design that differs only in its core counts, predicted
+// without running the graph again. std::invalid_argument when a stage of `target` is not in the
+// record (a record of another design).
+ServiceRecord with_design_cores(const Problem& target, const ServiceRecord& priced);
+
 // Runs the graph once on the sequential executor recording its service (the declared clock: the
 // run's own speed does not matter) and predicts it. Throws DeadlockError if the CPU graph itself
 // deadlocks at synth.yaml's depths.
