@@ -11,6 +11,7 @@ add_executable(mcpl
   mcpl/cmd_balance.cpp
   mcpl/cmd_lower.cpp
   mcpl/cmd_graph.cpp
+  mcpl/cmd_dse.cpp
   mcpl/design_args.cpp
   mcpl/output.cpp)
 target_include_directories(mcpl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

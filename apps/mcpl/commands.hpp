@@ -24,6 +24,7 @@ void add_fifo_size(CLI::App& app, Command& selected);
 void add_balance(CLI::App& app, Command& selected);
 void add_graph(CLI::App& app, Command& selected);
 void add_lower(CLI::App& app, Command& selected);
+void add_dse(CLI::App& app, Command& selected);
 
 // LoadOptions from --package-path values.
 model::LoadOptions load_options(const std::vector<std::string>& package_paths);
