@@ -36,7 +36,27 @@ enum ap_o_mode {
   AP_WRAP_SM    // sign-magnitude wrap: the sign is kept, the magnitude wraps
 };
 
+// GCC and Clang give a native 128-bit integer on 64-bit targets: two-word products and
+// quotients then take one instruction instead of a loop over bits. The results are the same
+// bits either way (the loops stay as the fallback, and hw_fixed_tests compare the two).
+#if defined(__SIZEOF_INT128__) && !defined(MCPL_AP_NO_INT128)
+#define MCPL_AP_INT128 1
+#else
+#define MCPL_AP_INT128 0
+#endif
+
+// The conversion every operation ends in is forced inline: called, it costs more than it does.
+#if defined(__GNUC__)
+#define MCPL_AP_INLINE inline __attribute__((always_inline))
+#else
+#define MCPL_AP_INLINE inline
+#endif
+
 namespace ap_detail {
+
+#if MCPL_AP_INT128
+__extension__ typedef unsigned __int128 u128;
+#endif
 
 template <int W>
 struct nwords {
@@ -50,20 +70,20 @@ struct words {
 };
 
 template <int N>
-inline words<N> zero_words() {
+MCPL_AP_INLINE words<N> zero_words() {
   words<N> r;
   for (int i = 0; i < N; ++i) r.w[i] = 0;
   return r;
 }
 
 template <int N>
-inline bool top_bit(const words<N>& a) {
+MCPL_AP_INLINE bool top_bit(const words<N>& a) {
   return (a.w[N - 1] >> 63) != 0;
 }
 
 // Makes the bits above W the extension of bit W-1 (signed) or zeros (unsigned).
 template <int W, bool S, int N>
-inline void normalize(words<N>& a) {
+MCPL_AP_INLINE void normalize(words<N>& a) {
   const int top = W - 64 * (N - 1);  // bits of the top word that belong to the value: 1..64
   if (top >= 64) return;
   const uint64_t mask = ~uint64_t(0) >> (64 - top);
@@ -74,7 +94,7 @@ inline void normalize(words<N>& a) {
 
 // Widens or narrows a normalised value; the new words hold the old value's extension.
 template <int N2, int N1>
-inline words<N2> resize(const words<N1>& a, bool negative) {
+MCPL_AP_INLINE words<N2> resize(const words<N1>& a, bool negative) {
   words<N2> r;
   const uint64_t fill = negative ? ~uint64_t(0) : 0;
   for (int i = 0; i < N2; ++i) r.w[i] = i < N1 ? a.w[i] : fill;
@@ -82,7 +102,7 @@ inline words<N2> resize(const words<N1>& a, bool negative) {
 }
 
 template <int N>
-inline words<N> add(const words<N>& a, const words<N>& b) {
+MCPL_AP_INLINE words<N> add(const words<N>& a, const words<N>& b) {
   words<N> r;
   uint64_t carry = 0;
   for (int i = 0; i < N; ++i) {
@@ -95,33 +115,33 @@ inline words<N> add(const words<N>& a, const words<N>& b) {
 }
 
 template <int N>
-inline words<N> bit_not(const words<N>& a) {
+MCPL_AP_INLINE words<N> bit_not(const words<N>& a) {
   words<N> r;
   for (int i = 0; i < N; ++i) r.w[i] = ~a.w[i];
   return r;
 }
 
 template <int N>
-inline words<N> from_u64(uint64_t v) {
+MCPL_AP_INLINE words<N> from_u64(uint64_t v) {
   words<N> r = zero_words<N>();
   r.w[0] = v;
   return r;
 }
 
 template <int N>
-inline words<N> negate(const words<N>& a) {
+MCPL_AP_INLINE words<N> negate(const words<N>& a) {
   return add(bit_not(a), from_u64<N>(1));
 }
 
 template <int N>
-inline words<N> sub(const words<N>& a, const words<N>& b) {
+MCPL_AP_INLINE words<N> sub(const words<N>& a, const words<N>& b) {
   return add(a, negate(b));
 }
 
-// The low N words of a * b (the same bits for signed and unsigned operands).
+// The low N words of a * b (the same bits for signed and unsigned operands), by 32-bit limbs:
+// the fallback, and the reference the native path is tested against.
 template <int N>
-inline words<N> mul(const words<N>& a, const words<N>& b) {
-  if (N == 1) return from_u64<N>(a.w[0] * b.w[0]);
+inline words<N> mul_loop(const words<N>& a, const words<N>& b) {
   uint32_t x[2 * N], y[2 * N], z[2 * N];
   for (int i = 0; i < N; ++i) {
     x[2 * i] = uint32_t(a.w[i]);
@@ -143,8 +163,24 @@ inline words<N> mul(const words<N>& a, const words<N>& b) {
   return r;
 }
 
+// The low N words of a * b (the same bits for signed and unsigned operands).
 template <int N>
-inline words<N> shl(const words<N>& a, int k) {
+inline words<N> mul(const words<N>& a, const words<N>& b) {
+  if (N == 1) return from_u64<N>(a.w[0] * b.w[0]);
+#if MCPL_AP_INT128
+  if (N == 2) {
+    const u128 p = ((u128(a.w[N - 1]) << 64) | a.w[0]) * ((u128(b.w[N - 1]) << 64) | b.w[0]);
+    words<N> r;
+    r.w[0] = uint64_t(p);
+    r.w[N - 1] = uint64_t(p >> 64);
+    return r;
+  }
+#endif
+  return mul_loop(a, b);
+}
+
+template <int N>
+MCPL_AP_INLINE words<N> shl(const words<N>& a, int k) {
   if (k <= 0) return a;
   if (k >= 64 * N) return zero_words<N>();
   words<N> r;
@@ -160,7 +196,7 @@ inline words<N> shl(const words<N>& a, int k) {
 
 // Right shift filling with copies of `negative` (arithmetic) or zeros (logical).
 template <int N>
-inline words<N> shr(const words<N>& a, int k, bool negative) {
+MCPL_AP_INLINE words<N> shr(const words<N>& a, int k, bool negative) {
   if (k <= 0) return a;
   const uint64_t fill = negative ? ~uint64_t(0) : 0;
   if (k >= 64 * N) {
@@ -180,14 +216,14 @@ inline words<N> shr(const words<N>& a, int k, bool negative) {
 }
 
 template <int N>
-inline bool is_zero(const words<N>& a) {
+MCPL_AP_INLINE bool is_zero(const words<N>& a) {
   for (int i = 0; i < N; ++i)
     if (a.w[i]) return false;
   return true;
 }
 
 template <int N>
-inline bool equal(const words<N>& a, const words<N>& b) {
+MCPL_AP_INLINE bool equal(const words<N>& a, const words<N>& b) {
   for (int i = 0; i < N; ++i)
     if (a.w[i] != b.w[i]) return false;
   return true;
@@ -195,7 +231,7 @@ inline bool equal(const words<N>& a, const words<N>& b) {
 
 // a < b for values held as N-word two's complement (signed) or plain binary (unsigned).
 template <int N>
-inline bool less(const words<N>& a, const words<N>& b, bool is_signed) {
+MCPL_AP_INLINE bool less(const words<N>& a, const words<N>& b, bool is_signed) {
   if (is_signed && top_bit(a) != top_bit(b)) return top_bit(a);
   for (int i = N - 1; i >= 0; --i)
     if (a.w[i] != b.w[i]) return a.w[i] < b.w[i];
@@ -203,7 +239,7 @@ inline bool less(const words<N>& a, const words<N>& b, bool is_signed) {
 }
 
 template <int N>
-inline bool test_bit(const words<N>& a, int i) {
+MCPL_AP_INLINE bool test_bit(const words<N>& a, int i) {
   if (i < 0 || i >= 64 * N) return false;
   return (a.w[i / 64] >> (i % 64)) & 1;
 }
@@ -217,7 +253,7 @@ inline void assign_bit(words<N>& a, int i, bool v) {
 
 // True when a bit below position i is set (the "sticky" bit of rounding).
 template <int N>
-inline bool any_below(const words<N>& a, int i) {
+MCPL_AP_INLINE bool any_below(const words<N>& a, int i) {
   if (i <= 0) return false;
   if (i >= 64 * N) return !is_zero(a);
   for (int j = 0; j < i / 64; ++j)
@@ -228,14 +264,35 @@ inline bool any_below(const words<N>& a, int i) {
 
 // Position of the highest set bit plus one (0 for zero), of an unsigned value.
 template <int N>
-inline int bit_length(const words<N>& a) {
+MCPL_AP_INLINE int bit_length(const words<N>& a) {
   for (int i = N - 1; i >= 0; --i)
     if (a.w[i]) {
+#if defined(__GNUC__)
+      return 64 * i + 64 - __builtin_clzll(a.w[i]);
+#else
       int n = 64;
       while (!((a.w[i] >> (n - 1)) & 1)) --n;
       return 64 * i + n;
+#endif
     }
   return 0;
+}
+
+// Unsigned a / b and a % b of a nonzero b, by restoring division: the fallback, and the
+// reference the native path is tested against.
+template <int N>
+inline void udivmod_loop(const words<N>& a, const words<N>& b, words<N>& q, words<N>& r) {
+  q = zero_words<N>();
+  r = zero_words<N>();
+  // Restoring division from a's highest set bit (the quotient's bits above it are zero).
+  for (int i = bit_length(a) - 1; i >= 0; --i) {
+    r = shl(r, 1);
+    r.w[0] |= test_bit(a, i) ? 1 : 0;
+    if (!less(r, b, false)) {
+      r = sub(r, b);
+      assign_bit(q, i, true);
+    }
+  }
 }
 
 // Unsigned a / b and a % b. Division by zero gives all ones and a, as a restoring divider
@@ -252,16 +309,23 @@ inline void udivmod(const words<N>& a, const words<N>& b, words<N>& q, words<N>&
     r.w[0] = a.w[0] % b.w[0];
     return;
   }
-  q = zero_words<N>();
-  r = zero_words<N>();
-  for (int i = 64 * N - 1; i >= 0; --i) {
-    r = shl(r, 1);
-    r.w[0] |= test_bit(a, i) ? 1 : 0;
-    if (!less(r, b, false)) {
-      r = sub(r, b);
-      assign_bit(q, i, true);
-    }
+  if (is_zero(b)) {
+    for (int i = 0; i < N; ++i) q.w[i] = ~uint64_t(0);
+    r = a;
+    return;
   }
+#if MCPL_AP_INT128
+  if (N == 2) {
+    const u128 x = (u128(a.w[N - 1]) << 64) | a.w[0], y = (u128(b.w[N - 1]) << 64) | b.w[0];
+    const u128 qq = x / y, rr = x % y;
+    q.w[0] = uint64_t(qq);
+    q.w[N - 1] = uint64_t(qq >> 64);
+    r.w[0] = uint64_t(rr);
+    r.w[N - 1] = uint64_t(rr >> 64);
+    return;
+  }
+#endif
+  udivmod_loop(a, b, q, r);
 }
 
 // Signed (truncating toward zero, as C) or unsigned division of normalised values.
@@ -315,16 +379,13 @@ inline words<N> words_of(T v) {
   return r;
 }
 
-// Rounding of an unsigned magnitude shifted right by k bits, sign given apart: returns the
-// increment (0 or 1) to add to the truncated magnitude for the quantisation mode Q.
-template <ap_q_mode Q, int N>
-inline bool round_up(const words<N>& mag, int k, bool negative, bool truncated_odd) {
-  if (k <= 0) return false;
-  const bool half = test_bit(mag, k - 1);
-  const bool sticky = any_below(mag, k - 1);
-  const bool inexact = half || sticky;
+// Whether to round a truncated magnitude up by one for the quantisation mode Q, from the
+// first dropped bit (half), whether any bit below it is set (sticky), the sign, and the
+// truncated magnitude's lowest bit.
+template <ap_q_mode Q>
+MCPL_AP_INLINE bool round_decision(bool half, bool sticky, bool negative, bool truncated_odd) {
   switch (Q) {
-    case AP_TRN: return negative && inexact;  // toward minus infinity: magnitude grows
+    case AP_TRN: return negative && (half || sticky);  // toward minus infinity: magnitude grows
     case AP_TRN_ZERO: return false;
     case AP_RND: return half && (sticky || !negative);
     case AP_RND_ZERO: return half && sticky;
@@ -335,12 +396,49 @@ inline bool round_up(const words<N>& mag, int k, bool negative, bool truncated_o
   return false;
 }
 
+// Rounding of an unsigned magnitude shifted right by k bits, sign given apart: returns the
+// increment (0 or 1) to add to the truncated magnitude for the quantisation mode Q.
+template <ap_q_mode Q, int N>
+MCPL_AP_INLINE bool round_up(const words<N>& mag, int k, bool negative, bool truncated_odd) {
+  if (k <= 0) return false;
+  return round_decision<Q>(test_bit(mag, k - 1), any_below(mag, k - 1), negative, truncated_odd);
+}
+
+#if MCPL_AP_INT128
+// quantize's common case on two words (products and sums of values up to 64 bits, the bulk of
+// a kernel's arithmetic) with the default overflow mode: the same steps on a native 128-bit
+// magnitude.
+template <int W, bool S, ap_q_mode Q, int NM>
+MCPL_AP_INLINE words<nwords<W>::value> quantize_wrap128(bool negative, const words<NM>& mag, int k) {
+  enum { NR = nwords<W>::value };
+  u128 m = NM == 1 ? u128(mag.w[0]) : (u128(mag.w[NM - 1]) << 64) | mag.w[0];
+  if (m != 0 && k < 0) {
+    m = -k >= 128 ? u128(0) : m << -k;
+  } else if (m != 0 && k > 0) {
+    const u128 t = k >= 128 ? u128(0) : m >> k;
+    const bool half = k - 1 < 128 && ((m >> (k - 1)) & 1) != 0;
+    const bool sticky = k - 1 >= 128 ? m != 0 : (k - 1 > 0 && (m & ((u128(1) << (k - 1)) - 1)) != 0);
+    m = t + (round_decision<Q>(half, sticky, negative, (t & 1) != 0) ? 1 : 0);
+  }
+  if (m == 0) negative = false;
+  const u128 v = negative ? -m : m;
+  words<NR> r;
+  r.w[0] = uint64_t(v);
+  if (NR > 1) r.w[NR - 1] = uint64_t(v >> 64);
+  normalize<W, S>(r);
+  return r;
+}
+#endif
+
 // The W-bit result (signedness S) of a value given as sign and unsigned magnitude `mag`,
 // scaled by 2^-k (k > 0: k bits are dropped with quantisation Q; k < 0: shifted left), with
 // the overflow mode O and N_SAT saturation bits. The whole conversion of ap_[u]fixed.
 template <int W, bool S, ap_q_mode Q, ap_o_mode O, int N_SAT, int NM>
-inline words<nwords<W>::value> quantize(bool negative, const words<NM>& mag, int k) {
+MCPL_AP_INLINE words<nwords<W>::value> quantize(bool negative, const words<NM>& mag, int k) {
   enum { NR = nwords<W>::value, ND0 = nwords<W + 3>::value, ND = ND0 > NM ? ND0 : NM };
+#if MCPL_AP_INT128
+  if (ND <= 2 && O == AP_WRAP && N_SAT == 0) return quantize_wrap128<W, S, Q>(negative, mag, k);
+#endif
   const int len = bit_length(mag);
   words<ND> m = resize<ND>(mag, false);
   bool big = false;  // the magnitude needs more than W + 1 bits: certainly out of range
@@ -360,6 +458,11 @@ inline words<nwords<W>::value> quantize(bool negative, const words<NM>& mag, int
   }
   // The exact value modulo 2^(64 ND); when not big it is the value itself.
   const words<ND> v = negative ? negate(m) : m;
+  if (O == AP_WRAP && N_SAT == 0) {  // the default: the low W bits, whatever the range (the path below gives the same)
+    words<NR> r = resize<NR>(v, false);
+    normalize<W, S>(r);
+    return r;
+  }
   // Range of the target.
   words<ND> maxv = zero_words<ND>(), minv = zero_words<ND>();
   maxv = sub(shl(from_u64<ND>(1), S ? W - 1 : W), from_u64<ND>(1));

@@ -48,7 +48,7 @@ struct fixed_rtype {
 // A source value V * 2^-FS (WS bits, signedness SS) in a type with FR fraction bits that
 // holds it exactly: sign-extended and shifted left, WR bits, signedness SR.
 template <int WR, bool SR, int FR, int WS, bool SS, int FS>
-inline words<nwords<WR>::value> align(const words<nwords<WS>::value>& v) {
+MCPL_AP_INLINE words<nwords<WR>::value> align(const words<nwords<WS>::value>& v) {
   static_assert(FR >= FS, "align: the result must keep every fraction bit");
   words<nwords<WR>::value> r = resize<nwords<WR>::value>(v, SS && top_bit(v));
   r = shl(r, FR - FS);
@@ -224,7 +224,7 @@ struct ap_fixed_base {
 
   // The whole conversion: a source V2 * 2^-F2 of W2 bits, quantised and overflow-handled.
   template <int W2, bool S2, int F2>
-  void set_from(const ap_detail::words<ap_detail::nwords<W2>::value>& v) {
+  MCPL_AP_INLINE void set_from(const ap_detail::words<ap_detail::nwords<W2>::value>& v) {
     enum { NM = ap_detail::nwords<W2 + 1>::value };
     const bool neg = S2 && ap_detail::top_bit(v);
     ap_detail::words<NM> mag = ap_detail::resize<NM>(v, neg);
@@ -381,7 +381,7 @@ struct as_fixed {
 #define MCPL_AP_FIXED_ARITH(OP, KIND, ...)                                                      \
   template <int W1, int I1, bool S1, ap_q_mode Q1, ap_o_mode O1, int N1, int W2, int I2, bool S2, \
             ap_q_mode Q2, ap_o_mode O2, int N2>                                                 \
-  inline typename ap_detail::fixed_rtype<W1, I1, S1, W2, I2, S2>::KIND operator OP(             \
+  MCPL_AP_INLINE typename ap_detail::fixed_rtype<W1, I1, S1, W2, I2, S2>::KIND operator OP(     \
       const ap_fixed_base<W1, I1, S1, Q1, O1, N1>& a, const ap_fixed_base<W2, I2, S2, Q2, O2, N2>& b) { \
     typedef ap_detail::fixed_rtype<W1, I1, S1, W2, I2, S2> RT;                                  \
     typedef typename RT::KIND R;                                                                \
@@ -456,7 +456,7 @@ MCPL_AP_FIXED_ARITH(/, div, {
 // Comparisons are exact: both sides are aligned to a signed type that holds either.
 template <int W1, int I1, bool S1, ap_q_mode Q1, ap_o_mode O1, int N1, int W2, int I2, bool S2,
           ap_q_mode Q2, ap_o_mode O2, int N2>
-inline int ap_fixed_compare(const ap_fixed_base<W1, I1, S1, Q1, O1, N1>& a,
+MCPL_AP_INLINE int ap_fixed_compare(const ap_fixed_base<W1, I1, S1, Q1, O1, N1>& a,
                             const ap_fixed_base<W2, I2, S2, Q2, O2, N2>& b) {
   typedef typename ap_detail::fixed_rtype<W1, I1, S1, W2, I2, S2>::minus R;
   const typename R::rep_t x = ap_detail::align<R::width, true, R::fwidth, W1, S1, W1 - I1>(a.V);

@@ -128,6 +128,42 @@ TEST(ApInt, ThreeWordProductsRoundTrip) {
   }
 }
 
+// Two-word products and quotients take the native 128-bit path where the compiler has one; the
+// 32-bit-limb product and the restoring divider are the fallback. Both must give the same bits,
+// on operands of every length (sparse high words, all ones, a divisor larger than the dividend).
+TEST(ApInt, NativeAndFallbackWordArithmeticAgree) {
+  std::mt19937_64 rng(23);
+  const auto draw = [&] {
+    ap_detail::words<2> v;
+    for (int i = 0; i < 2; ++i) {
+      const std::uint64_t r = rng();
+      switch (rng() % 4) {
+        case 0: v.w[i] = 0; break;
+        case 1: v.w[i] = ~std::uint64_t{0}; break;
+        case 2: v.w[i] = r >> (rng() % 64); break;
+        default: v.w[i] = r;
+      }
+    }
+    return v;
+  };
+  for (int i = 0; i < 200000; ++i) {
+    const ap_detail::words<2> a = draw();
+    ap_detail::words<2> b = draw();
+    const ap_detail::words<2> p = ap_detail::mul(a, b), pl = ap_detail::mul_loop(a, b);
+    ASSERT_TRUE(ap_detail::equal(p, pl)) << i;
+    if (ap_detail::is_zero(b)) b.w[0] = 1 + (rng() % 1000);
+    ap_detail::words<2> q, r, ql, rl;
+    ap_detail::udivmod(a, b, q, r);
+    ap_detail::udivmod_loop(a, b, ql, rl);
+    ASSERT_TRUE(ap_detail::equal(q, ql) && ap_detail::equal(r, rl)) << i;
+  }
+  // Division by zero: all ones and the dividend, on every path.
+  const ap_detail::words<2> a = draw(), z = ap_detail::zero_words<2>();
+  ap_detail::words<2> q, r;
+  ap_detail::udivmod(a, z, q, r);
+  EXPECT_TRUE(q.w[0] == ~std::uint64_t{0} && q.w[1] == ~std::uint64_t{0} && ap_detail::equal(r, a));
+}
+
 TEST(ApInt, StringsAndPrinting) {
   EXPECT_EQ(ap_int<16>("0x7fff").to_int(), 32767);
   EXPECT_EQ(ap_int<16>("-1234").to_int(), -1234);
