@@ -244,5 +244,41 @@ TEST(Scatter, TheSvgHasEveryPointTheFrontAndTheLabels) {
   EXPECT_THROW((void)viz::scatter_svg(p), std::invalid_argument);
 }
 
+// The text elements' baselines, in order: "<text x=.. y=..".
+std::vector<std::pair<double, double>> label_positions(const std::string& svg, const std::string& size) {
+  std::vector<std::pair<double, double>> out;
+  const std::string key = "<text x=\"";
+  for (std::size_t at = svg.find(key); at != std::string::npos; at = svg.find(key, at + 1)) {
+    const std::size_t end = svg.find('>', at);
+    if (svg.substr(at, end - at).find("font-size=\"" + size + "\"") == std::string::npos) continue;
+    const double x = std::stod(svg.substr(at + key.size()));
+    const std::size_t y = svg.find("y=\"", at);
+    out.push_back({x, std::stod(svg.substr(y + 3))});
+  }
+  return out;
+}
+
+TEST(Scatter, LabelsOfNearbyPointsDoNotOverlapAndALogAxisTakesDecades) {
+  viz::ScatterPlot p;
+  p.title = "t";
+  p.groups = {"a"};
+  // Three labelled points almost on top of each other, and one far away.
+  p.points = {{1.0, 3.50, 0, false, "Table 4: pf rc16"}, {1.1, 3.52, 0, false, "Table 4: parts-pf rc16"}, {1.2, 3.49, 0, false, "Table 3: nbp rc8"}, {100, 1, 0, false, ""}};
+  const auto at = label_positions(viz::scatter_svg(p), "11");
+  ASSERT_EQ(at.size(), 3u);
+  for (std::size_t i = 0; i < at.size(); ++i)
+    for (std::size_t j = i + 1; j < at.size(); ++j) {
+      const bool apart_y = std::abs(at[i].second - at[j].second) >= 13;
+      const bool apart_x = std::abs(at[i].first - at[j].first) >= 6.4 * 22;
+      EXPECT_TRUE(apart_x || apart_y) << "labels " << i << " and " << j << " overlap";
+    }
+  p.log_x = true;
+  const std::string svg = viz::scatter_svg(p);
+  EXPECT_NE(svg.find(">1<"), std::string::npos);    // decade ticks
+  EXPECT_NE(svg.find(">100<"), std::string::npos);
+  p.points.push_back({0, 1, 0, false, ""});
+  EXPECT_THROW((void)viz::scatter_svg(p), std::invalid_argument);  // 0 has no place on a log axis
+}
+
 }  // namespace
 }  // namespace mcpl

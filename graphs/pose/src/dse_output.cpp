@@ -131,7 +131,7 @@ void write_dse_plots(const DseResult& r, const std::filesystem::path& svg, const
   plot.title = "Design space of '" + r.object + "' on the XCZU9EG at 200 MHz (predicted; accuracy on " + r.frame + ")";
   plot.x_label = "runtime per iteration (ms)";
   plot.y_label = "power (W)";
-  plot.marked_name = "Pareto front (time, energy, error)";
+  plot.marked_name = "Pareto front (t, E, err)";
   plot.join_marked = false;
   std::vector<std::string> keys;
   const auto group = [&](const std::string& k) {
@@ -155,6 +155,15 @@ void write_dse_plots(const DseResult& r, const std::filesystem::path& svg, const
     plot.points.push_back(q);
   }
   plot.groups = keys;
+  // Runtimes span decades (one raster core to sixteen, 64 particles to 256): a log axis keeps the
+  // fast designs, where the front lies, from being squeezed against the axis.
+  double lo = 0, hi = 0;
+  for (const viz::ScatterPoint& q : plot.points) {
+    lo = lo == 0 ? q.x : std::min(lo, q.x);
+    hi = std::max(hi, q.x);
+  }
+  plot.log_x = lo > 0 && hi / lo > 20;
+  if (plot.log_x) plot.x_label += ", log scale";
   std::ofstream out(svg);
   out << viz::scatter_svg(plot);
   if (!out) throw std::runtime_error("cannot write '" + svg.string() + "'");

@@ -43,29 +43,94 @@ std::string number(double v) {
   return b;
 }
 
+// Ticks of a logarithmic axis over [10^lo, 10^hi]: 1, 2 and 5 per decade, or 1 alone when that
+// would be crowded.
+std::vector<double> log_ticks(double lo, double hi) {
+  std::vector<double> out;
+  const bool crowded = hi - lo > 3;
+  for (int d = static_cast<int>(std::floor(lo)); d <= static_cast<int>(std::ceil(hi)); ++d)
+    for (double k : {1.0, 2.0, 5.0}) {
+      if (crowded && k != 1.0) continue;
+      const double v = k * std::pow(10.0, d);
+      if (std::log10(v) >= lo - 1e-9 && std::log10(v) <= hi + 1e-9) out.push_back(v);
+    }
+  return out;
+}
+
+// Text widths are estimated, the same for both pictures, so both place labels alike.
+constexpr double kLabelCharWidth = 6.4, kLegendCharWidth = 7.2, kLabelHeight = 13;
+
+struct Label {
+  const ScatterPoint* point;
+  double x, y;  // baseline start, in pixels
+  bool moved;   // away from its point: drawn with a leader line
+};
+
 struct Layout {
-  double x0, x1, y0, y1;               // data range shown
+  double x0, x1, y0, y1;  // data range shown (x as log10 on a logarithmic axis)
+  bool log_x = false;
   double left = 80, right = 200, top = 50, bottom = 60;  // margins; the legend sits on the right
   int w, h;
-  double px(double x) const { return left + (x - x0) / (x1 - x0) * (w - left - right); }
+  std::vector<double> xticks, yticks;  // in data units
+  std::vector<Label> labels;
+  double tx(double x) const { return log_x ? std::log10(x) : x; }
+  double px(double x) const { return left + (tx(x) - x0) / (x1 - x0) * (w - left - right); }
   double py(double y) const { return h - bottom - (y - y0) / (y1 - y0) * (h - top - bottom); }
 };
+
+// Each label beside its point where it overlaps no label placed before it; failing that, above
+// or below, further out, with a leader line.
+void place_labels(const ScatterPlot& p, Layout& l) {
+  struct Box {
+    double x0, y0, x1, y1;
+  };
+  std::vector<Box> taken;
+  const double ax0 = l.left, ax1 = l.w - l.right, ay1 = l.top, ay0 = l.h - l.bottom;
+  for (const auto& q : p.points) {
+    if (q.label.empty()) continue;
+    const double w = kLabelCharWidth * static_cast<double>(q.label.size());
+    const double cx = l.px(q.x), cy = l.py(q.y);
+    std::vector<std::pair<double, double>> tries{{9, -6}, {9, 14}, {-9 - w, -6}, {-9 - w, 14}};
+    for (int k = 1; k <= 8; ++k) {
+      tries.push_back({9, -6 - 16.0 * k});
+      tries.push_back({9, 14 + 16.0 * k});
+      tries.push_back({-9 - w, -6 - 16.0 * k});
+    }
+    Label best{&q, cx + 9, cy - 6, false};
+    for (std::size_t i = 0; i < tries.size(); ++i) {
+      const Box b{cx + tries[i].first, cy + tries[i].second - kLabelHeight + 3, cx + tries[i].first + w, cy + tries[i].second + 3};
+      if (b.x0 < ax0 || b.x1 > ax1 || b.y0 < ay1 || b.y1 > ay0) continue;
+      bool clash = false;
+      for (const Box& t : taken) clash = clash || (b.x0 < t.x1 && t.x0 < b.x1 && b.y0 < t.y1 && t.y0 < b.y1);
+      if (clash) continue;
+      best = {&q, cx + tries[i].first, cy + tries[i].second, i >= 4};
+      taken.push_back(b);
+      break;
+    }
+    l.labels.push_back(best);
+  }
+}
 
 Layout layout(const ScatterPlot& p) {
   for (const auto& q : p.points) {
     if (!std::isfinite(q.x) || !std::isfinite(q.y)) throw std::invalid_argument("scatter plot '" + p.title + "': a point is not finite");
     if (q.group >= p.groups.size()) throw std::invalid_argument("scatter plot '" + p.title + "': a point names group " + std::to_string(q.group) + " of " + std::to_string(p.groups.size()));
+    if (p.log_x && !(q.x > 0)) throw std::invalid_argument("scatter plot '" + p.title + "': x = " + number(q.x) + " on a logarithmic axis");
   }
   Layout l;
   l.w = p.width;
   l.h = p.height;
+  l.log_x = p.log_x;
+  std::size_t longest = p.marked_name.size();
+  for (const std::string& g : p.groups) longest = std::max(longest, g.size());
+  l.right = std::max(120.0, 45 + kLegendCharWidth * static_cast<double>(longest));
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
   if (!p.points.empty()) {
-    x0 = x1 = p.points.front().x;
+    x0 = x1 = l.tx(p.points.front().x);
     y0 = y1 = p.points.front().y;
     for (const auto& q : p.points) {
-      x0 = std::min(x0, q.x);
-      x1 = std::max(x1, q.x);
+      x0 = std::min(x0, l.tx(q.x));
+      x1 = std::max(x1, l.tx(q.x));
       y0 = std::min(y0, q.y);
       y1 = std::max(y1, q.y);
     }
@@ -81,6 +146,9 @@ Layout layout(const ScatterPlot& p) {
   l.x1 = x1;
   l.y0 = y0;
   l.y1 = y1;
+  l.xticks = l.log_x ? log_ticks(x0, x1) : ticks(x0, x1);
+  l.yticks = ticks(y0, y1);
+  place_labels(p, l);
   return l;
 }
 
@@ -115,10 +183,10 @@ std::string scatter_svg(const ScatterPlot& p) {
     << "<text x=\"" << l.w / 2.0 << "\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">" << escape(p.title) << "</text>\n";
   const double ax0 = l.left, ax1 = l.w - l.right, ay0 = l.h - l.bottom, ay1 = l.top;
   s << "<rect x=\"" << ax0 << "\" y=\"" << ay1 << "\" width=\"" << ax1 - ax0 << "\" height=\"" << ay0 - ay1 << "\" fill=\"none\" stroke=\"#444\"/>\n";
-  for (double t : ticks(l.x0, l.x1))
+  for (double t : l.xticks)
     s << "<line x1=\"" << l.px(t) << "\" y1=\"" << ay0 << "\" x2=\"" << l.px(t) << "\" y2=\"" << ay1 << "\" stroke=\"#ddd\"/>"
       << "<text x=\"" << l.px(t) << "\" y=\"" << ay0 + 16 << "\" text-anchor=\"middle\">" << number(t) << "</text>\n";
-  for (double t : ticks(l.y0, l.y1))
+  for (double t : l.yticks)
     s << "<line x1=\"" << ax0 << "\" y1=\"" << l.py(t) << "\" x2=\"" << ax1 << "\" y2=\"" << l.py(t) << "\" stroke=\"#ddd\"/>"
       << "<text x=\"" << ax0 - 6 << "\" y=\"" << l.py(t) + 4 << "\" text-anchor=\"end\">" << number(t) << "</text>\n";
   s << "<text x=\"" << (ax0 + ax1) / 2 << "\" y=\"" << l.h - 18 << "\" text-anchor=\"middle\">" << escape(p.x_label) << "</text>\n"
@@ -133,8 +201,13 @@ std::string scatter_svg(const ScatterPlot& p) {
     const Rgb c = colour(q.group);
     s << "<circle cx=\"" << l.px(q.x) << "\" cy=\"" << l.py(q.y) << "\" r=\"4\" fill=\"rgb(" << c.r << "," << c.g << "," << c.b << ")\" fill-opacity=\"0.75\"/>";
     if (q.marked) s << "<circle cx=\"" << l.px(q.x) << "\" cy=\"" << l.py(q.y) << "\" r=\"7\" fill=\"none\" stroke=\"#000\" stroke-width=\"1.5\"/>";
-    if (!q.label.empty()) s << "<text x=\"" << l.px(q.x) + 9 << "\" y=\"" << l.py(q.y) - 6 << "\" font-size=\"11\">" << escape(q.label) << "</text>";
     s << "\n";
+  }
+  for (const Label& t : l.labels) {
+    if (t.moved)
+      s << "<line x1=\"" << l.px(t.point->x) << "\" y1=\"" << l.py(t.point->y) << "\" x2=\"" << (t.x < l.px(t.point->x) ? t.x + kLabelCharWidth * t.point->label.size() : t.x)
+        << "\" y2=\"" << t.y - 4 << "\" stroke=\"#888\" stroke-width=\"0.8\"/>";
+    s << "<text x=\"" << t.x << "\" y=\"" << t.y << "\" font-size=\"11\">" << escape(t.point->label) << "</text>\n";
   }
   double ly = l.top + 10;
   for (std::size_t g = 0; g < p.groups.size(); ++g, ly += 20) {
@@ -160,13 +233,15 @@ void write_scatter_png(const ScatterPlot& p, const std::string& png) {
     if (right) at.x -= sz.width;
     cv::putText(m, t, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(30, 30, 30), 1, cv::LINE_AA);
   };
-  for (double t : ticks(l.x0, l.x1)) {
-    cv::line(m, {pt(t, l.y0).x, ay0}, {pt(t, l.y0).x, ay1}, cv::Scalar(221, 221, 221), 1);
-    text(number(t), {pt(t, l.y0).x, ay0 + 18}, 0.4, true);
+  for (double t : l.xticks) {
+    const int x = static_cast<int>(std::lround(l.px(t)));
+    cv::line(m, {x, ay0}, {x, ay1}, cv::Scalar(221, 221, 221), 1);
+    text(number(t), {x, ay0 + 18}, 0.4, true);
   }
-  for (double t : ticks(l.y0, l.y1)) {
-    cv::line(m, {ax0, pt(l.x0, t).y}, {ax1, pt(l.x0, t).y}, cv::Scalar(221, 221, 221), 1);
-    text(number(t), {ax0 - 6, pt(l.x0, t).y + 4}, 0.4, false, true);
+  for (double t : l.yticks) {
+    const int y = static_cast<int>(std::lround(l.py(t)));
+    cv::line(m, {ax0, y}, {ax1, y}, cv::Scalar(221, 221, 221), 1);
+    text(number(t), {ax0 - 6, y + 4}, 0.4, false, true);
   }
   cv::rectangle(m, {ax0, ay1}, {ax1, ay0}, cv::Scalar(68, 68, 68), 1);
   text(p.title, {l.w / 2, 26}, 0.55, true);
@@ -187,8 +262,14 @@ void write_scatter_png(const ScatterPlot& p, const std::string& png) {
     cv::circle(m, pt(q.x, q.y), 4, bgr(colour(q.group)), cv::FILLED, cv::LINE_AA);
     if (q.marked) cv::circle(m, pt(q.x, q.y), 7, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
-  for (const auto& q : p.points)
-    if (!q.label.empty()) text(q.label, pt(q.x, q.y) + cv::Point(9, -6), 0.38);
+  for (const Label& t : l.labels) {
+    const cv::Point at(static_cast<int>(std::lround(t.x)), static_cast<int>(std::lround(t.y)));
+    if (t.moved) {
+      const int end = t.x < l.px(t.point->x) ? at.x + static_cast<int>(kLabelCharWidth * static_cast<double>(t.point->label.size())) : at.x;
+      cv::line(m, pt(t.point->x, t.point->y), {end, at.y - 4}, cv::Scalar(136, 136, 136), 1, cv::LINE_AA);
+    }
+    text(t.point->label, at, 0.36);
+  }
   int ly = static_cast<int>(l.top) + 10;
   for (std::size_t g = 0; g < p.groups.size(); ++g, ly += 20) {
     cv::circle(m, {ax1 + 20, ly}, 5, bgr(colour(g)), cv::FILLED, cv::LINE_AA);

@@ -20,11 +20,14 @@ struct ScatterPlot {
   std::vector<std::string> groups;  // legend entries, one colour each
   std::string marked_name = "Pareto front";
   bool join_marked = true;  // a line through the marked points in x order (a 2-D front); false: rings only
+  bool log_x = false;       // a logarithmic x axis (every x must be > 0), for values spanning decades
   std::vector<ScatterPoint> points;
   int width = 900, height = 600;
 };
 
-// std::invalid_argument when a point is not finite or names a group that does not exist.
+// std::invalid_argument when a point is not finite, names a group that does not exist, or has
+// x <= 0 on a logarithmic axis. Labels are placed so they do not overlap each other (a leader
+// line joins a label moved away from its point).
 std::string scatter_svg(const ScatterPlot& plot);
 // Throws std::runtime_error naming the file when it cannot be written.
 void write_scatter_png(const ScatterPlot& plot, const std::string& png);
