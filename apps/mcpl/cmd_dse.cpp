@@ -67,12 +67,11 @@ int run_dse(const DseCli& c) {
   make_out_dir(c.out);
 
   const auto t0 = std::chrono::steady_clock::now();
-  const pose::DseProgress progress = [&](std::size_t done, std::size_t total, const std::string& what) {
+  const pose::DseProgress progress = [&](std::size_t done, std::size_t total, double left, const std::string& what) {
     if (c.quiet) return;
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::string left = "";
-    if (done > 0 && done < total) left = ", about " + clock_text(s / static_cast<double>(done) * static_cast<double>(total - done)) + " left";
-    std::fprintf(stderr, "mcpl: dse %zu/%zu configurations (%s%s): %s\n", done, total, clock_text(s).c_str(), left.c_str(), what.c_str());
+    const std::string eta = left >= 0 && done < total ? ", about " + clock_text(left) + " left" : "";
+    std::fprintf(stderr, "mcpl: dse %zu/%zu configurations (%s%s): %s\n", done, total, clock_text(s).c_str(), eta.c_str(), what.c_str());
   };
   const pose::DseResult r = pose::explore(c.urdf, frame, space, load_options(c.package_paths), progress);
 

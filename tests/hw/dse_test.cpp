@@ -74,7 +74,7 @@ pose::DseSpace small_space() {
 // and every front point undominated; paper configurations labelled.
 TEST(Dse, TheSweepRunsTheCpuOncePerGroupAndReplaysTheRest) {
   std::vector<std::string> seen;
-  const pose::DseResult r = pose::explore(kClamp, frame_of("clamp"), small_space(), {}, [&](std::size_t, std::size_t, const std::string& w) { seen.push_back(w); });
+  const pose::DseResult r = pose::explore(kClamp, frame_of("clamp"), small_space(), {}, [&](std::size_t, std::size_t, double, const std::string& w) { seen.push_back(w); });
   EXPECT_EQ(r.cpu_runs, 4u);  // nbp and pf, one particles, one window: a fixed-point run and a recorded run each
   // nbp: 2 raster x 3 pairwise; pf: 2 raster x 1.
   ASSERT_EQ(r.points.size(), 8u);

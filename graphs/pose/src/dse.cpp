@@ -134,12 +134,33 @@ DseResult explore(const fs::path& urdf, const scene::Frame& frame, const DseSpac
         groups.push_back(std::move(g));
       }
 
+  // Time left: a group's CPU runs cost about its particles to a power (NBP's pairwise work grows
+  // faster than linearly), at the rate the runs so far of its algorithm (or any) took.
+  const auto work = [](const Group& g) { return std::pow(static_cast<double>(g.particles), g.algorithm == Algorithm::nbp ? 1.3 : 1.0); };
+  std::map<Algorithm, std::pair<double, double>> timed;  // algorithm -> (seconds, work) of its finished groups
+  std::size_t group_at = 0;
+  const auto seconds_left = [&]() {
+    double all_s = 0, all_w = 0;
+    for (const auto& t : timed) {
+      all_s += t.second.first;
+      all_w += t.second.second;
+    }
+    if (all_w <= 0) return -1.0;
+    double left = 0;
+    for (std::size_t i = group_at; i < groups.size(); ++i) {
+      const auto it = timed.find(groups[i].algorithm);
+      left += work(groups[i]) * (it != timed.end() ? it->second.first / it->second.second : all_s / all_w);
+    }
+    return left;
+  };
   std::size_t done = 0;
   const hw::PowerModel pm;
   for (const Group& g : groups) {
     const auto tell = [&](const std::string& what) {
-      if (progress) progress(done, total, what);
+      if (progress) progress(done, total, seconds_left(), what);
     };
+    const auto g0 = std::chrono::steady_clock::now();
+    group_at = static_cast<std::size_t>(&g - groups.data());
     // Skipped configurations need no run.
     std::vector<const DseConfig*> runnable;
     for (const DseConfig& c : g.configs) {
@@ -166,6 +187,10 @@ DseResult explore(const fs::path& urdf, const scene::Frame& frame, const DseSpac
     tell("recording " + what + " for the hardware model");
     const ServiceRecord priced = price_record(p, record_for_hardware(p), m);
     res.cpu_runs += 2;
+    auto& t = timed[g.algorithm];
+    t.first += std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
+    t.second += work(g);
+    group_at = static_cast<std::size_t>(&g - groups.data()) + 1;
     for (const DseConfig* c : runnable) {
       DsePoint pt;
       pt.config = *c;
@@ -202,7 +227,7 @@ DseResult explore(const fs::path& urdf, const scene::Frame& frame, const DseSpac
   res.points = std::move(ordered);
   mark_pareto(res.points);
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (progress) progress(total, total, "done");
+  if (progress) progress(total, total, 0, "done");
   return res;
 }
 

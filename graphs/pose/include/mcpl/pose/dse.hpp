@@ -78,8 +78,10 @@ struct DsePoint {
   bool usable() const { return skipped.empty() && !deadlocked && fits; }
 };
 
-// Called as the exploration goes: configurations done, of how many, and what it is doing now.
-using DseProgress = std::function<void(std::size_t done, std::size_t total, const std::string& what)>;
+// Called as the exploration goes: configurations done, of how many, the seconds it expects
+// still to take (negative until a CPU run has been timed) and what it is doing now. The CPU runs
+// are nearly all of the time, so the estimate scales the measured ones to the runs left.
+using DseProgress = std::function<void(std::size_t done, std::size_t total, double seconds_left, const std::string& what)>;
 
 struct DseResult {
   std::string object, frame;
