@@ -17,3 +17,6 @@ if(MCPL_SANITIZE OR MCPL_TSAN)
   # again: the sanitizer trees run it on one tool (the Release tree on all six).
   target_compile_definitions(pose_accuracy_tests PRIVATE MCPL_FIXED_ON_ONE_TOOL)
 endif()
+
+mcpl_test(gaze_tests gaze/gaze_file_test.cpp)
+target_link_libraries(gaze_tests PRIVATE mcpl::gaze)
