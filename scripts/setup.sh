@@ -10,6 +10,7 @@ MCPL_PACKAGES=(
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
   graphviz
   libsystemc-dev
+  opencv-doc
 )
 
 mcpl_missing_packages() {

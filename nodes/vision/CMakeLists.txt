@@ -1,7 +1,9 @@
-# Vision kernels of the gaze pipeline (the second seed paper): the gaze points' KDE and its exact
-# peak in bounded time, the outlier clustering, the crop and the 9 proposals. kernels/: HLS-valid
-# C++14, lowered by `mcpl lower`.
-add_library(mcpl_vision INTERFACE)
+# Vision nodes of the gaze pipeline (the second seed paper). kernels/: HLS-valid C++14, lowered by
+# `mcpl lower` (the gaze points' KDE and its exact peak in bounded time, the outlier clustering,
+# the crop and the 9 proposals); include/ and src/: the CPU side (the alignment: SIFT, FLANN,
+# RANSAC homographies, OpenCV).
+add_library(mcpl_vision src/gaze_alignment.cpp)
 add_library(mcpl::vision ALIAS mcpl_vision)
-target_include_directories(mcpl_vision INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/kernels)
-target_link_libraries(mcpl_vision INTERFACE mcpl::numeric)
+target_include_directories(mcpl_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/kernels ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mcpl_vision PUBLIC mcpl::numeric opencv_core opencv_features2d PRIVATE opencv_calib3d opencv_imgproc opencv_flann)
+mcpl_warnings(mcpl_vision)

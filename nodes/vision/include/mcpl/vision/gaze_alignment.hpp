@@ -1,0 +1,83 @@
+#pragma once
+// Gaze point alignment (the second seed paper, Section 2.2): the head moves, so the fixations of
+// the last frames are carried into the current frame through the homographies between
+// consecutive frames. SIFT keypoints around the gaze, FLANN matching with Lowe's ratio test,
+// a RANSAC homography from the previous frame to this one; every stored point is moved by it
+// and the current fixation joins them. The window keeps the fixations of the last `window`
+// frames (10 at 25 fps: 400 ms, as the paper).
+//
+// Where the keypoints are taken: in a disc around the gaze centre (the median of the aligned
+// points, which is where the estimate lands; the estimate itself comes one stage later, and
+// feeding it back would serialise the pipeline), with the radius adapted frame by frame for
+// about `keypoints` keypoints (100, as the paper). SIFT runs on the disc's bounding square
+// only, not on the whole frame: that is what keeps the stage within a frame's time.
+//
+// A pair of frames with too few matches, too few RANSAC inliers or a degenerate homography (not
+// finite, folding, scaling by more than `max_scale`) is reported and the window restarts from the
+// current fixation: never a crash, never a wrong carry.
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
+
+namespace mcpl::vision {
+
+struct AlignmentOptions {
+  int window = 10;            // frames of fixations kept (the current one included)
+  int keypoints = 100;        // keypoints wanted around the gaze
+  double ratio = 0.75;        // Lowe's ratio test
+  double ransac_px = 2.0;     // RANSAC reprojection threshold (graf1 -> graf3: 0.33 px median transfer error at 2, 1.20 at 3)
+  int min_inliers = 10;       // below this the pair is not trusted
+  double max_scale = 4.0;     // the homography's local scale must lie in [1 / max_scale, max_scale]
+  int min_radius = 48, max_radius = 400;  // the disc's radius bounds, pixels
+};
+
+struct AlignmentStep {
+  std::vector<cv::Point2d> points;  // the window's fixations in the current frame, oldest first
+  std::optional<cv::Matx33d> homography;  // previous frame -> this one, when it was found
+  bool restarted = false;   // the window was emptied (see why)
+  std::string why;          // why it restarted: "no previous frame", "12 matches of 100 keypoints", ...
+  int keypoints = 0;        // found in the disc of this frame
+  int matches = 0;          // after the ratio test
+  int inliers = 0;          // of the homography
+  double radius = 0;        // of the disc used
+};
+
+class GazeAligner {
+ public:
+  explicit GazeAligner(AlignmentOptions o = {});
+
+  // One frame (8-bit grey or BGR) and its fixation, if it has one. Throws std::invalid_argument on
+  // an empty image or a change of size.
+  AlignmentStep push(const cv::Mat& frame, const std::optional<cv::Point2d>& fixation);
+
+  const AlignmentOptions& options() const { return options_; }
+
+ private:
+  struct Held {
+    cv::Point2d point;
+    long age;  // frames since its fixation
+  };
+  AlignmentOptions options_;
+  cv::Ptr<cv::SIFT> sift_;
+  cv::FlannBasedMatcher matcher_;
+  std::vector<cv::KeyPoint> prev_keys_;
+  cv::Mat prev_desc_;
+  cv::Size size_;
+  std::deque<Held> held_;
+  std::optional<cv::Point2d> centre_;
+  double radius_;
+  bool have_prev_ = false;
+
+  void detect(const cv::Mat& grey, const cv::Point2d& centre, double radius, std::vector<cv::KeyPoint>& keys, cv::Mat& desc);
+};
+
+// The homography between two images from SIFT, FLANN, the ratio test and RANSAC, on the whole
+// images: for checking the alignment on real image pairs (the reprojection error against a
+// known homography). Empty when it cannot be found.
+std::optional<cv::Matx33d> find_homography(const cv::Mat& from, const cv::Mat& to, const AlignmentOptions& o = {}, int* inliers = nullptr);
+
+}  // namespace mcpl::vision
