@@ -37,3 +37,11 @@ if(NOT MCPL_RUNTIME_ONLY)
   target_compile_definitions(hw_calibration PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   mcpl_warnings(hw_calibration)
 endif()
+
+# kde_bench: the gaze KDE's exact peak in bounded time against the paper's full search.
+#   ./bench/kde_bench [--json] [--cases N]
+if(NOT MCPL_RUNTIME_ONLY)
+  add_executable(kde_bench kde_bench.cpp)
+  target_link_libraries(kde_bench PRIVATE mcpl::vision nlohmann_json::nlohmann_json)
+  mcpl_warnings(kde_bench)
+endif()

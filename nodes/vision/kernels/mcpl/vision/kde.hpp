@@ -96,7 +96,7 @@ inline void bounding_box(const GazePoint<T> pts[], int n, int width, int height,
 }  // namespace kde_detail
 
 // The paper's search: every pixel of the points' bounding box (clipped to the frame). The
-// reference kde_peak is tested against; its time is the box's area times n.
+// reference kde_peak is tested against, for the CPU only: its loops are as long as the box.
 template <class T, int MaxPoints>
 KdePeak<T> kde_full_search(const GazePoint<T> pts[], int n, const T& h, int width, int height) {
   KdePeak<T> best;
