@@ -25,6 +25,7 @@ void add_balance(CLI::App& app, Command& selected);
 void add_graph(CLI::App& app, Command& selected);
 void add_lower(CLI::App& app, Command& selected);
 void add_dse(CLI::App& app, Command& selected);
+void add_gaze(CLI::App& app, Command& selected);  // gaze sequence, ...
 
 // LoadOptions from --package-path values.
 model::LoadOptions load_options(const std::vector<std::string>& package_paths);

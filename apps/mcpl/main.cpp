@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   mcpl::cli::add_graph(app, selected);
   mcpl::cli::add_lower(app, selected);
   mcpl::cli::add_dse(app, selected);
+  mcpl::cli::add_gaze(app, selected);
 
   try {
     app.parse(argc, argv);

@@ -21,3 +21,8 @@ if(TARGET mcpl)
                                     ${CMAKE_CURRENT_BINARY_DIR}/cli_dataset_out ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_dataset PROPERTIES TIMEOUT 300)
 endif()
+
+# The gaze sequence generator: repeatable, its truth consistent with its homographies, its gaze
+# on the target with the stated noise, bad options and missing media refused.
+mcpl_test(gaze_sequence_tests gaze_sequence_test.cpp)
+target_link_libraries(gaze_sequence_tests PRIVATE mcpl::datagen_gaze mcpl::gaze nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
