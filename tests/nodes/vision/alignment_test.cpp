@@ -28,7 +28,8 @@ cv::Mat photo(const std::string& name) {
   return m;
 }
 
-// A 1600 x 1000 world: a real photograph of a room, which the 1280 x 720 camera pans across.
+// A 1600 x 1000 world: a real photograph (a building against the sky), which the 1280 x 720
+// camera pans across.
 cv::Mat scene() {
   cv::Mat big;
   cv::resize(photo("home.jpg"), big, cv::Size(1600, 1000));
