@@ -18,5 +18,5 @@ if(MCPL_SANITIZE OR MCPL_TSAN)
   target_compile_definitions(pose_accuracy_tests PRIVATE MCPL_FIXED_ON_ONE_TOOL)
 endif()
 
-mcpl_test(gaze_tests gaze/gaze_file_test.cpp)
-target_link_libraries(gaze_tests PRIVATE mcpl::gaze)
+mcpl_test(gaze_tests gaze/gaze_file_test.cpp gaze/pipeline_test.cpp)
+target_link_libraries(gaze_tests PRIVATE mcpl::gaze mcpl::datagen_gaze)

@@ -1,0 +1,280 @@
+// The gaze pipeline's graph (mcpl/gaze/pipeline.hpp): each module of the paper's Fig. 2 a
+// process, each frame a token.
+#include "mcpl/gaze/pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "mcpl/vision/gaze_clusters.hpp"
+#include "mcpl/vision/kde.hpp"
+
+namespace mcpl::gaze {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+constexpr int kMaxPoints = 16, kMaxR = 24;
+
+// Frames from a folder of images (by name) or from anything cv::VideoCapture opens.
+class FrameReader {
+ public:
+  explicit FrameReader(const fs::path& p) : path_(p) {
+    if (fs::is_directory(p)) {
+      for (const auto& e : fs::directory_iterator(p)) {
+        std::string ext = e.path().extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+        if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" || ext == ".tiff") files_.push_back(e.path());
+      }
+      std::sort(files_.begin(), files_.end());
+      if (files_.empty()) throw std::runtime_error(p.string() + ": a folder with no images (png, jpg, bmp, tif)");
+    } else {
+      if (!fs::exists(p)) throw std::runtime_error(p.string() + ": no such video file or image folder");
+      cap_ = std::make_unique<cv::VideoCapture>(p.string());
+      if (!cap_->isOpened()) throw std::runtime_error(p.string() + ": cannot be opened as a video");
+    }
+  }
+  // The next frame, or an empty Mat at the end. Throws naming the file of an unreadable image.
+  cv::Mat next() {
+    cv::Mat m;
+    if (cap_) {
+      cap_->read(m);
+      return m;
+    }
+    if (i_ >= files_.size()) return m;
+    const fs::path& f = files_[i_++];
+    m = cv::imread(f.string(), cv::IMREAD_COLOR);
+    if (m.empty()) throw std::runtime_error(f.string() + ": not a readable image");
+    return m;
+  }
+
+ private:
+  fs::path path_;
+  std::vector<fs::path> files_;
+  std::size_t i_ = 0;
+  std::unique_ptr<cv::VideoCapture> cap_;
+};
+
+struct FrameToken {
+  long frame = 0;
+  cv::Mat image;
+  std::optional<cv::Point2d> fixation;
+  Clock::time_point read_at;
+  double ms_read = 0;
+};
+
+struct AlignedToken {
+  long frame = 0;
+  std::vector<cv::Point2d> points;
+  bool fixation = false, restarted = false;
+  std::string why;
+  Clock::time_point read_at;
+  double ms_read = 0, ms_align = 0;
+};
+
+struct EstimateToken {
+  AlignedToken a;
+  std::optional<std::pair<int, int>> gaze;
+  int used = 0, rejected = 0;
+  double ms_kde = 0;
+};
+
+struct Source : Process {
+  Out<FrameToken> out{this, "out"};
+  std::shared_ptr<FrameReader> reader;
+  GazeTrack track;
+  int max_frames;
+  PipelineResult* result;
+  Source(std::shared_ptr<FrameReader> r, GazeTrack t, int m, PipelineResult* res) : reader(std::move(r)), track(std::move(t)), max_frames(m), result(res) {}
+  std::string kind() const override { return "frame_source"; }
+  Task run() override {
+    long f = 0;
+    for (;; ++f) {
+      if (max_frames > 0 && f >= max_frames) break;
+      FrameToken t;
+      t.read_at = Clock::now();
+      t.image = reader->next();
+      if (t.image.empty()) break;
+      t.frame = f;
+      if (const auto g = fixation_at(track, f, t.image.cols, t.image.rows)) t.fixation = cv::Point2d(g->x, g->y);
+      t.ms_read = ms_between(t.read_at, Clock::now());
+      co_await out.write(std::move(t));
+    }
+    std::size_t beyond = 0;
+    for (const auto& kv : track.frames)
+      if (kv.first >= f) ++beyond;
+    result->gaze_beyond = beyond;
+    result->gaze_outside = track.outside;
+  }
+};
+
+struct Align : Process {
+  In<FrameToken> in{this, "in"};
+  Out<AlignedToken> out{this, "out"};
+  vision::GazeAligner aligner;
+  explicit Align(const vision::AlignmentOptions& o) : aligner(o) {}
+  std::string kind() const override { return "gaze_alignment"; }
+  Task run() override {
+    while (auto t = co_await in.read()) {
+      const auto t0 = Clock::now();
+      const vision::AlignmentStep s = aligner.push(t->image, t->fixation);
+      AlignedToken a;
+      a.frame = t->frame;
+      a.points = s.points;
+      a.fixation = t->fixation.has_value();
+      a.restarted = s.restarted;
+      a.why = s.why;
+      a.read_at = t->read_at;
+      a.ms_read = t->ms_read;
+      a.ms_align = ms_between(t0, Clock::now());
+      co_await out.write(std::move(a));
+    }
+  }
+};
+
+struct NoiseReduction : Process {
+  In<AlignedToken> in{this, "in"};
+  Out<EstimateToken> out{this, "out"};
+  PipelineOptions o;
+  int width, height;
+  NoiseReduction(const PipelineOptions& opts, int w, int h) : o(opts), width(w), height(h) {}
+  std::string kind() const override { return "noise_reduction"; }
+  Task run() override {
+    while (auto a = co_await in.read()) {
+      const auto t0 = Clock::now();
+      EstimateToken e;
+      vision::GazePoint<double> pts[kMaxPoints];
+      int n = 0;
+      // The newest points when the window holds more than the kernel takes.
+      const std::size_t first = a->points.size() > static_cast<std::size_t>(kMaxPoints) ? a->points.size() - kMaxPoints : 0;
+      for (std::size_t i = first; i < a->points.size(); ++i) {
+        const cv::Point2d& p = a->points[i];
+        if (p.x < 0 || p.y < 0 || p.x > width - 1 || p.y > height - 1) continue;  // carried out of the frame
+        pts[n++] = {p.x, p.y};
+      }
+      const int aligned = n;
+      if (o.reject_outliers && n > 0) {
+        uint8_t keep[kMaxPoints];
+        vision::keep_main_cluster<double, kMaxPoints>(pts, n, o.cluster_radius_px, keep);
+        int m = 0;
+        for (int i = 0; i < n; ++i)
+          if (keep[i]) pts[m++] = pts[i];
+        n = m;
+      }
+      e.used = n;
+      e.rejected = aligned - n;
+      if (n > 0) {
+        vision::KdePeak<double> pk = vision::kde_peak<double, kMaxPoints, kMaxR>(pts, n, o.bandwidth_px, width, height);
+        if (!pk.exact) pk = vision::kde_full_search<double, kMaxPoints>(pts, n, o.bandwidth_px, width, height);
+        if (pk.found) e.gaze = std::make_pair(pk.x, pk.y);
+      }
+      e.ms_kde = ms_between(t0, Clock::now());
+      e.a = std::move(*a);
+      co_await out.write(std::move(e));
+    }
+  }
+};
+
+struct Propose : Process {
+  In<EstimateToken> in{this, "in"};
+  Out<FrameResult> out{this, "out"};
+  int width, height;
+  Propose(int w, int h) : width(w), height(h) {}
+  std::string kind() const override { return "proposals"; }
+  Task run() override {
+    while (auto e = co_await in.read()) {
+      const auto t0 = Clock::now();
+      FrameResult r;
+      r.frame = e->a.frame;
+      r.gaze = e->gaze;
+      r.points_used = e->used;
+      r.points_rejected = e->rejected;
+      r.restarted = e->a.restarted;
+      r.why = e->a.why;
+      r.fixation = e->a.fixation;
+      r.ms_read = e->a.ms_read;
+      r.ms_align = e->a.ms_align;
+      r.ms_kde = e->ms_kde;
+      if (r.gaze) {
+        r.crop = vision::crop_around(r.gaze->first, r.gaze->second, width, height);
+        vision::PixelBox b[vision::kProposals];
+        vision::proposals_around(r.gaze->first, r.gaze->second, r.crop, b);
+        r.boxes.assign(b, b + vision::kProposals);
+      }
+      r.ms_propose = ms_between(t0, Clock::now());
+      r.read_at = e->a.read_at;
+      co_await out.write(std::move(r));
+    }
+  }
+};
+
+struct Sink : Process {
+  In<FrameResult> in{this, "in"};
+  PipelineResult* out;
+  explicit Sink(PipelineResult* r) : out(r) {}
+  std::string kind() const override { return "sink"; }
+  Task run() override {
+    while (auto r = co_await in.read()) {
+      r->ms_latency = ms_between(r->read_at, Clock::now());
+      out->frames.push_back(std::move(*r));
+    }
+  }
+};
+
+}  // namespace
+
+Graph build_gaze_graph(const PipelineOptions& o, PipelineResult& out) {
+  if (!(o.bandwidth_px > 0)) throw std::invalid_argument("gaze pipeline: the KDE bandwidth must be positive");
+  if (!(o.cluster_radius_px > 0)) throw std::invalid_argument("gaze pipeline: the cluster radius must be positive");
+  if (o.alignment.window > kMaxPoints) throw std::invalid_argument("gaze pipeline: the window holds at most " + std::to_string(kMaxPoints) + " frames");
+  GazeTrack track = read_gaze_csv(o.gaze);
+  // The first frame gives the size; the reader starts again for the graph.
+  {
+    FrameReader probe(o.video);
+    const cv::Mat first = probe.next();
+    if (first.empty()) throw std::runtime_error(o.video.string() + ": no frame could be read");
+    out.width = first.cols;
+    out.height = first.rows;
+  }
+  auto reader = std::make_shared<FrameReader>(o.video);
+  GraphBuilder b("gaze");
+  auto& source = b.add<Source>("frame_source", reader, std::move(track), o.max_frames, &out);
+  auto& align = b.add<Align>("gaze_alignment", o.alignment);
+  auto& kde = b.add<NoiseReduction>("noise_reduction", o, out.width, out.height);
+  auto& propose = b.add<Propose>("proposals", out.width, out.height);
+  auto& sink = b.add<Sink>("sink", &out);
+  b.connect(source.out, align.in, o.depth);
+  b.connect(align.out, kde.in, o.depth);
+  b.connect(kde.out, propose.in, o.depth);
+  b.connect(propose.out, sink.in, o.depth);
+  return std::move(b).build();
+}
+
+std::string frame_json(const FrameResult& r) {
+  nlohmann::json j;
+  j["frame"] = r.frame;
+  j["gaze"] = r.gaze ? nlohmann::json::array({r.gaze->first, r.gaze->second}) : nlohmann::json(nullptr);
+  j["points_used"] = r.points_used;
+  j["points_rejected"] = r.points_rejected;
+  if (r.gaze) {
+    j["crop"] = {r.crop.x0, r.crop.y0, r.crop.x1, r.crop.y1};
+    nlohmann::json boxes = nlohmann::json::array();
+    for (const vision::PixelBox& q : r.boxes) boxes.push_back({q.x0 + r.crop.x0, q.y0 + r.crop.y0, q.x1 + r.crop.x0, q.y1 + r.crop.y0});
+    j["proposals"] = boxes;
+  }
+  if (r.restarted) j["alignment_restarted"] = r.why;
+  j["ms"] = {{"read", r.ms_read}, {"align", r.ms_align}, {"kde", r.ms_kde}, {"propose", r.ms_propose}, {"latency", r.ms_latency}};
+  return j.dump();
+}
+
+}  // namespace mcpl::gaze
