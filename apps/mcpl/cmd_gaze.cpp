@@ -1,9 +1,13 @@
 // mcpl gaze: the gaze-driven object recognition pipeline (the second seed paper, docs/gaze.md).
 //   mcpl gaze sequence --out DIR [--seed N] ...: an egocentric sequence with ground truth.
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
+#include <fstream>
+
 #include "mcpl/commands.hpp"
+#include "mcpl/gaze/pipeline.hpp"
 #include "mcpl/gazegen/sequence.hpp"
 #include "mcpl/output.hpp"
 
@@ -32,6 +36,40 @@ int run_sequence(const SequenceCli& c) {
   return kOk;
 }
 
+struct RunCli {
+  gaze::PipelineOptions o;
+  std::string out;
+  bool no_rejection = false;
+  int threads = 0;
+  bool quiet = false;
+};
+
+int run_gaze(const RunCli& c) {
+  gaze::PipelineOptions o = c.o;
+  o.reject_outliers = !c.no_rejection;
+  gaze::PipelineResult r;
+  Graph g = gaze::build_gaze_graph(o, r);  // the video and the gaze file are checked here
+  RunOptions ro;
+  ro.executor = ExecutorKind::tbb;
+  ro.threads = c.threads;
+  const RunResult rr = run(g, ro);
+  if (!rr.ok()) throw DeadlockError(*rr.deadlock);
+  std::ofstream f(c.out + ".part");
+  for (const gaze::FrameResult& fr : r.frames) f << gaze::frame_json(fr) << "\n";
+  f.close();
+  if (!f) throw std::runtime_error(c.out + ": cannot write the results");
+  std::filesystem::rename(c.out + ".part", c.out);
+  int with = 0, restarts = 0;
+  for (const gaze::FrameResult& fr : r.frames) {
+    with += fr.gaze ? 1 : 0;
+    restarts += fr.restarted ? 1 : 0;
+  }
+  std::cout << "mcpl gaze run: " << r.frames.size() << " frames of " << r.width << " x " << r.height << ", an estimate in " << with << ", "
+            << restarts << " alignment restarts, " << r.gaze_outside << " fixations outside the frame, " << r.gaze_beyond
+            << " gaze rows after the last frame; wrote " << c.out << "\n";
+  return kOk;
+}
+
 }  // namespace
 
 void add_gaze(CLI::App& app, Command& selected) {
@@ -55,6 +93,21 @@ void add_gaze(CLI::App& app, Command& selected) {
   s->add_option("--media", c->media, "The photographs (default: Debian's opencv-doc examples)");
   s->add_flag("--quiet", c->quiet, "No progress lines");
   s->callback([c, &selected] { selected = [c] { return run_sequence(*c); }; });
+
+  auto rc = std::make_shared<RunCli>();
+  CLI::App* r = g->add_subcommand("run",
+                                  "Run the gaze pipeline on a recording: alignment, outlier rejection, the KDE estimate, the crop and the 9 "
+                                  "proposals per frame, one JSON line each (the recognition stage is not in the graph yet)");
+  r->add_option("--video", rc->o.video, "A video file or a folder of images")->required();
+  r->add_option("--gaze", rc->o.gaze, "The gaze file: CSV with header frame,x,y")->required();
+  r->add_option("--out", rc->out, "The JSON-lines file to write")->required();
+  r->add_option("--bandwidth", rc->o.bandwidth_px, "The KDE's bandwidth h in pixels (the paper's 1)")->check(CLI::PositiveNumber);
+  r->add_option("--cluster-radius", rc->o.cluster_radius_px, "Outlier rejection: the linking radius in pixels")->check(CLI::PositiveNumber);
+  r->add_flag("--no-rejection", rc->no_rejection, "The paper's method: the KDE of every aligned point");
+  r->add_option("--window", rc->o.alignment.window, "Frames of fixations aligned into the current one (10: 400 ms at 25 fps)")->check(CLI::Range(1, 16));
+  r->add_option("--frames", rc->o.max_frames, "Stop after this many frames (0: all)")->check(CLI::NonNegativeNumber);
+  r->add_option("--threads", rc->threads, "Threads (0: one per core)")->check(CLI::NonNegativeNumber);
+  r->callback([rc, &selected] { selected = [rc] { return run_gaze(*rc); }; });
 }
 
 }  // namespace mcpl::cli

@@ -130,7 +130,9 @@ AlignmentStep GazeAligner::push(const cv::Mat& frame, const std::optional<cv::Po
   size_ = grey.size();
   AlignmentStep s;
   s.radius = radius_;
-  const cv::Point2d centre = centre_ ? *centre_ : (fixation ? *fixation : cv::Point2d(grey.cols / 2.0, grey.rows / 2.0));
+  // The keypoints to match are taken where the previous frame's were (the same disc sees the same
+  // scene); the first frame's around the fixation.
+  const cv::Point2d centre = have_prev_ ? prev_centre_ : (fixation ? *fixation : cv::Point2d(grey.cols / 2.0, grey.rows / 2.0));
   std::vector<cv::KeyPoint> keys;
   cv::Mat desc;
   detect(grey, centre, radius_, keys, desc);
@@ -170,7 +172,15 @@ AlignmentStep GazeAligner::push(const cv::Mat& frame, const std::optional<cv::Po
     centre_ = cv::Point2d(std::clamp(xs[xs.size() / 2], 0.0, grey.cols - 1.0), std::clamp(ys[ys.size() / 2], 0.0, grey.rows - 1.0));
   }
   const double want = options_.keypoints, got = std::max(1, s.keypoints);
+  const double used_radius = radius_;
   radius_ = std::clamp(radius_ * std::sqrt(want / got), 1.0 * options_.min_radius, 1.0 * options_.max_radius);
+  // The next frame matches against these keypoints, unless the gaze has moved away from their
+  // disc (exploration, a saccade): then the disc follows it, at the cost of a second detection.
+  prev_centre_ = centre;
+  if (centre_ && cv::norm(*centre_ - centre) > used_radius / 2) {
+    detect(grey, *centre_, radius_, keys, desc);
+    prev_centre_ = *centre_;
+  }
   prev_keys_ = std::move(keys);
   prev_desc_ = desc;
   have_prev_ = true;

@@ -9,8 +9,10 @@
 // Where the keypoints are taken: in a disc around the gaze centre (the median of the aligned
 // points, which is where the estimate lands; the estimate itself comes one stage later, and
 // feeding it back would serialise the pipeline), with the radius adapted frame by frame for
-// about `keypoints` keypoints (100, as the paper). SIFT runs on the disc's bounding square
-// only, not on the whole frame: that is what keeps the stage within a frame's time.
+// about `keypoints` keypoints (100, as the paper). A frame is matched in the disc of the
+// previous frame's keypoints, so both see the same part of the scene; when the gaze has moved
+// away (exploration, a saccade) the disc moves to it for the next frame. SIFT runs on the disc's
+// bounding square only, not on the whole frame: that keeps the stage within a frame's time.
 //
 // A pair of frames with too few matches, too few RANSAC inliers or a degenerate homography (not
 // finite, folding, scaling by more than `max_scale`) is reported and the window restarts from the
@@ -68,7 +70,8 @@ class GazeAligner {
   cv::Mat prev_desc_;
   cv::Size size_;
   std::deque<Held> held_;
-  std::optional<cv::Point2d> centre_;
+  std::optional<cv::Point2d> centre_;  // the aligned points' median: where the gaze is
+  cv::Point2d prev_centre_;            // where prev_keys_ were taken
   double radius_;
   bool have_prev_ = false;
 
