@@ -81,14 +81,15 @@ int main(int argc, char** argv) {
     nlohmann::json k = {{"scatter", kinds[kind]},
                         {"cases", n_cases},
                         {"ours_ms_p50", pct(st.ours, 0.5)},
+                        {"ours_ms_p99", pct(st.ours, 0.99)},
                         {"ours_ms_max", pct(st.ours, 1.0)},
                         {"full_search_ms_p50", pct(st.full, 0.5)},
                         {"full_search_ms_max", pct(st.full, 1.0)},
                         {"different_pixel", st.mismatches}};
     out["scatters"].push_back(k);
     if (!json)
-      std::printf("%-30s %4d cases: ours %.4f ms median, %.4f ms worst; full search %.3f ms median, %.3f ms worst; %zu different\n", kinds[kind], n_cases,
-                  pct(st.ours, 0.5), pct(st.ours, 1.0), pct(st.full, 0.5), pct(st.full, 1.0), st.mismatches);
+      std::printf("%-30s %4d cases: ours %.4f ms median, %.4f ms p99, %.4f ms worst; full search %.3f ms median, %.3f ms worst; %zu different\n",
+                  kinds[kind], n_cases, pct(st.ours, 0.5), pct(st.ours, 0.99), pct(st.ours, 1.0), pct(st.full, 0.5), pct(st.full, 1.0), st.mismatches);
   }
   out["kde_worst_ms"] = worst_ours;
   if (json) std::printf("%s\n", out.dump(2).c_str());
