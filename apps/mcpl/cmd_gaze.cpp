@@ -25,6 +25,8 @@ struct SequenceCli {
 int run_sequence(const SequenceCli& c) {
   gazegen::SequenceOptions o = c.o;
   if (!c.media.empty()) o.media = c.media;
+  if (!std::filesystem::is_directory(o.media))
+    throw std::runtime_error(o.media.string() + ": no such folder (the gaze sequences use the photographs of Debian's opencv-doc: apt-get install opencv-doc)");
   make_out_dir(c.out);
   const auto progress = [&](int done, int total) {
     if (!c.quiet && (done % 25 == 0 || done == total)) std::fprintf(stderr, "mcpl: gaze sequence: %d/%d frames\n", done, total);

@@ -11,3 +11,5 @@ add_test(NAME cli_balance_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cl
 set_tests_properties(cli_balance_end_to_end PROPERTIES TIMEOUT 600)
 add_test(NAME cli_dse_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_dse_test.sh $<TARGET_FILE:mcpl> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_dse_out)
 set_tests_properties(cli_dse_end_to_end PROPERTIES TIMEOUT 600)
+add_test(NAME cli_gaze_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_gaze_test.sh $<TARGET_FILE:mcpl> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_gaze_out)
+set_tests_properties(cli_gaze_end_to_end PROPERTIES TIMEOUT 600)
