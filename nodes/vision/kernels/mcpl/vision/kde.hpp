@@ -65,12 +65,19 @@ inline T density(const GazePoint<T> pts[], int n, int x, int y, const T& inv_h) 
   return s;
 }
 
-// Whether (x, y) with density d beats the best so far: larger, or equal and first in row-major
-// order (as a scan that keeps the first maximum finds it).
-template <class T>
-inline bool better(const T& d, int x, int y, const KdePeak<T>& best) {
-  if (!best.found || d > best.density) return true;
-  return d == best.density && (y < best.y || (y == best.y && x < best.x));
+// Evaluates pixel (x, y) and keeps it when it beats the best so far: a larger density, or an
+// equal one first in row-major order (as a scan that keeps the first maximum finds it).
+template <class T, int MaxPoints>
+inline void consider(const GazePoint<T> pts[], int n, int x, int y, const T& inv_h, KdePeak<T>& best) {
+  const T d = density<T, MaxPoints>(pts, n, x, y, inv_h);
+  ++best.evaluated;
+  const bool wins = !best.found || d > best.density || (d == best.density && (y < best.y || (y == best.y && x < best.x)));
+  if (wins) {
+    best.x = x;
+    best.y = y;
+    best.density = d;
+    best.found = true;
+  }
 }
 
 inline int clampi(int v, int lo, int hi) { return v < lo ? lo : (v > hi ? hi : v); }
@@ -107,14 +114,7 @@ KdePeak<T> kde_full_search(const GazePoint<T> pts[], int n, const T& h, int widt
   kde_detail::bounding_box<T, MaxPoints>(pts, n, width, height, x0, y0, x1, y1);
   for (int y = y0; y <= y1; ++y)
     for (int x = x0; x <= x1; ++x) {
-      const T d = kde_detail::density<T, MaxPoints>(pts, n, x, y, inv_h);
-      ++best.evaluated;
-      if (kde_detail::better(d, x, y, best)) {
-        best.x = x;
-        best.y = y;
-        best.density = d;
-        best.found = true;
-      }
+      kde_detail::consider<T, MaxPoints>(pts, n, x, y, inv_h, best);
     }
   return best;
 }
@@ -133,14 +133,7 @@ KdePeak<T> kde_peak(const GazePoint<T> pts[], int n, const T& h, int width, int 
     if (i >= n) break;
     const int x = kde_detail::clampi(static_cast<int>(numeric::round_to_int(pts[i].x)), x0, x1);
     const int y = kde_detail::clampi(static_cast<int>(numeric::round_to_int(pts[i].y)), y0, y1);
-    const T d = kde_detail::density<T, MaxPoints>(pts, n, x, y, inv_h);
-    ++best.evaluated;
-    if (kde_detail::better(d, x, y, best)) {
-      best.x = x;
-      best.y = y;
-      best.density = d;
-      best.found = true;
-    }
+    kde_detail::consider<T, MaxPoints>(pts, n, x, y, inv_h, best);
   }
   // The radius beyond which no pixel can reach it: n (k(R) + 2 e) < bound, k(R) the kernel at R
   // pixels and e a bound on one term's rounding error (numeric::tiny), so that a pixel left out
@@ -173,13 +166,7 @@ KdePeak<T> kde_peak(const GazePoint<T> pts[], int n, const T& h, int width, int 
         if (dx < -r - 1 || dx > r + 1) continue;
         const int x = cx + dx;
         if (x < x0 || x > x1) continue;
-        const T d = kde_detail::density<T, MaxPoints>(pts, n, x, y, inv_h);
-        ++best.evaluated;
-        if (kde_detail::better(d, x, y, best)) {
-          best.x = x;
-          best.y = y;
-          best.density = d;
-        }
+        kde_detail::consider<T, MaxPoints>(pts, n, x, y, inv_h, best);
       }
     }
   }
