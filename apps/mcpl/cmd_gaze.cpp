@@ -6,7 +6,10 @@
 
 #include <fstream>
 
+#include <nlohmann/json.hpp>
+
 #include "mcpl/commands.hpp"
+#include "mcpl/gaze/evaluate.hpp"
 #include "mcpl/gaze/pipeline.hpp"
 #include "mcpl/gazegen/sequence.hpp"
 #include "mcpl/output.hpp"
@@ -72,6 +75,35 @@ int run_gaze(const RunCli& c) {
   return kOk;
 }
 
+struct EvalCli {
+  gaze::PipelineOptions o;
+  std::string truth;
+  long skip = 0;
+  bool json = false;
+  int threads = 0;
+};
+
+int run_eval(const EvalCli& c) {
+  const gaze::GazeEvaluation e = gaze::evaluate_gaze(c.o, c.truth, c.threads, c.skip);
+  const auto row = [](const gaze::GazeErrors& g) {
+    return nlohmann::json{{"frames", g.frames}, {"no_estimate", g.no_estimate}, {"median_px", g.median_px}, {"p95_px", g.p95_px}};
+  };
+  if (c.json) {
+    std::cout << nlohmann::json{{"frames", e.frames}, {"gaze_error", {{"kde_with_rejection", row(e.ours)}, {"kde_paper", row(e.paper)}, {"last_fixation", row(e.last_fixation)}}}}.dump(2)
+              << "\n";
+    return kOk;
+  }
+  std::printf("gaze error over %zu frames (distance to the true target):\n", e.frames);
+  const auto line = [](const char* name, const gaze::GazeErrors& g) {
+    std::printf("  %-34s median %7.1f px   95th percentile %7.1f px   (%zu frames, %zu without an estimate)\n", name, g.median_px, g.p95_px, g.frames,
+                g.no_estimate);
+  };
+  line("KDE after outlier rejection (ours)", e.ours);
+  line("KDE of every point (the paper's)", e.paper);
+  line("the last fixation", e.last_fixation);
+  return kOk;
+}
+
 }  // namespace
 
 void add_gaze(CLI::App& app, Command& selected) {
@@ -110,6 +142,19 @@ void add_gaze(CLI::App& app, Command& selected) {
   r->add_option("--frames", rc->o.max_frames, "Stop after this many frames (0: all)")->check(CLI::NonNegativeNumber);
   r->add_option("--threads", rc->threads, "Threads (0: one per core)")->check(CLI::NonNegativeNumber);
   r->callback([rc, &selected] { selected = [rc] { return run_gaze(*rc); }; });
+
+  auto ec = std::make_shared<EvalCli>();
+  CLI::App* e = g->add_subcommand("eval", "Evaluate the gaze estimate against truth.csv: ours, the paper's KDE and the last fixation");
+  e->add_option("--video", ec->o.video, "A video file or a folder of images")->required();
+  e->add_option("--gaze", ec->o.gaze, "The gaze file: CSV with header frame,x,y")->required();
+  e->add_option("--truth", ec->truth, "truth.csv: frame,x,y,class,x0,y0,x1,y1 (mcpl gaze sequence writes it)")->required();
+  e->add_option("--bandwidth", ec->o.bandwidth_px, "The KDE's bandwidth h in pixels")->check(CLI::PositiveNumber);
+  e->add_option("--cluster-radius", ec->o.cluster_radius_px, "Outlier rejection: the linking radius in pixels")->check(CLI::PositiveNumber);
+  e->add_option("--threads", ec->threads, "Threads (0: one per core)")->check(CLI::NonNegativeNumber);
+  e->add_option("--skip", ec->skip, "Frames at the start not counted (the wearer exploring; mcpl gaze sequence's default is 12)")
+      ->check(CLI::NonNegativeNumber);
+  e->add_flag("--json", ec->json, "One JSON object on stdout");
+  e->callback([ec, &selected] { selected = [ec] { return run_eval(*ec); }; });
 }
 
 }  // namespace mcpl::cli

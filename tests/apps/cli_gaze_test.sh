@@ -18,6 +18,9 @@ for l in open(sys.argv[1]):
     assert d['gaze'] is None or len(d.get('proposals', [])) == 9
 " "$out/run.jsonl"; then ok "every line has frame, gaze, points, ms and 9 proposals"; else bad "run.jsonl fields"; fi
 fi
+check gaze_eval 0 "KDE after outlier rejection \(ours\) +median" -- "$mcpl" gaze eval --video "$s/frames" --gaze "$s/gaze.csv" --truth "$s/truth.csv" --skip 12
+check gaze_eval_json 0 "\"kde_with_rejection\"" -- "$mcpl" gaze eval --video "$s/frames" --gaze "$s/gaze.csv" --truth "$s/truth.csv" --json
+check gaze_eval_bad_truth 1 "gaze.csv:1: the header must be 'frame,x,y,class,x0,y0,x1,y1'" -- "$mcpl" gaze eval --video "$s/frames" --gaze "$s/gaze.csv" --truth "$s/gaze.csv"
 check gaze_run_paper 0 "an estimate in" -- "$mcpl" gaze run --video "$s/frames" --gaze "$s/gaze.csv" --out "$out/paper.jsonl" --no-rejection --frames 10
 
 # Bad input: one clear message naming the file (and the line), exit 1, no output file.
