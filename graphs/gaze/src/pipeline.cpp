@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <opencv2/videoio/registry.hpp>
 
 #include "mcpl/vision/gaze_clusters.hpp"
 #include "mcpl/vision/kde.hpp"
@@ -40,7 +41,10 @@ class FrameReader {
       if (files_.empty()) throw std::runtime_error(p.string() + ": a folder with no images (png, jpg, bmp, tif)");
     } else {
       if (!fs::exists(p)) throw std::runtime_error(p.string() + ": no such video file or image folder");
-      cap_ = std::make_unique<cv::VideoCapture>(p.string());
+      // FFmpeg reads video files; letting OpenCV try every backend in turn would also start
+      // GStreamer and the camera back-ends, which probe USB devices and leak doing it.
+      const int api = cv::videoio_registry::hasBackend(cv::CAP_FFMPEG) ? cv::CAP_FFMPEG : cv::CAP_ANY;
+      cap_ = std::make_unique<cv::VideoCapture>(p.string(), api);
       if (!cap_->isOpened()) throw std::runtime_error(p.string() + ": cannot be opened as a video");
     }
   }
