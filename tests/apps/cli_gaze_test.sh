@@ -21,6 +21,8 @@ fi
 check gaze_eval 0 "KDE after outlier rejection \(ours\) +median" -- "$mcpl" gaze eval --video "$s/frames" --gaze "$s/gaze.csv" --truth "$s/truth.csv" --skip 12
 check gaze_eval_json 0 "\"kde_with_rejection\"" -- "$mcpl" gaze eval --video "$s/frames" --gaze "$s/gaze.csv" --truth "$s/truth.csv" --json
 check gaze_eval_bad_truth 1 "gaze.csv:1: the header must be 'frame,x,y,class,x0,y0,x1,y1'" -- "$mcpl" gaze eval --video "$s/frames" --gaze "$s/gaze.csv" --truth "$s/gaze.csv"
+# A real video file (opencv-doc's), not a folder of images.
+check gaze_run_video 0 "5 frames of 768 x 576" -- "$mcpl" gaze run --video /usr/share/doc/opencv-doc/examples/data/vtest.avi --gaze "$s/gaze.csv" --out "$out/v.jsonl" --frames 5
 check gaze_run_paper 0 "an estimate in" -- "$mcpl" gaze run --video "$s/frames" --gaze "$s/gaze.csv" --out "$out/paper.jsonl" --no-rejection --frames 10
 
 # Bad input: one clear message naming the file (and the line), exit 1, no output file.
