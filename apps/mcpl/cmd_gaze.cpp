@@ -52,6 +52,10 @@ struct RunCli {
 int run_gaze(const RunCli& c) {
   gaze::PipelineOptions o = c.o;
   o.reject_outliers = !c.no_rejection;
+  if (!c.quiet)
+    o.progress = [](std::size_t frames, double s) {
+      std::fprintf(stderr, "mcpl: gaze run: %zu frames (%.1f fps)\n", frames, s > 0 ? static_cast<double>(frames - 1) / s : 0.0);
+    };
   gaze::PipelineResult r;
   Graph g = gaze::build_gaze_graph(o, r);  // the video and the gaze file are checked here
   RunOptions ro;
@@ -141,6 +145,7 @@ void add_gaze(CLI::App& app, Command& selected) {
   r->add_option("--window", rc->o.alignment.window, "Frames of fixations aligned into the current one (10: 400 ms at 25 fps)")->check(CLI::Range(1, 16));
   r->add_option("--frames", rc->o.max_frames, "Stop after this many frames (0: all)")->check(CLI::NonNegativeNumber);
   r->add_option("--threads", rc->threads, "Threads (0: one per core)")->check(CLI::NonNegativeNumber);
+  r->add_flag("--quiet", rc->quiet, "No progress lines");
   r->callback([rc, &selected] { selected = [rc] { return run_gaze(*rc); }; });
 
   auto ec = std::make_shared<EvalCli>();

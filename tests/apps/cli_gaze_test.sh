@@ -8,6 +8,7 @@ s="$out/seq"
 check gaze_sequence 0 "wrote 30 frames of 1280 x 720" -- "$mcpl" gaze sequence --out "$s" --seed 4 --frames 30 --quiet
 for f in gaze.csv truth.csv classes.txt sequence.json frames/000000.jpg frames/000029.jpg; do exists "$s/$f"; done
 check gaze_run 0 "30 frames of 1280 x 720, an estimate in [1-9]" -- "$mcpl" gaze run --video "$s/frames" --gaze "$s/gaze.csv" --out "$out/run.jsonl"
+if grep -Eq "mcpl: gaze run: 25 frames \([0-9.]+ fps\)" "$out/gaze_run.log"; then ok "gaze run shows progress"; else bad "gaze run shows no progress"; fi
 if [ "$(wc -l < "$out/run.jsonl")" = 30 ]; then ok "a JSON line per frame"; else bad "run.jsonl lines: $(wc -l < "$out/run.jsonl")"; fi
 if command -v python3 >/dev/null; then
   if python3 -c "

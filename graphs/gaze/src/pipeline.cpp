@@ -225,12 +225,18 @@ struct Propose : Process {
 struct Sink : Process {
   In<FrameResult> in{this, "in"};
   PipelineResult* out;
-  explicit Sink(PipelineResult* r) : out(r) {}
+  std::function<void(std::size_t, double)> progress;
+  std::size_t every;
+  Sink(PipelineResult* r, std::function<void(std::size_t, double)> p, std::size_t e) : out(r), progress(std::move(p)), every(e == 0 ? 1 : e) {}
   std::string kind() const override { return "sink"; }
   Task run() override {
+    Clock::time_point first{};
     while (auto r = co_await in.read()) {
-      r->ms_latency = ms_between(r->read_at, Clock::now());
+      const Clock::time_point now = Clock::now();
+      if (out->frames.empty()) first = now;
+      r->ms_latency = ms_between(r->read_at, now);
       out->frames.push_back(std::move(*r));
+      if (progress && out->frames.size() % every == 0) progress(out->frames.size(), ms_between(first, now) / 1000);
     }
   }
 };
@@ -256,7 +262,7 @@ Graph build_gaze_graph(const PipelineOptions& o, PipelineResult& out) {
   auto& align = b.add<Align>("gaze_alignment", o.alignment);
   auto& kde = b.add<NoiseReduction>("noise_reduction", o, out.width, out.height);
   auto& propose = b.add<Propose>("proposals", out.width, out.height);
-  auto& sink = b.add<Sink>("sink", &out);
+  auto& sink = b.add<Sink>("sink", &out, o.progress, o.progress_every);
   b.connect(source.out, align.in, o.depth);
   b.connect(align.out, kde.in, o.depth);
   b.connect(kde.out, propose.in, o.depth);

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <vector>
 
 #include <unistd.h>
 
@@ -49,8 +50,12 @@ std::map<long, std::pair<double, double>> truth() {
   return t;
 }
 
-PipelineResult run_pipeline(ExecutorKind e, bool reject) {
+PipelineResult run_pipeline(ExecutorKind e, bool reject, std::vector<std::size_t>* progress = nullptr) {
   PipelineOptions o;
+  if (progress) {
+    o.progress = [progress](std::size_t frames, double) { progress->push_back(frames); };
+    o.progress_every = 10;
+  }
   o.video = sequence() / "frames";
   o.gaze = sequence() / "gaze.csv";
   o.reject_outliers = reject;
@@ -65,7 +70,9 @@ PipelineResult run_pipeline(ExecutorKind e, bool reject) {
 }
 
 TEST(GazePipeline, EveryFrameInOrderOnTheTargetOnBothExecutors) {
-  const PipelineResult seq = run_pipeline(ExecutorKind::sequential, true);
+  std::vector<std::size_t> progress;
+  const PipelineResult seq = run_pipeline(ExecutorKind::sequential, true, &progress);
+  EXPECT_EQ(progress, (std::vector<std::size_t>{10, 20, 30, 40}));
   const PipelineResult tbb = run_pipeline(ExecutorKind::tbb, true);
   ASSERT_EQ(seq.frames.size(), 40u);
   ASSERT_EQ(tbb.frames.size(), 40u);

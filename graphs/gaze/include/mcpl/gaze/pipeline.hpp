@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,6 +27,10 @@ struct PipelineOptions {
   vision::AlignmentOptions alignment;
   int max_frames = 0;  // 0: all
   std::size_t depth = 2;  // of the streams between stages
+  // Called by the sink after every `progress_every` frames (and never when empty): frames done
+  // and seconds since the first frame reached it.
+  std::function<void(std::size_t frames, double seconds)> progress;
+  std::size_t progress_every = 25;
 };
 
 // What the pipeline says about one frame.
