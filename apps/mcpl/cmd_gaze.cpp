@@ -75,7 +75,7 @@ int run_gaze(const RunCli& c) {
   }
   std::cout << "mcpl gaze run: " << r.frames.size() << " frames of " << r.width << " x " << r.height << ", an estimate in " << with << ", "
             << restarts << " alignment restarts, " << r.gaze_outside << " fixations outside the frame, " << r.gaze_beyond
-            << " gaze rows after the last frame; wrote " << c.out << "\n";
+            << " gaze rows beyond the frames read; wrote " << c.out << "\n";
   return kOk;
 }
 

@@ -51,7 +51,7 @@ struct FrameResult {
 struct PipelineResult {
   std::vector<FrameResult> frames;
   std::size_t gaze_outside = 0;  // fixations outside the frame (no fixation)
-  std::size_t gaze_beyond = 0;   // rows of the gaze file after the video's last frame
+  std::size_t gaze_beyond = 0;   // rows of the gaze file beyond the frames read (the video, or --frames)
   int width = 0, height = 0;
 };
 
