@@ -1,18 +1,24 @@
 // mcpl gaze: the gaze-driven object recognition pipeline (the second seed paper, docs/gaze.md).
 //   mcpl gaze sequence --out DIR [--seed N] ...: an egocentric sequence with ground truth.
+//   mcpl gaze train --out DIR [--channels 32,64,...]: the recognition head, per CH.
+//   mcpl gaze run --video V --gaze G --out F.jsonl: the pipeline on a recording.
+//   mcpl gaze eval --video V --gaze G --truth T: its errors against the truth.
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <iostream>
-
 #include <fstream>
+#include <iostream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "mcpl/commands.hpp"
 #include "mcpl/gaze/evaluate.hpp"
 #include "mcpl/gaze/pipeline.hpp"
+#include "mcpl/gaze/train.hpp"
 #include "mcpl/gazegen/sequence.hpp"
 #include "mcpl/output.hpp"
+#include "mcpl/viz/scatter.hpp"
 
 namespace mcpl::cli {
 
@@ -41,8 +47,110 @@ int run_sequence(const SequenceCli& c) {
   return kOk;
 }
 
+struct TrainCli {
+  std::string out;
+  std::vector<int> channels = {128};
+  std::string backbone;
+  gaze::SampleOptions train, test;
+  dnn::TrainOptions t;
+  bool quiet = false;
+};
+
+std::string weights_name(int ch) { return "head-ch" + std::to_string(ch) + ".bin"; }
+
+int run_train(TrainCli c) {
+  for (int ch : c.channels)
+    if (ch < 1 || ch > 4096) throw std::invalid_argument("gaze train: --channels: " + std::to_string(ch) + " is not a channel count (1 to 4096)");
+  if (!std::filesystem::is_directory(c.train.media))
+    throw std::runtime_error(c.train.media.string() + ": no such folder (the sequences use the photographs of Debian's opencv-doc: apt-get install opencv-doc)");
+  const std::filesystem::path backbone_file = c.backbone.empty() ? dnn::default_backbone() : std::filesystem::path(c.backbone);
+  dnn::Backbone net(backbone_file);  // throws naming the file when it does not load or does not give a map
+  make_out_dir(c.out);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto sequences = [&](const char* what) {
+    return [&c, what](int done, int total) {
+      if (!c.quiet) std::fprintf(stderr, "mcpl: gaze train: %s samples: %d/%d sequences\n", what, done, total);
+    };
+  };
+  const std::vector<dnn::TrainingSample> train = gaze::collect_samples(net, c.train, c.t.bins, c.t.sampling, sequences("training"));
+  const std::vector<dnn::TrainingSample> test = gaze::collect_samples(net, c.test, c.t.bins, c.t.sampling, sequences("test"));
+  const double sampling_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!c.quiet) std::fprintf(stderr, "mcpl: gaze train: %zu training and %zu test samples in %.0f s\n", train.size(), test.size(), sampling_s);
+  std::ostringstream command;
+  command << "mcpl gaze train --seed " << c.train.seed << " --sequences " << c.train.sequences << " --test-seed " << c.test.seed << " --test-sequences "
+          << c.test.sequences << " --frames " << c.train.frames << " --epochs " << c.t.epochs << " --hidden " << c.t.hidden << " --gamma " << c.t.gamma;
+  nlohmann::json report = {{"backbone", backbone_file.filename().string()}, {"backbone_channels", net.channels()}, {"map_side", net.map_side()},
+                           {"train_samples", train.size()}, {"test_samples", test.size()}, {"command", command.str()}, {"channels", nlohmann::json::array()}};
+  viz::ScatterPlot plot;
+  plot.title = "Recognition accuracy against the reduction layer's channels (Table 7)";
+  plot.x_label = "channels CH after the reduction layer";
+  plot.y_label = "mean per-class accuracy";
+  plot.groups = {"training set", "test set"};
+  plot.log_x = true;
+  plot.join_marked = false;
+  std::printf("%-6s %10s %10s %10s %18s %8s\n", "CH", "train loss", "train acc", "test loss", "test acc (per class)", "seconds");
+  for (int ch : c.channels) {
+    dnn::TrainOptions t = c.t;
+    t.channels = ch;
+    const auto s0 = std::chrono::steady_clock::now();
+    dnn::HeadWeights w = dnn::train_head(train, net.channels(), gazegen::sequence_classes(), t, [&](const dnn::EpochStats& e) {
+      if (!c.quiet && (e.epoch % 5 == 0 || e.epoch == t.epochs))
+        std::fprintf(stderr, "mcpl: gaze train: CH %d epoch %d/%d: loss %.3f, accuracy %.3f\n", ch, e.epoch, t.epochs, e.loss, e.accuracy);
+    });
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+    w.backbone = backbone_file.filename().string();
+    w.input_side = net.options().input_side;
+    const dnn::Evaluation tr = dnn::evaluate_head(w, train), te = dnn::evaluate_head(w, test);
+    std::ostringstream how;
+    how << command.str() << " --channels " << ch << "; " << train.size() << " training samples, test accuracy " << te.accuracy;
+    w.trained = how.str();
+    dnn::save_head(std::filesystem::path(c.out) / weights_name(ch), w);
+    std::printf("%-6d %10.3f %10.3f %10.3f %11.3f +/- %.3f %8.1f\n", ch, tr.loss, tr.accuracy, te.loss, te.accuracy, te.accuracy_std, secs);
+    std::fflush(stdout);
+    nlohmann::json per = nlohmann::json::object();
+    for (std::size_t k = 0; k < te.per_class.size(); ++k)
+      per[k < w.classes.size() ? w.classes[k] : std::string(gaze::rejection_name())] = te.per_class[k];
+    report["channels"].push_back({{"channels", ch}, {"weights", weights_name(ch)}, {"train_loss", tr.loss}, {"train_accuracy", tr.accuracy},
+                                  {"test_loss", te.loss}, {"test_accuracy", te.accuracy}, {"test_accuracy_std", te.accuracy_std},
+                                  {"test_sample_accuracy", te.sample_accuracy}, {"test_per_class", per}, {"train_seconds", secs}});
+    plot.points.push_back({static_cast<double>(ch), tr.accuracy, 0, false, ""});
+    plot.points.push_back({static_cast<double>(ch), te.accuracy, 1, false, std::to_string(ch)});
+  }
+  const std::filesystem::path dir(c.out);
+  write_file((dir / "training.json").string(), report.dump(2) + "\n");
+  write_file((dir / "training.svg").string(), viz::scatter_svg(plot));
+  viz::write_scatter_png(plot, (dir / "training.png").string());
+  std::cout << "wrote " << c.channels.size() << " weight files, training.json and training.{svg,png} to " << c.out << "\n";
+  return kOk;
+}
+
+// The recognition's files from --backbone, --channels, --weights and --no-recognition.
+struct RecognitionCli {
+  std::string backbone, weights;
+  int channels = 128;
+  bool off = false;
+  void apply(gaze::PipelineOptions& o) const {
+    if (off) return;
+    o.backbone = backbone.empty() ? dnn::default_backbone() : std::filesystem::path(backbone);
+    o.weights = weights.empty() ? gaze::default_weights(channels) : std::filesystem::path(weights);
+    if (weights.empty() && !std::filesystem::exists(o.weights))
+      throw std::runtime_error(o.weights.string() + ": no committed weights for --channels " + std::to_string(channels) +
+                               " (train them: mcpl gaze train --channels " + std::to_string(channels) + " --out DIR, then --weights DIR/head-ch" +
+                               std::to_string(channels) + ".bin)");
+  }
+};
+
+void add_recognition_options(CLI::App* a, RecognitionCli& r) {
+  a->add_option("--backbone", r.backbone, "The backbone CNN as ONNX (default: the converted MobileNetV3, scripts/models.sh)");
+  a->add_option("--channels", r.channels, "The reduction layer's channels CH: picks the committed weights (32, 64, 96, 128, 256, 512, 1024)")
+      ->check(CLI::PositiveNumber);
+  a->add_option("--weights", r.weights, "The recognition head's weights (mcpl gaze train writes them); overrides --channels");
+  a->add_flag("--no-recognition", r.off, "Stop after the proposals (no CNN)");
+}
+
 struct RunCli {
   gaze::PipelineOptions o;
+  RecognitionCli rec;
   std::string out;
   bool no_rejection = false;
   int threads = 0;
@@ -52,6 +160,7 @@ struct RunCli {
 int run_gaze(const RunCli& c) {
   gaze::PipelineOptions o = c.o;
   o.reject_outliers = !c.no_rejection;
+  c.rec.apply(o);
   if (!c.quiet)
     o.progress = [](std::size_t frames, double s) {
       std::fprintf(stderr, "mcpl: gaze run: %zu frames (%.1f fps)\n", frames, s > 0 ? static_cast<double>(frames - 1) / s : 0.0);
@@ -64,18 +173,21 @@ int run_gaze(const RunCli& c) {
   const RunResult rr = run(g, ro);
   if (!rr.ok()) throw DeadlockError(*rr.deadlock);
   std::ofstream f(c.out + ".part");
-  for (const gaze::FrameResult& fr : r.frames) f << gaze::frame_json(fr) << "\n";
+  for (const gaze::FrameResult& fr : r.frames) f << gaze::frame_json(fr, r.classes) << "\n";
   f.close();
   if (!f) throw std::runtime_error(c.out + ": cannot write the results");
   std::filesystem::rename(c.out + ".part", c.out);
-  int with = 0, restarts = 0;
+  int with = 0, restarts = 0, recognised = 0;
   for (const gaze::FrameResult& fr : r.frames) {
     with += fr.gaze ? 1 : 0;
     restarts += fr.restarted ? 1 : 0;
+    recognised += fr.cls >= 0 && fr.cls < static_cast<int>(r.classes.size()) ? 1 : 0;
   }
   std::cout << "mcpl gaze run: " << r.frames.size() << " frames of " << r.width << " x " << r.height << ", an estimate in " << with << ", "
             << restarts << " alignment restarts, " << r.gaze_outside << " fixations outside the frame, " << r.gaze_beyond
-            << " gaze rows beyond the frames read; wrote " << c.out << "\n";
+            << " gaze rows beyond the frames read";
+  if (!r.classes.empty()) std::cout << ", an object recognised in " << recognised;
+  std::cout << "; wrote " << c.out << "\n";
   return kOk;
 }
 
@@ -132,10 +244,41 @@ void add_gaze(CLI::App& app, Command& selected) {
   s->add_flag("--quiet", c->quiet, "No progress lines");
   s->callback([c, &selected] { selected = [c] { return run_sequence(*c); }; });
 
+  auto tc = std::make_shared<TrainCli>();
+  tc->test.seed = 1001;
+  tc->test.sequences = 6;
+  CLI::App* t = g->add_subcommand("train",
+                                  "Train the recognition head (reduction layer, ROI heads, MIL) on generated sequences, one weights file per CH, "
+                                  "with the training and test figures (the paper's Table 7)");
+  t->add_option("--out", tc->out, "Output folder")->required();
+  t->add_option("--channels", tc->channels, "The reduction layer's channel counts, comma separated")->delimiter(',');
+  t->add_option("--backbone", tc->backbone, "The backbone CNN as ONNX (default: the converted MobileNetV3)");
+  t->add_option("--seed", tc->train.seed, "The first training sequence's seed");
+  t->add_option("--sequences", tc->train.sequences, "Training sequences")->check(CLI::PositiveNumber);
+  t->add_option("--test-seed", tc->test.seed, "The first test sequence's seed (keep the two ranges apart)");
+  t->add_option("--test-sequences", tc->test.sequences, "Test sequences")->check(CLI::PositiveNumber);
+  t->add_option("--frames", tc->train.frames, "Frames per sequence (a sample every 3rd)")->check(CLI::PositiveNumber);
+  t->add_option("--epochs", tc->t.epochs, "Epochs (the paper's 30)")->check(CLI::PositiveNumber);
+  t->add_option("--hidden", tc->t.hidden, "The ROI heads' hidden units")->check(CLI::PositiveNumber);
+  t->add_option("--gamma", tc->t.gamma, "Eq. 3's gamma")->check(CLI::PositiveNumber);
+  t->add_option("--media", tc->train.media, "The photographs (default: Debian's opencv-doc examples)");
+  t->add_flag("--quiet", tc->quiet, "No progress lines");
+  t->callback([tc, &selected] {
+    selected = [tc] {
+      TrainCli tr = *tc;
+      tr.test.frames = tr.train.frames;
+      tr.test.media = tr.train.media;
+      if (tr.test.seed < tr.train.seed + static_cast<std::uint64_t>(tr.train.sequences) && tr.train.seed < tr.test.seed + static_cast<std::uint64_t>(tr.test.sequences))
+        throw std::invalid_argument("gaze train: the test seeds overlap the training seeds; move --test-seed");
+      return run_train(tr);
+    };
+  });
+
   auto rc = std::make_shared<RunCli>();
   CLI::App* r = g->add_subcommand("run",
                                   "Run the gaze pipeline on a recording: alignment, outlier rejection, the KDE estimate, the crop and the 9 "
-                                  "proposals per frame, one JSON line each (the recognition stage is not in the graph yet)");
+                                  "proposals, then the CNN (backbone, reduction layer, ROI heads, MIL): class, box and probabilities per frame, one "
+                                  "JSON line each");
   r->add_option("--video", rc->o.video, "A video file or a folder of images")->required();
   r->add_option("--gaze", rc->o.gaze, "The gaze file: CSV with header frame,x,y")->required();
   r->add_option("--out", rc->out, "The JSON-lines file to write")->required();
@@ -145,6 +288,7 @@ void add_gaze(CLI::App& app, Command& selected) {
   r->add_option("--window", rc->o.alignment.window, "Frames of fixations aligned into the current one (10: 400 ms at 25 fps)")->check(CLI::Range(1, 16));
   r->add_option("--frames", rc->o.max_frames, "Stop after this many frames (0: all)")->check(CLI::NonNegativeNumber);
   r->add_option("--threads", rc->threads, "Threads (0: one per core)")->check(CLI::NonNegativeNumber);
+  add_recognition_options(r, rc->rec);
   r->add_flag("--quiet", rc->quiet, "No progress lines");
   r->callback([rc, &selected] { selected = [rc] { return run_gaze(*rc); }; });
 

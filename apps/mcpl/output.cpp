@@ -34,10 +34,20 @@ void write_file(const std::string& path, const std::string& text) {
   const fs::path p(path);
   std::error_code ec;
   if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
-  std::ofstream f(p, std::ios::binary);
-  if (!f) throw std::runtime_error("cannot write '" + path + "'");
-  f << text;
-  if (!f.flush()) throw std::runtime_error("error while writing '" + path + "'");
+  // A temporary name, renamed when complete: a failed or interrupted write never leaves a
+  // truncated file that looks whole.
+  const fs::path tmp = p.string() + ".part";
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    if (!f) throw std::runtime_error("cannot write '" + path + "'");
+    f << text;
+    if (!f.flush()) {
+      f.close();
+      fs::remove(tmp, ec);
+      throw std::runtime_error("error while writing '" + path + "'");
+    }
+  }
+  fs::rename(tmp, p);
 }
 
 namespace {

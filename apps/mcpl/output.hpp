@@ -13,7 +13,8 @@ void make_out_dir(const std::string& dir);
 // The progress line per iteration ("mcpl: nbp iteration 3/10  112.4 ms") on stderr; nothing
 // when quiet.
 pose::Progress iteration_progress(const pose::Problem& p, bool quiet);
-// Writes text to a file, creating parent folders; throws with the path on failure.
+// Writes text to a file (through a temporary name, renamed when whole), creating parent
+// folders; throws with the path on failure.
 void write_file(const std::string& path, const std::string& text);
 // Renders a .dot file to SVG with Graphviz's dot; returns false (and says why on stderr) if
 // Graphviz is not installed.

@@ -96,6 +96,40 @@ TEST(GazeSequence, RepeatableConsistentAndOnTarget) {
     ++on;
   }
   EXPECT_GT(on, 20);
+  // objects.csv: every placed object per frame, the target's row the truth's box.
+  EXPECT_EQ(slurp(a / "objects.csv"), slurp(b / "objects.csv"));
+  std::ifstream objects(a / "objects.csv");
+  std::string line;
+  std::getline(objects, line);
+  EXPECT_EQ(line, "frame,class,x0,y0,x1,y1,target");
+  int rows = 0, targets = 0;
+  while (std::getline(objects, line)) {
+    std::stringstream ls(line);
+    std::string v[7];
+    for (auto& f : v) std::getline(ls, f, ',');
+    ++rows;
+    if (v[6] == "1") {
+      ++targets;
+      const Truth& t = truth.at(std::stoi(v[0]));
+      EXPECT_EQ(v[1], t.cls);
+      EXPECT_NEAR(std::stod(v[2]), t.x0, 0.06);
+      EXPECT_NEAR(std::stod(v[5]), t.y1, 0.06);
+    }
+  }
+  EXPECT_EQ(targets, 40);
+  EXPECT_EQ(rows, 40 * (1 + o.distractors));
+  // The renderer gives the same frames as the files, without writing anything.
+  SequenceRenderer r(o);
+  GeneratedFrame f;
+  int n = 0;
+  while (r.next(f)) {
+    EXPECT_EQ(f.index, n);
+    EXPECT_EQ(f.objects.size(), static_cast<std::size_t>(1 + o.distractors));
+    EXPECT_TRUE(f.objects.front().target);
+    EXPECT_NEAR(f.target.x, truth.at(n).x, 0.006);
+    ++n;
+  }
+  EXPECT_EQ(n, 40);
   fs::remove_all(a);
   fs::remove_all(b);
 }

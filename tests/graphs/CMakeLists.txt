@@ -19,4 +19,5 @@ if(MCPL_SANITIZE OR MCPL_TSAN)
 endif()
 
 mcpl_test(gaze_tests gaze/gaze_file_test.cpp gaze/pipeline_test.cpp)
-target_link_libraries(gaze_tests PRIVATE mcpl::gaze mcpl::datagen_gaze)
+target_link_libraries(gaze_tests PRIVATE mcpl::gaze mcpl::datagen_gaze nlohmann_json::nlohmann_json)
+target_compile_definitions(gaze_tests PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -13,6 +13,7 @@
 #include <opencv2/videoio.hpp>
 #include <opencv2/videoio/registry.hpp>
 
+#include "mcpl/dnn/recognition_head.hpp"
 #include "mcpl/vision/gaze_clusters.hpp"
 #include "mcpl/vision/kde.hpp"
 
@@ -79,6 +80,7 @@ struct FrameToken {
 
 struct AlignedToken {
   long frame = 0;
+  cv::Mat image;
   std::vector<cv::Point2d> points;
   bool fixation = false, restarted = false;
   std::string why;
@@ -134,6 +136,7 @@ struct Align : Process {
       const vision::AlignmentStep s = aligner.push(t->image, t->fixation);
       AlignedToken a;
       a.frame = t->frame;
+      a.image = t->image;
       a.points = s.points;
       a.fixation = t->fixation.has_value();
       a.restarted = s.restarted;
@@ -189,9 +192,18 @@ struct NoiseReduction : Process {
   }
 };
 
+// A frame through the recognition stages: its result so far, the crop, and what each stage adds.
+struct RecognitionToken {
+  FrameResult r;
+  cv::Mat crop;                 // a view of the frame
+  dnn::FeatureMap map;          // the backbone's, then the reduction layer's
+  std::vector<dnn::Box> boxes;  // the proposals in the backbone input's pixels
+  dnn::RowMatrix scores;        // the ROI heads' y(b, c)
+};
+
 struct Propose : Process {
   In<EstimateToken> in{this, "in"};
-  Out<FrameResult> out{this, "out"};
+  Out<RecognitionToken> out{this, "out"};
   int width, height;
   Propose(int w, int h) : width(w), height(h) {}
   std::string kind() const override { return "proposals"; }
@@ -209,21 +221,107 @@ struct Propose : Process {
       r.ms_read = e->a.ms_read;
       r.ms_align = e->a.ms_align;
       r.ms_kde = e->ms_kde;
+      RecognitionToken t;
       if (r.gaze) {
         r.crop = vision::crop_around(r.gaze->first, r.gaze->second, width, height);
         vision::PixelBox b[vision::kProposals];
         vision::proposals_around(r.gaze->first, r.gaze->second, r.crop, b);
         r.boxes.assign(b, b + vision::kProposals);
+        t.crop = e->a.image(cv::Rect(r.crop.x0, r.crop.y0, r.crop.x1 - r.crop.x0, r.crop.y1 - r.crop.y0));
       }
       r.ms_propose = ms_between(t0, Clock::now());
       r.read_at = e->a.read_at;
-      co_await out.write(std::move(r));
+      t.r = std::move(r);
+      co_await out.write(std::move(t));
+    }
+  }
+};
+
+// The backbone on the crop (resized to its input side), and the proposals scaled to match.
+struct BackboneStage : Process {
+  In<RecognitionToken> in{this, "in"};
+  Out<RecognitionToken> out{this, "out"};
+  dnn::Backbone net;
+  BackboneStage(const fs::path& onnx, const dnn::BackboneOptions& o) : net(onnx, o) {}
+  std::string kind() const override { return "backbone"; }
+  Task run() override {
+    while (auto t = co_await in.read()) {
+      const auto t0 = Clock::now();
+      if (!t->crop.empty()) {
+        t->map = net.forward(t->crop);
+        const float sx = static_cast<float>(net.options().input_side) / static_cast<float>(t->crop.cols);
+        const float sy = static_cast<float>(net.options().input_side) / static_cast<float>(t->crop.rows);
+        t->boxes.clear();
+        for (const vision::PixelBox& b : t->r.boxes)
+          t->boxes.push_back({static_cast<float>(b.x0) * sx, static_cast<float>(b.y0) * sy, static_cast<float>(b.x1) * sx, static_cast<float>(b.y1) * sy});
+        t->crop.release();  // the frame's pixels are no longer needed downstream
+      }
+      t->r.ms_backbone = ms_between(t0, Clock::now());
+      co_await out.write(std::move(*t));
+    }
+  }
+};
+
+struct ReductionStage : Process {
+  In<RecognitionToken> in{this, "in"};
+  Out<RecognitionToken> out{this, "out"};
+  std::shared_ptr<const dnn::HeadWeights> w;
+  explicit ReductionStage(std::shared_ptr<const dnn::HeadWeights> weights) : w(std::move(weights)) {}
+  std::string kind() const override { return "reduction_layer"; }
+  Task run() override {
+    while (auto t = co_await in.read()) {
+      const auto t0 = Clock::now();
+      if (!t->boxes.empty()) t->map = dnn::reduce(*w, t->map);
+      t->r.ms_reduce = ms_between(t0, Clock::now());
+      co_await out.write(std::move(*t));
+    }
+  }
+};
+
+struct RoiHeadsStage : Process {
+  In<RecognitionToken> in{this, "in"};
+  Out<RecognitionToken> out{this, "out"};
+  std::shared_ptr<const dnn::HeadWeights> w;
+  explicit RoiHeadsStage(std::shared_ptr<const dnn::HeadWeights> weights) : w(std::move(weights)) {}
+  std::string kind() const override { return "roi_heads"; }
+  Task run() override {
+    while (auto t = co_await in.read()) {
+      const auto t0 = Clock::now();
+      if (!t->boxes.empty()) {
+        t->scores = dnn::roi_heads(*w, t->map, t->boxes);
+        t->map = dnn::FeatureMap{};
+      }
+      t->r.ms_roi = ms_between(t0, Clock::now());
+      co_await out.write(std::move(*t));
+    }
+  }
+};
+
+struct MilStage : Process {
+  In<RecognitionToken> in{this, "in"};
+  Out<RecognitionToken> out{this, "out"};
+  float gamma;
+  explicit MilStage(float g) : gamma(g) {}
+  std::string kind() const override { return "mil_aggregation"; }
+  Task run() override {
+    while (auto t = co_await in.read()) {
+      const auto t0 = Clock::now();
+      if (t->scores.rows() > 0) {
+        const dnn::Recognition rec = dnn::mil(t->scores, gamma);
+        FrameResult& r = t->r;
+        r.cls = rec.cls;
+        r.probabilities = rec.probabilities;
+        const vision::PixelBox& b = r.boxes[static_cast<std::size_t>(rec.box)];
+        r.box = {b.x0 + r.crop.x0, b.y0 + r.crop.y0, b.x1 + r.crop.x0, b.y1 + r.crop.y0};
+      }
+      t->r.ms_mil = ms_between(t0, Clock::now());
+      co_await out.write(std::move(*t));
     }
   }
 };
 
 struct Sink : Process {
-  In<FrameResult> in{this, "in"};
+  In<RecognitionToken> in{this, "in"};
   PipelineResult* out;
   std::function<void(std::size_t, double)> progress;
   std::size_t every;
@@ -231,11 +329,12 @@ struct Sink : Process {
   std::string kind() const override { return "sink"; }
   Task run() override {
     Clock::time_point first{};
-    while (auto r = co_await in.read()) {
+    while (auto t = co_await in.read()) {
       const Clock::time_point now = Clock::now();
       if (out->frames.empty()) first = now;
-      r->ms_latency = ms_between(r->read_at, now);
-      out->frames.push_back(std::move(*r));
+      FrameResult& r = t->r;
+      r.ms_latency = ms_between(r.read_at, now);
+      out->frames.push_back(std::move(r));
       if (progress && out->frames.size() % every == 0) progress(out->frames.size(), ms_between(first, now) / 1000);
     }
   }
@@ -247,6 +346,22 @@ Graph build_gaze_graph(const PipelineOptions& o, PipelineResult& out) {
   if (!(o.bandwidth_px > 0)) throw std::invalid_argument("gaze pipeline: the KDE bandwidth must be positive");
   if (!(o.cluster_radius_px > 0)) throw std::invalid_argument("gaze pipeline: the cluster radius must be positive");
   if (o.alignment.window > kMaxPoints) throw std::invalid_argument("gaze pipeline: the window holds at most " + std::to_string(kMaxPoints) + " frames");
+  if (o.backbone.empty() != o.weights.empty())
+    throw std::invalid_argument("gaze pipeline: recognition needs both a backbone and the head's weights");
+  // The recognition's files are checked before anything runs: a backbone that does not load or
+  // does not fit the weights stops here with the file named.
+  std::shared_ptr<const dnn::HeadWeights> weights;
+  dnn::BackboneOptions backbone_options;
+  if (!o.weights.empty()) {
+    auto w = std::make_shared<dnn::HeadWeights>(dnn::load_head(o.weights));
+    backbone_options.input_side = w->input_side;
+    const dnn::Backbone probe(o.backbone, backbone_options);
+    if (probe.channels() != w->in_channels)
+      throw dnn::BackboneError(o.backbone.string() + ": gives " + std::to_string(probe.channels()) + " channels; the weights " + o.weights.string() +
+                               " were trained on " + std::to_string(w->in_channels) + " (train them on this backbone: mcpl gaze train --backbone FILE)");
+    out.classes = w->classes;
+    weights = std::move(w);
+  }
   GazeTrack track = read_gaze_csv(o.gaze);
   // The first frame gives the size; the reader starts again for the graph.
   {
@@ -266,11 +381,25 @@ Graph build_gaze_graph(const PipelineOptions& o, PipelineResult& out) {
   b.connect(source.out, align.in, o.depth);
   b.connect(align.out, kde.in, o.depth);
   b.connect(kde.out, propose.in, o.depth);
-  b.connect(propose.out, sink.in, o.depth);
+  if (weights) {
+    auto& backbone = b.add<BackboneStage>("backbone", o.backbone, backbone_options);
+    auto& reduction = b.add<ReductionStage>("reduction_layer", weights);
+    auto& heads = b.add<RoiHeadsStage>("roi_heads", weights);
+    auto& mil = b.add<MilStage>("mil_aggregation", weights->gamma);
+    b.connect(propose.out, backbone.in, o.depth);
+    b.connect(backbone.out, reduction.in, o.depth);
+    b.connect(reduction.out, heads.in, o.depth);
+    b.connect(heads.out, mil.in, o.depth);
+    b.connect(mil.out, sink.in, o.depth);
+  } else {
+    b.connect(propose.out, sink.in, o.depth);
+  }
   return std::move(b).build();
 }
 
-std::string frame_json(const FrameResult& r) {
+fs::path default_weights(int channels) { return fs::path(MCPL_SOURCE_DIR) / "data/gaze/heads" / ("head-ch" + std::to_string(channels) + ".bin"); }
+
+std::string frame_json(const FrameResult& r, const std::vector<std::string>& classes) {
   nlohmann::json j;
   j["frame"] = r.frame;
   j["gaze"] = r.gaze ? nlohmann::json::array({r.gaze->first, r.gaze->second}) : nlohmann::json(nullptr);
@@ -282,8 +411,28 @@ std::string frame_json(const FrameResult& r) {
     for (const vision::PixelBox& q : r.boxes) boxes.push_back({q.x0 + r.crop.x0, q.y0 + r.crop.y0, q.x1 + r.crop.x0, q.y1 + r.crop.y0});
     j["proposals"] = boxes;
   }
+  if (!classes.empty()) {
+    const bool ran = r.cls >= 0;
+    const bool rejected = ran && r.cls == static_cast<int>(classes.size());
+    j["class"] = !ran ? nlohmann::json(nullptr) : nlohmann::json(rejected ? std::string(rejection_name()) : classes[static_cast<std::size_t>(r.cls)]);
+    j["box"] = ran && !rejected ? nlohmann::json::array({r.box.x0, r.box.y0, r.box.x1, r.box.y1}) : nlohmann::json(nullptr);
+    if (ran) {
+      nlohmann::json p = nlohmann::json::object();
+      for (std::size_t c = 0; c < r.probabilities.size(); ++c) p[c < classes.size() ? classes[c] : std::string(rejection_name())] = r.probabilities[c];
+      j["probabilities"] = p;
+    } else {
+      j["probabilities"] = nullptr;
+    }
+  }
   if (r.restarted) j["alignment_restarted"] = r.why;
-  j["ms"] = {{"read", r.ms_read}, {"align", r.ms_align}, {"kde", r.ms_kde}, {"propose", r.ms_propose}, {"latency", r.ms_latency}};
+  j["ms"] = {{"read", r.ms_read}, {"align", r.ms_align}, {"kde", r.ms_kde}, {"propose", r.ms_propose}};
+  if (!classes.empty()) {
+    j["ms"]["backbone"] = r.ms_backbone;
+    j["ms"]["reduction"] = r.ms_reduce;
+    j["ms"]["roi_heads"] = r.ms_roi;
+    j["ms"]["mil"] = r.ms_mil;
+  }
+  j["ms"]["latency"] = r.ms_latency;
   return j.dump();
 }
 

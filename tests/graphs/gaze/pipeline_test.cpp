@@ -12,6 +12,9 @@
 
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
+#include "mcpl/dnn/recognition_head.hpp"
 #include "mcpl/gaze/pipeline.hpp"
 #include "mcpl/gazegen/sequence.hpp"
 
@@ -120,6 +123,97 @@ TEST(GazePipeline, BadInputsAreRefusedNamingThem) {
   o.gaze = sequence() / "gaze.csv";
   o.bandwidth_px = 0;
   EXPECT_THROW((void)build_gaze_graph(o, r), std::invalid_argument);
+}
+
+// Recognition in the graph with a small backbone (tests/data/dnn/map.onnx: a 32 x 32 input,
+// 4 channels) and untrained weights: the four stages run on every frame with an estimate, the
+// chosen box is one of the proposals, the JSON carries class, box and probabilities, and the
+// answer is the same on both executors.
+fs::path small_weights(int in_channels) {
+  dnn::HeadWeights w = dnn::HeadWeights::random(in_channels, 6, 5, 3, {"apple", "orange", "box"}, 3);
+  w.input_side = 32;
+  const fs::path f = fs::temp_directory_path() / ("mcpl_gaze_head_" + std::to_string(::getpid()) + "_" + std::to_string(in_channels) + ".bin");
+  dnn::save_head(f, w);
+  return f;
+}
+
+TEST(GazePipeline, RecognitionStagesRunOnEveryEstimate) {
+  PipelineOptions o;
+  o.video = sequence() / "frames";
+  o.gaze = sequence() / "gaze.csv";
+  o.backbone = fs::path(MCPL_SOURCE_DIR) / "tests/data/dnn/map.onnx";
+  o.weights = small_weights(4);
+  o.max_frames = 20;
+  std::vector<PipelineResult> runs;
+  for (ExecutorKind e : {ExecutorKind::sequential, ExecutorKind::tbb}) {
+    PipelineResult r;
+    Graph g = build_gaze_graph(o, r);
+    RunOptions ro;
+    ro.executor = e;
+    ro.threads = 2;
+    ASSERT_TRUE(run(g, ro).ok());
+    runs.push_back(std::move(r));
+  }
+  const PipelineResult& r = runs[0];
+  ASSERT_EQ(r.frames.size(), 20u);
+  ASSERT_EQ(r.classes, (std::vector<std::string>{"apple", "orange", "box"}));
+  int recognised = 0;
+  for (std::size_t i = 0; i < r.frames.size(); ++i) {
+    const FrameResult& f = r.frames[i];
+    EXPECT_EQ(f.cls, runs[1].frames[i].cls) << i;
+    EXPECT_EQ(f.probabilities, runs[1].frames[i].probabilities) << i;
+    const nlohmann::json j = nlohmann::json::parse(frame_json(f, r.classes));
+    if (!f.gaze) {
+      EXPECT_EQ(f.cls, -1);
+      EXPECT_TRUE(j.at("class").is_null());
+      continue;
+    }
+    ++recognised;
+    ASSERT_GE(f.cls, 0);
+    ASSERT_LE(f.cls, 3);
+    ASSERT_EQ(f.probabilities.size(), 4u);
+    double sum = 0;
+    for (float p : f.probabilities) sum += p;
+    EXPECT_NEAR(sum, 1.0, 1e-5);
+    EXPECT_EQ(j.at("probabilities").size(), 4u);
+    EXPECT_TRUE(j.at("probabilities").contains("none"));
+    EXPECT_GE(f.ms_backbone, 0.0);
+    if (f.cls < 3) {
+      bool among = false;
+      for (const vision::PixelBox& b : f.boxes)
+        among = among || (b.x0 + f.crop.x0 == f.box.x0 && b.y0 + f.crop.y0 == f.box.y0 && b.x1 + f.crop.x0 == f.box.x1 && b.y1 + f.crop.y0 == f.box.y1);
+      EXPECT_TRUE(among) << i;
+      EXPECT_EQ(j.at("box").size(), 4u);
+      EXPECT_EQ(j.at("class").get<std::string>(), r.classes[static_cast<std::size_t>(f.cls)]);
+    } else {
+      EXPECT_EQ(j.at("class").get<std::string>(), "none");
+      EXPECT_TRUE(j.at("box").is_null());
+    }
+    EXPECT_TRUE(j.at("ms").contains("roi_heads"));
+  }
+  EXPECT_GT(recognised, 10);
+}
+
+TEST(GazePipeline, ABackboneThatDoesNotFitTheWeightsIsRefused) {
+  PipelineOptions o;
+  o.video = sequence() / "frames";
+  o.gaze = sequence() / "gaze.csv";
+  o.backbone = fs::path(MCPL_SOURCE_DIR) / "tests/data/dnn/map.onnx";
+  o.weights = small_weights(5);
+  PipelineResult r;
+  try {
+    (void)build_gaze_graph(o, r);
+    ADD_FAILURE() << "a backbone of 4 channels accepted for weights of 5";
+  } catch (const dnn::BackboneError& e) {
+    EXPECT_NE(std::string(e.what()).find("gives 4 channels"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("trained on 5"), std::string::npos) << e.what();
+  }
+  o.backbone = fs::path(MCPL_SOURCE_DIR) / "tests/data/dnn/vector.onnx";
+  EXPECT_THROW((void)build_gaze_graph(o, r), dnn::BackboneError);
+  o.weights = fs::path(MCPL_SOURCE_DIR) / "tests/data/dnn/map.onnx";  // not a weights file
+  EXPECT_THROW((void)build_gaze_graph(o, r), dnn::HeadFileError);
+  o.weights.clear();
+  EXPECT_THROW((void)build_gaze_graph(o, r), std::invalid_argument);  // a backbone without weights
 }
 
 }  // namespace

@@ -1,0 +1,101 @@
+// The head's training: the hand-written gradient against finite differences, and learning a
+// task whose answer is known.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "mcpl/dnn/head_training.hpp"
+
+namespace mcpl::dnn {
+namespace {
+
+std::vector<TrainingSample> random_samples(int n, int boxes, int channels, int classes, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> g(0, 1);
+  std::vector<TrainingSample> out(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    out[static_cast<std::size_t>(i)].pooled.resize(boxes, 9 * channels);
+    for (Eigen::Index k = 0; k < out[static_cast<std::size_t>(i)].pooled.size(); ++k) out[static_cast<std::size_t>(i)].pooled.data()[k] = g(rng);
+    out[static_cast<std::size_t>(i)].label = i % (classes + 1);
+  }
+  return out;
+}
+
+TEST(HeadTraining, GradientMatchesFiniteDifferences) {
+  const auto samples = random_samples(5, 4, 6, 2, 1);
+  HeadWeights w = HeadWeights::random(6, 5, 7, 3, {"a", "b"}, 2);
+  w.fc2_w *= 10.0f;  // logits of a useful size
+  HeadWeights g;
+  (void)loss_and_gradient(w, samples, &g);
+  // Central differences in double would be ideal; in float a step of 1e-2 keeps the rounding
+  // well under the tolerance on these sizes.
+  const auto check = [&](Eigen::Ref<RowMatrix> p, const RowMatrix& gp, const char* what) {
+    for (Eigen::Index i = 0; i < p.size(); i += 7) {
+      const float keep = p.data()[i], h = 1e-2f;
+      p.data()[i] = keep + h;
+      const double up = loss_and_gradient(w, samples, nullptr);
+      p.data()[i] = keep - h;
+      const double down = loss_and_gradient(w, samples, nullptr);
+      p.data()[i] = keep;
+      EXPECT_NEAR(gp.data()[i], (up - down) / (2 * h), 2e-3 + 2e-2 * std::abs(gp.data()[i])) << what << " " << i;
+    }
+  };
+  check(w.reduce_w, g.reduce_w, "reduction");
+  check(w.fc1_w, g.fc1_w, "hidden");
+  check(w.fc2_w, g.fc2_w, "classifier");
+  for (Eigen::Index i = 0; i < w.reduce_b.size(); ++i) {
+    const float keep = w.reduce_b[i], h = 1e-2f;
+    w.reduce_b[i] = keep + h;
+    const double up = loss_and_gradient(w, samples, nullptr);
+    w.reduce_b[i] = keep - h;
+    const double down = loss_and_gradient(w, samples, nullptr);
+    w.reduce_b[i] = keep;
+    EXPECT_NEAR(g.reduce_b[i], (up - down) / (2 * h), 2e-3 + 2e-2 * std::abs(g.reduce_b[i])) << "reduction bias " << i;
+  }
+}
+
+// A task with a known answer: the object is in one box of nine (which one varies), its class
+// the channel that lights up there; a rejection sample lights nothing. MIL must find the box.
+std::vector<TrainingSample> box_task(int n, unsigned seed) {
+  const int channels = 8, classes = 3, boxes = 9;
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> noise(0, 0.3f);
+  std::vector<TrainingSample> out;
+  for (int i = 0; i < n; ++i) {
+    TrainingSample s;
+    s.pooled.resize(boxes, 9 * channels);
+    for (Eigen::Index k = 0; k < s.pooled.size(); ++k) s.pooled.data()[k] = noise(rng);
+    s.label = static_cast<int>(rng() % (classes + 1));
+    if (s.label < classes) {
+      const auto b = static_cast<Eigen::Index>(rng() % boxes);
+      for (int bin = 0; bin < 9; ++bin) s.pooled(b, bin * channels + s.label) += 2.0f;
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+TEST(HeadTraining, LearnsWhichBoxHoldsTheObject) {
+  const auto train = box_task(600, 1), test = box_task(300, 2);
+  TrainOptions o;
+  o.channels = 8;
+  o.hidden = 16;
+  o.epochs = 25;
+  std::vector<EpochStats> seen;
+  const HeadWeights w = train_head(train, 8, {"a", "b", "c"}, o, [&](const EpochStats& e) { seen.push_back(e); });
+  ASSERT_EQ(seen.size(), 25u);
+  EXPECT_LT(seen.back().loss, seen.front().loss);
+  const Evaluation e = evaluate_head(w, test);
+  EXPECT_GT(e.accuracy, 0.95) << "loss " << e.loss;
+  EXPECT_EQ(e.per_class.size(), 4u);
+}
+
+TEST(HeadTraining, BadSamplesAreRefused) {
+  auto s = random_samples(3, 9, 6, 2, 1);
+  s[1].label = 7;
+  EXPECT_THROW((void)train_head(s, 6, {"a", "b"}, TrainOptions{}), std::invalid_argument);
+  EXPECT_THROW((void)train_head({}, 6, {"a", "b"}, TrainOptions{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mcpl::dnn
