@@ -13,6 +13,8 @@ add_executable(mcpl
   mcpl/cmd_graph.cpp
   mcpl/cmd_dse.cpp
   mcpl/cmd_gaze.cpp
+  mcpl/cmd_gaze_tune.cpp
+  mcpl/gaze_args.cpp
   mcpl/design_args.cpp
   mcpl/output.cpp)
 target_include_directories(mcpl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

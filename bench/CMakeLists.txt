@@ -45,3 +45,12 @@ if(NOT MCPL_RUNTIME_ONLY)
   target_link_libraries(kde_bench PRIVATE mcpl::vision nlohmann_json::nlohmann_json)
   mcpl_warnings(kde_bench)
 endif()
+
+# gaze_bench: the gaze pipeline's throughput on 1 and 2 threads, its latency fed at 25 fps, each
+# stage's time beside the second seed paper's Table 9, and the KDE's worst case.
+#   ./bench/gaze_bench [--json] [--frames N] [--seed S] [--channels CH] [--backbone F]
+if(NOT MCPL_RUNTIME_ONLY)
+  add_executable(gaze_bench gaze_bench.cpp)
+  target_link_libraries(gaze_bench PRIVATE mcpl::gaze mcpl::datagen_gaze nlohmann_json::nlohmann_json)
+  mcpl_warnings(gaze_bench)
+endif()

@@ -23,5 +23,13 @@ build/apps/mcpl run --synth "$out/synth.yaml" --runtime "$out/runtime.yaml" \
   --overlay "$out/overlay.png" --profile "$out/profile.json" --trace "$out/trace.json" --trace-cap 100000 \
   --dot "$out/graph.dot" --svg "$out/graph.svg"
 echo
+echo "== mcpl gaze: the second paper's gaze-driven recognition on a generated egocentric sequence, 2 threads =="
+build/apps/mcpl gaze sequence --out "$out/gaze" --seed 7 --frames 100 --quiet
+build/apps/mcpl gaze run --video "$out/gaze/frames" --gaze "$out/gaze/gaze.csv" --threads 2 --quiet \
+  --out "$out/gaze/run.jsonl" --picture "$out/gaze/frame.png"
+build/apps/mcpl gaze eval --video "$out/gaze/frames" --gaze "$out/gaze/gaze.csv" --truth "$out/gaze/truth.csv" --skip 12 --threads 2
+echo
 echo "demo: artefacts in $out/ (overlay.png: the estimate over the image; profile.json; trace.json for Perfetto;"
-echo "      graph.svg: the NBP graph coloured by stall; synth.yaml and runtime.yaml: the design)"
+echo "      graph.svg: the NBP graph coloured by stall; synth.yaml and runtime.yaml: the design;"
+echo "      gaze/frame.png: a frame with the aligned gaze points, the estimate, the 9 boxes and the recognised object;"
+echo "      gaze/run.jsonl: a JSON line per frame)"

@@ -11,11 +11,13 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "mcpl/commands.hpp"
 #include "mcpl/gaze/evaluate.hpp"
 #include "mcpl/gaze/pipeline.hpp"
 #include "mcpl/gaze/train.hpp"
+#include "mcpl/gaze_args.hpp"
 #include "mcpl/gazegen/sequence.hpp"
 #include "mcpl/output.hpp"
 #include "mcpl/viz/scatter.hpp"
@@ -124,59 +126,41 @@ int run_train(TrainCli c) {
   return kOk;
 }
 
-// The recognition's files from --backbone, --channels, --weights and --no-recognition.
-struct RecognitionCli {
-  std::string backbone, weights;
-  int channels = 128;
-  bool off = false;
-  void apply(gaze::PipelineOptions& o) const {
-    if (off) return;
-    o.backbone = backbone.empty() ? dnn::default_backbone() : std::filesystem::path(backbone);
-    o.weights = weights.empty() ? gaze::default_weights(channels) : std::filesystem::path(weights);
-    if (weights.empty() && !std::filesystem::exists(o.weights))
-      throw std::runtime_error(o.weights.string() + ": no committed weights for --channels " + std::to_string(channels) +
-                               " (train them: mcpl gaze train --channels " + std::to_string(channels) + " --out DIR, then --weights DIR/head-ch" +
-                               std::to_string(channels) + ".bin)");
-  }
-};
-
-void add_recognition_options(CLI::App* a, RecognitionCli& r) {
-  a->add_option("--backbone", r.backbone, "The backbone CNN as ONNX (default: the converted MobileNetV3, scripts/models.sh)");
-  a->add_option("--channels", r.channels, "The reduction layer's channels CH: picks the committed weights (32, 64, 96, 128, 256, 512, 1024)")
-      ->check(CLI::PositiveNumber);
-  a->add_option("--weights", r.weights, "The recognition head's weights (mcpl gaze train writes them); overrides --channels");
-  a->add_flag("--no-recognition", r.off, "Stop after the proposals (no CNN)");
-}
-
 struct RunCli {
-  gaze::PipelineOptions o;
-  RecognitionCli rec;
-  std::string out;
-  bool no_rejection = false;
-  int threads = 0;
-  bool quiet = false;
+  GazeInputs in;
+  std::string out, picture;
+  long picture_frame = -1;
 };
 
 int run_gaze(const RunCli& c) {
-  gaze::PipelineOptions o = c.o;
-  o.reject_outliers = !c.no_rejection;
-  c.rec.apply(o);
-  if (!c.quiet)
+  gaze::PipelineOptions o = c.in.options();
+  if (!c.in.quiet)
     o.progress = [](std::size_t frames, double s) {
       std::fprintf(stderr, "mcpl: gaze run: %zu frames (%.1f fps)\n", frames, s > 0 ? static_cast<double>(frames - 1) / s : 0.0);
     };
   gaze::PipelineResult r;
   Graph g = gaze::build_gaze_graph(o, r);  // the video and the gaze file are checked here
-  RunOptions ro;
-  ro.executor = ExecutorKind::tbb;
-  ro.threads = c.threads;
-  const RunResult rr = run(g, ro);
+  const RunResult rr = run(g, c.in.run_options());
   if (!rr.ok()) throw DeadlockError(*rr.deadlock);
   std::ofstream f(c.out + ".part");
   for (const gaze::FrameResult& fr : r.frames) f << gaze::frame_json(fr, r.classes) << "\n";
   f.close();
   if (!f) throw std::runtime_error(c.out + ": cannot write the results");
   std::filesystem::rename(c.out + ".part", c.out);
+  if (!c.picture.empty()) {
+    // The frame asked for, else the last one the recognition named an object in (else the last).
+    long at = c.picture_frame;
+    if (at < 0) {
+      at = r.frames.empty() ? 0 : r.frames.back().frame;
+      for (const gaze::FrameResult& fr : r.frames)
+        if (fr.cls >= 0 && fr.cls < static_cast<int>(r.classes.size())) at = fr.frame;
+    }
+    if (at >= static_cast<long>(r.frames.size())) throw std::runtime_error("--picture-frame " + std::to_string(at) + ": the run has " + std::to_string(r.frames.size()) + " frames");
+    const cv::Mat pic = gaze::draw_frame(gaze::read_frame(o.video, at), r.frames[static_cast<std::size_t>(at)], r.classes);
+    const std::string tmp = c.picture + ".part.png";
+    if (!cv::imwrite(tmp, pic)) throw std::runtime_error(c.picture + ": cannot write the picture");
+    std::filesystem::rename(tmp, c.picture);
+  }
   int with = 0, restarts = 0, recognised = 0;
   for (const gaze::FrameResult& fr : r.frames) {
     with += fr.gaze ? 1 : 0;
@@ -187,25 +171,46 @@ int run_gaze(const RunCli& c) {
             << restarts << " alignment restarts, " << r.gaze_outside << " fixations outside the frame, " << r.gaze_beyond
             << " gaze rows beyond the frames read";
   if (!r.classes.empty()) std::cout << ", an object recognised in " << recognised;
-  std::cout << "; wrote " << c.out << "\n";
+  std::cout << "; wrote " << c.out << (c.picture.empty() ? "" : " and " + c.picture) << "\n";
   return kOk;
 }
 
 struct EvalCli {
-  gaze::PipelineOptions o;
+  GazeInputs in;
   std::string truth;
   long skip = 0;
   bool json = false;
-  int threads = 0;
 };
 
 int run_eval(const EvalCli& c) {
-  const gaze::GazeEvaluation e = gaze::evaluate_gaze(c.o, c.truth, c.threads, c.skip);
+  const gaze::PipelineOptions o = c.in.options();
+  const gaze::GazeEvaluation e = gaze::evaluate_gaze(o, c.truth, c.in.threads, c.skip);
+  const gaze::RecognitionScores& rs = e.recognition;
+  nlohmann::json rec = nullptr;
+  if (rs.ran) {
+    rec = {{"frames", rs.frames},     {"accuracy", rs.accuracy}, {"correct", rs.correct},   {"rejected", rs.rejected},
+           {"no_estimate", rs.no_estimate}, {"mean_iou", rs.mean_iou}, {"iou_at_least_0.5", rs.iou50}, {"channels", o.weights.filename().string()}};
+    std::vector<std::string> names = rs.classes;
+    names.push_back(gaze::rejection_name());
+    nlohmann::json conf = nlohmann::json::object();
+    for (std::size_t t = 0; t < names.size(); ++t) {
+      nlohmann::json row = nlohmann::json::object();
+      for (std::size_t g = 0; g < names.size(); ++g)
+        if (rs.confusion[t * names.size() + g] > 0) row[names[g]] = rs.confusion[t * names.size() + g];
+      if (!row.empty()) conf[names[t]] = row;
+    }
+    rec["confusion"] = conf;
+    rec.erase("channels");
+    rec["weights"] = o.weights.string();
+  }
   const auto row = [](const gaze::GazeErrors& g) {
     return nlohmann::json{{"frames", g.frames}, {"no_estimate", g.no_estimate}, {"median_px", g.median_px}, {"p95_px", g.p95_px}};
   };
   if (c.json) {
-    std::cout << nlohmann::json{{"frames", e.frames}, {"gaze_error", {{"kde_with_rejection", row(e.ours)}, {"kde_paper", row(e.paper)}, {"last_fixation", row(e.last_fixation)}}}}.dump(2)
+    std::cout << nlohmann::json{{"frames", e.frames},
+                                {"gaze_error", {{"kde_with_rejection", row(e.ours)}, {"kde_paper", row(e.paper)}, {"last_fixation", row(e.last_fixation)}}},
+                                {"recognition", rec}}
+                     .dump(2)
               << "\n";
     return kOk;
   }
@@ -217,6 +222,10 @@ int run_eval(const EvalCli& c) {
   line("KDE after outlier rejection (ours)", e.ours);
   line("KDE of every point (the paper's)", e.paper);
   line("the last fixation", e.last_fixation);
+  if (rs.ran)
+    std::printf("recognition over %zu frames: accuracy %.3f (%zu right, %zu rejected, %zu without an estimate); chosen box: mean IoU %.3f, "
+                "IoU >= 0.5 in %.1f%%\n",
+                rs.frames, rs.accuracy, rs.correct, rs.rejected, rs.no_estimate, rs.mean_iou, 100 * rs.iou50);
   return kOk;
 }
 
@@ -246,7 +255,7 @@ void add_gaze(CLI::App& app, Command& selected) {
 
   auto tc = std::make_shared<TrainCli>();
   tc->test.seed = 1001;
-  tc->test.sequences = 6;
+  tc->test.sequences = 10;
   CLI::App* t = g->add_subcommand("train",
                                   "Train the recognition head (reduction layer, ROI heads, MIL) on generated sequences, one weights file per CH, "
                                   "with the training and test figures (the paper's Table 7)");
@@ -279,31 +288,21 @@ void add_gaze(CLI::App& app, Command& selected) {
                                   "Run the gaze pipeline on a recording: alignment, outlier rejection, the KDE estimate, the crop and the 9 "
                                   "proposals, then the CNN (backbone, reduction layer, ROI heads, MIL): class, box and probabilities per frame, one "
                                   "JSON line each");
-  r->add_option("--video", rc->o.video, "A video file or a folder of images")->required();
-  r->add_option("--gaze", rc->o.gaze, "The gaze file: CSV with header frame,x,y")->required();
+  add_gaze_inputs(r, rc->in);
   r->add_option("--out", rc->out, "The JSON-lines file to write")->required();
-  r->add_option("--bandwidth", rc->o.bandwidth_px, "The KDE's bandwidth h in pixels (the paper's 1)")->check(CLI::PositiveNumber);
-  r->add_option("--cluster-radius", rc->o.cluster_radius_px, "Outlier rejection: the linking radius in pixels")->check(CLI::PositiveNumber);
-  r->add_flag("--no-rejection", rc->no_rejection, "The paper's method: the KDE of every aligned point");
-  r->add_option("--window", rc->o.alignment.window, "Frames of fixations aligned into the current one (10: 400 ms at 25 fps)")->check(CLI::Range(1, 16));
-  r->add_option("--frames", rc->o.max_frames, "Stop after this many frames (0: all)")->check(CLI::NonNegativeNumber);
-  r->add_option("--threads", rc->threads, "Threads (0: one per core)")->check(CLI::NonNegativeNumber);
-  add_recognition_options(r, rc->rec);
-  r->add_flag("--quiet", rc->quiet, "No progress lines");
+  r->add_option("--picture", rc->picture, "Also draw a frame (PNG): the aligned gaze points, the estimate, the 9 boxes, the chosen one and its class");
+  r->add_option("--picture-frame", rc->picture_frame, "The frame drawn (default: the last with an object recognised)")->check(CLI::NonNegativeNumber);
   r->callback([rc, &selected] { selected = [rc] { return run_gaze(*rc); }; });
 
   auto ec = std::make_shared<EvalCli>();
-  CLI::App* e = g->add_subcommand("eval", "Evaluate the gaze estimate against truth.csv: ours, the paper's KDE and the last fixation");
-  e->add_option("--video", ec->o.video, "A video file or a folder of images")->required();
-  e->add_option("--gaze", ec->o.gaze, "The gaze file: CSV with header frame,x,y")->required();
+  CLI::App* e = g->add_subcommand("eval", "Evaluate against truth.csv: the gaze estimate (ours, the paper's KDE, the last fixation) and the recognition (class accuracy, box IoU)");
+  add_gaze_inputs(e, ec->in);
   e->add_option("--truth", ec->truth, "truth.csv: frame,x,y,class,x0,y0,x1,y1 (mcpl gaze sequence writes it)")->required();
-  e->add_option("--bandwidth", ec->o.bandwidth_px, "The KDE's bandwidth h in pixels")->check(CLI::PositiveNumber);
-  e->add_option("--cluster-radius", ec->o.cluster_radius_px, "Outlier rejection: the linking radius in pixels")->check(CLI::PositiveNumber);
-  e->add_option("--threads", ec->threads, "Threads (0: one per core)")->check(CLI::NonNegativeNumber);
   e->add_option("--skip", ec->skip, "Frames at the start not counted (the wearer exploring; mcpl gaze sequence's default is 12)")
       ->check(CLI::NonNegativeNumber);
   e->add_flag("--json", ec->json, "One JSON object on stdout");
   e->callback([ec, &selected] { selected = [ec] { return run_eval(*ec); }; });
+  add_gaze_tuning(g, selected);
 }
 
 }  // namespace mcpl::cli

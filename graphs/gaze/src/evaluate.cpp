@@ -76,12 +76,19 @@ PipelineResult run_once(const PipelineOptions& o, int threads) {
 
 GazeEvaluation evaluate_gaze(const PipelineOptions& o, const fs::path& truth_file, int threads, long skip) {
   const std::map<long, TruthRow> truth = read_truth_csv(truth_file);
-  PipelineOptions with = o, without = o;
+  PipelineOptions with = o;
   with.reject_outliers = true;
-  without.reject_outliers = false;
-  const PipelineResult a = run_once(with, threads), b = run_once(without, threads);
+  with.also_without_rejection = true;
+  const PipelineResult a = run_once(with, threads);
   GazeTrack track = read_gaze_csv(o.gaze);
   GazeEvaluation ev;
+  RecognitionScores& rs = ev.recognition;
+  rs.ran = !a.classes.empty();
+  rs.classes = a.classes;
+  const std::size_t k = a.classes.size() + 1;
+  rs.confusion.assign(k * k, 0);
+  double iou_sum = 0;
+  std::size_t boxed = 0, iou_good = 0;
   std::vector<double> ea, eb, el;
   std::size_t na = 0, nb = 0, nl = 0;
   std::optional<Fixation> last;
@@ -94,10 +101,41 @@ GazeEvaluation evaluate_gaze(const PipelineOptions& o, const fs::path& truth_fil
     const auto dist = [&](double x, double y) { return std::hypot(x - t->second.x, y - t->second.y); };
     if (a.frames[i].gaze) ea.push_back(dist(a.frames[i].gaze->first, a.frames[i].gaze->second));
     else ++na;
-    if (b.frames[i].gaze) eb.push_back(dist(b.frames[i].gaze->first, b.frames[i].gaze->second));
+    if (a.frames[i].gaze_all) eb.push_back(dist(a.frames[i].gaze_all->first, a.frames[i].gaze_all->second));
     else ++nb;
+    if (rs.ran) {
+      const FrameResult& r = a.frames[i];
+      ++rs.frames;
+      const auto it = std::find(a.classes.begin(), a.classes.end(), t->second.cls);
+      const std::size_t truth_cls = it == a.classes.end() ? a.classes.size() : static_cast<std::size_t>(it - a.classes.begin());
+      if (r.cls < 0) {
+        ++rs.no_estimate;
+      } else {
+        const auto got = static_cast<std::size_t>(r.cls);
+        ++rs.confusion[truth_cls * k + got];
+        rs.correct += got == truth_cls ? 1 : 0;
+        if (got == a.classes.size()) {
+          ++rs.rejected;
+        } else {
+          // IoU of the chosen box (half-open pixels) with the truth's box.
+          const double ix = std::max(0.0, std::min<double>(r.box.x1, t->second.x1) - std::max<double>(r.box.x0, t->second.x0));
+          const double iy = std::max(0.0, std::min<double>(r.box.y1, t->second.y1) - std::max<double>(r.box.y0, t->second.y0));
+          const double inter = ix * iy;
+          const double uni = (r.box.x1 - r.box.x0) * (r.box.y1 - r.box.y0) + (t->second.x1 - t->second.x0) * (t->second.y1 - t->second.y0) - inter;
+          const double iou = uni > 0 ? inter / uni : 0;
+          iou_sum += iou;
+          iou_good += iou >= 0.5 ? 1 : 0;
+          ++boxed;
+        }
+      }
+    }
     if (last) el.push_back(dist(last->x, last->y));
     else ++nl;
+  }
+  if (rs.frames > 0) rs.accuracy = static_cast<double>(rs.correct) / static_cast<double>(rs.frames);
+  if (boxed > 0) {
+    rs.mean_iou = iou_sum / static_cast<double>(boxed);
+    rs.iou50 = static_cast<double>(iou_good) / static_cast<double>(boxed);
   }
   ev.ours = summarise(ea, na);
   ev.paper = summarise(eb, nb);

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -90,8 +91,9 @@ struct AlignedToken {
 
 struct EstimateToken {
   AlignedToken a;
-  std::optional<std::pair<int, int>> gaze;
+  std::optional<std::pair<int, int>> gaze, gaze_all;
   int used = 0, rejected = 0;
+  std::vector<std::pair<double, double>> kept, dropped;  // the aligned points, by the rejection's verdict
   double ms_kde = 0;
 };
 
@@ -100,13 +102,24 @@ struct Source : Process {
   std::shared_ptr<FrameReader> reader;
   GazeTrack track;
   int max_frames;
+  double pace_fps;
   PipelineResult* result;
-  Source(std::shared_ptr<FrameReader> r, GazeTrack t, int m, PipelineResult* res) : reader(std::move(r)), track(std::move(t)), max_frames(m), result(res) {}
+  Source(std::shared_ptr<FrameReader> r, GazeTrack t, int m, double pace, PipelineResult* res)
+      : reader(std::move(r)), track(std::move(t)), max_frames(m), pace_fps(pace), result(res) {}
   std::string kind() const override { return "frame_source"; }
   Task run() override {
     long f = 0;
+    const Clock::time_point start = Clock::now();
     for (;; ++f) {
       if (max_frames > 0 && f >= max_frames) break;
+      if (pace_fps > 0) {
+        // Frame f is due f / fps after the first; until then every other stage runs first.
+        const auto due = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(static_cast<double>(f) / pace_fps));
+        while (Clock::now() < due) {
+          if (due - Clock::now() > std::chrono::milliseconds(1)) std::this_thread::sleep_for(std::chrono::microseconds(300));
+          co_await yield();
+        }
+      }
       FrameToken t;
       t.read_at = Clock::now();
       t.image = reader->next();
@@ -170,21 +183,28 @@ struct NoiseReduction : Process {
         pts[n++] = {p.x, p.y};
       }
       const int aligned = n;
+      const auto peak = [&](int count) -> std::optional<std::pair<int, int>> {
+        if (count == 0) return std::nullopt;
+        vision::KdePeak<double> pk = vision::kde_peak<double, kMaxPoints, kMaxR>(pts, count, o.bandwidth_px, width, height);
+        if (!pk.exact) pk = vision::kde_full_search<double, kMaxPoints>(pts, count, o.bandwidth_px, width, height);
+        if (!pk.found) return std::nullopt;
+        return std::make_pair(pk.x, pk.y);
+      };
+      if (o.also_without_rejection) e.gaze_all = peak(n);
       if (o.reject_outliers && n > 0) {
         uint8_t keep[kMaxPoints];
         vision::keep_main_cluster<double, kMaxPoints>(pts, n, o.cluster_radius_px, keep);
         int m = 0;
-        for (int i = 0; i < n; ++i)
+        for (int i = 0; i < n; ++i) {
+          if (!keep[i]) e.dropped.emplace_back(pts[i].x, pts[i].y);
           if (keep[i]) pts[m++] = pts[i];
+        }
         n = m;
       }
+      for (int i = 0; i < n; ++i) e.kept.emplace_back(pts[i].x, pts[i].y);
       e.used = n;
       e.rejected = aligned - n;
-      if (n > 0) {
-        vision::KdePeak<double> pk = vision::kde_peak<double, kMaxPoints, kMaxR>(pts, n, o.bandwidth_px, width, height);
-        if (!pk.exact) pk = vision::kde_full_search<double, kMaxPoints>(pts, n, o.bandwidth_px, width, height);
-        if (pk.found) e.gaze = std::make_pair(pk.x, pk.y);
-      }
+      e.gaze = peak(n);
       e.ms_kde = ms_between(t0, Clock::now());
       e.a = std::move(*a);
       co_await out.write(std::move(e));
@@ -213,6 +233,9 @@ struct Propose : Process {
       FrameResult r;
       r.frame = e->a.frame;
       r.gaze = e->gaze;
+      r.gaze_all = e->gaze_all;
+      r.points = std::move(e->kept);
+      r.dropped_points = std::move(e->dropped);
       r.points_used = e->used;
       r.points_rejected = e->rejected;
       r.restarted = e->a.restarted;
@@ -344,6 +367,7 @@ struct Sink : Process {
 
 Graph build_gaze_graph(const PipelineOptions& o, PipelineResult& out) {
   if (!(o.bandwidth_px > 0)) throw std::invalid_argument("gaze pipeline: the KDE bandwidth must be positive");
+  if (!(o.pace_fps >= 0)) throw std::invalid_argument("gaze pipeline: the pace must be a rate >= 0 (0: as fast as frames can be read)");
   if (!(o.cluster_radius_px > 0)) throw std::invalid_argument("gaze pipeline: the cluster radius must be positive");
   if (o.alignment.window > kMaxPoints) throw std::invalid_argument("gaze pipeline: the window holds at most " + std::to_string(kMaxPoints) + " frames");
   if (o.backbone.empty() != o.weights.empty())
@@ -373,19 +397,31 @@ Graph build_gaze_graph(const PipelineOptions& o, PipelineResult& out) {
   }
   auto reader = std::make_shared<FrameReader>(o.video);
   GraphBuilder b("gaze");
-  auto& source = b.add<Source>("frame_source", reader, std::move(track), o.max_frames, &out);
+  auto& source = b.add<Source>("frame_source", reader, std::move(track), o.max_frames, o.pace_fps, &out);
   auto& align = b.add<Align>("gaze_alignment", o.alignment);
-  auto& kde = b.add<NoiseReduction>("noise_reduction", o, out.width, out.height);
-  auto& propose = b.add<Propose>("proposals", out.width, out.height);
+  for (const auto& [name, k] : o.replicas) {
+    const auto& ok = replicable_stages();
+    if (std::find(ok.begin(), ok.end(), name) == ok.end())
+      throw std::invalid_argument("gaze pipeline: '" + name + "' cannot be replicated (replicable: noise_reduction, proposals, backbone, reduction_layer, roi_heads, mil_aggregation)");
+    if (k < 1 || k > 16) throw std::invalid_argument("gaze pipeline: " + name + " replicated " + std::to_string(k) + " times (1 to 16)");
+    if (!weights && name != "noise_reduction" && name != "proposals") throw std::invalid_argument("gaze pipeline: '" + name + "' is a recognition stage, and the recognition is off");
+  }
+  const auto copies = [&](const std::string& name) {
+    const auto it = o.replicas.find(name);
+    return it == o.replicas.end() ? std::size_t{1} : it->second;
+  };
+  const DepthOf depth = [&o](const PortBase&) { return o.depth; };
+  auto kde = replicate<NoiseReduction>(b, "noise_reduction", copies("noise_reduction"), depth, o, out.width, out.height);
+  auto propose = replicate<Propose>(b, "proposals", copies("proposals"), depth, out.width, out.height);
   auto& sink = b.add<Sink>("sink", &out, o.progress, o.progress_every);
   b.connect(source.out, align.in, o.depth);
   b.connect(align.out, kde.in, o.depth);
   b.connect(kde.out, propose.in, o.depth);
   if (weights) {
-    auto& backbone = b.add<BackboneStage>("backbone", o.backbone, backbone_options);
-    auto& reduction = b.add<ReductionStage>("reduction_layer", weights);
-    auto& heads = b.add<RoiHeadsStage>("roi_heads", weights);
-    auto& mil = b.add<MilStage>("mil_aggregation", weights->gamma);
+    auto backbone = replicate<BackboneStage>(b, "backbone", copies("backbone"), depth, o.backbone, backbone_options);
+    auto reduction = replicate<ReductionStage>(b, "reduction_layer", copies("reduction_layer"), depth, weights);
+    auto heads = replicate<RoiHeadsStage>(b, "roi_heads", copies("roi_heads"), depth, weights);
+    auto mil = replicate<MilStage>(b, "mil_aggregation", copies("mil_aggregation"), depth, weights->gamma);
     b.connect(propose.out, backbone.in, o.depth);
     b.connect(backbone.out, reduction.in, o.depth);
     b.connect(reduction.out, heads.in, o.depth);
@@ -395,6 +431,21 @@ Graph build_gaze_graph(const PipelineOptions& o, PipelineResult& out) {
     b.connect(propose.out, sink.in, o.depth);
   }
   return std::move(b).build();
+}
+
+cv::Mat read_frame(const fs::path& video, long index) {
+  FrameReader r(video);
+  cv::Mat m;
+  for (long i = 0; i <= index; ++i) {
+    m = r.next();
+    if (m.empty()) throw std::runtime_error(video.string() + ": has no frame " + std::to_string(index));
+  }
+  return m;
+}
+
+const std::vector<std::string>& replicable_stages() {
+  static const std::vector<std::string> s = {"noise_reduction", "proposals", "backbone", "reduction_layer", "roi_heads", "mil_aggregation"};
+  return s;
 }
 
 fs::path default_weights(int channels) { return fs::path(MCPL_SOURCE_DIR) / "data/gaze/heads" / ("head-ch" + std::to_string(channels) + ".bin"); }

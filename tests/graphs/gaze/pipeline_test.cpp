@@ -194,6 +194,40 @@ TEST(GazePipeline, RecognitionStagesRunOnEveryEstimate) {
   EXPECT_GT(recognised, 10);
 }
 
+TEST(GazePipeline, ReplicatedStagesGiveTheSameResults) {
+  PipelineOptions o;
+  o.video = sequence() / "frames";
+  o.gaze = sequence() / "gaze.csv";
+  o.backbone = fs::path(MCPL_SOURCE_DIR) / "tests/data/dnn/map.onnx";
+  o.weights = small_weights(4);
+  o.max_frames = 16;
+  const auto once = [&](const std::map<std::string, std::size_t>& reps) {
+    PipelineOptions p = o;
+    p.replicas = reps;
+    PipelineResult r;
+    Graph g = build_gaze_graph(p, r);
+    RunOptions ro;
+    ro.threads = 2;
+    EXPECT_TRUE(run(g, ro).ok());
+    return r;
+  };
+  const PipelineResult a = once({});
+  const PipelineResult b = once({{"backbone", 3}, {"noise_reduction", 2}, {"roi_heads", 2}});
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  for (std::size_t i = 0; i < a.frames.size(); ++i) {
+    EXPECT_EQ(a.frames[i].frame, b.frames[i].frame);
+    EXPECT_EQ(a.frames[i].gaze, b.frames[i].gaze) << i;
+    EXPECT_EQ(a.frames[i].cls, b.frames[i].cls) << i;
+    EXPECT_EQ(a.frames[i].probabilities, b.frames[i].probabilities) << i;
+  }
+  PipelineOptions bad = o;
+  bad.replicas = {{"gaze_alignment", 2}};  // keeps the previous frames: not a per-frame map
+  PipelineResult r;
+  EXPECT_THROW((void)build_gaze_graph(bad, r), std::invalid_argument);
+  bad.replicas = {{"backbone", 0}};
+  EXPECT_THROW((void)build_gaze_graph(bad, r), std::invalid_argument);
+}
+
 TEST(GazePipeline, ABackboneThatDoesNotFitTheWeightsIsRefused) {
   PipelineOptions o;
   o.video = sequence() / "frames";

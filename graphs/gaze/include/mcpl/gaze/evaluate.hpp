@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "mcpl/gaze/pipeline.hpp"
 
@@ -26,12 +27,28 @@ struct GazeErrors {
   double median_px = 0, p95_px = 0;
 };
 
+// The recognition against the truth's class and box (when the pipeline ran it).
+struct RecognitionScores {
+  bool ran = false;
+  std::size_t frames = 0;       // evaluated
+  std::size_t correct = 0;      // the class of the truth
+  std::size_t rejected = 0;     // the rejection class won
+  std::size_t no_estimate = 0;  // no gaze estimate, so no recognition
+  double accuracy = 0;          // correct / frames
+  double mean_iou = 0;          // of the chosen box with the truth's box, over frames with a class
+  double iou50 = 0;             // the share of those with IoU >= 0.5
+  std::vector<std::size_t> confusion;  // truth-class-major, (classes + 1)^2, the rejection class last
+  std::vector<std::string> classes;
+};
+
 struct GazeEvaluation {
   GazeErrors ours, paper, last_fixation;
+  RecognitionScores recognition;
   std::size_t frames = 0;  // evaluated (a truth row, not skipped)
 };
 
-// Runs the pipeline twice (with and without the rejection) on the 2 threads given.
+// Runs the pipeline once on the threads given, with the rejection, the paper's estimate beside
+// it (PipelineOptions::also_without_rejection) and the recognition when o has weights.
 // Frames before `skip` are not counted (the wearer exploring before finding the target).
 GazeEvaluation evaluate_gaze(const PipelineOptions& o, const std::filesystem::path& truth, int threads, long skip = 0);
 

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,12 +26,21 @@ struct PipelineOptions {
   std::filesystem::path gaze;   // the gaze CSV (gaze_file.hpp)
   double bandwidth_px = 1.0;    // the KDE's h (the paper's 1)
   bool reject_outliers = true;  // the clustering before the KDE
+  // Also the KDE of every aligned point (the paper's estimate), into FrameResult::gaze_all, so
+  // that one run compares both (mcpl gaze eval).
+  bool also_without_rejection = false;
   double cluster_radius_px = 25.0;
   vision::AlignmentOptions alignment;
   // Recognition: the backbone's ONNX file and our head's weights (both, or neither).
   std::filesystem::path backbone, weights;
   int max_frames = 0;  // 0: all
+  // Frames fed at this rate, as a camera gives them (0: as fast as they can be read). The source
+  // waits by yielding to every runnable stage, so the wait never takes a thread from the work.
+  double pace_fps = 0;
   std::size_t depth = 2;  // of the streams between stages
+  // Copies of a stage (mcpl gaze balance): any of replicable_stages(), behind an order-keeping
+  // distribute / collect pair, so the results do not change.
+  std::map<std::string, std::size_t> replicas;
   // Called by the sink after every `progress_every` frames (and never when empty): frames done
   // and seconds since the first frame reached it.
   std::function<void(std::size_t frames, double seconds)> progress;
@@ -41,7 +51,10 @@ struct PipelineOptions {
 struct FrameResult {
   long frame = 0;
   std::optional<std::pair<int, int>> gaze;  // the estimate, in the frame's pixels
+  std::optional<std::pair<int, int>> gaze_all;  // the KDE of every point (also_without_rejection)
   int points_used = 0, points_rejected = 0;
+  // The aligned gaze points in this frame: those the KDE used, and those the rejection dropped.
+  std::vector<std::pair<double, double>> points, dropped_points;
   bool restarted = false;       // the alignment's window restarted at this frame
   std::string why;              // ... and why
   bool fixation = false;        // the frame had a fixation inside it
@@ -65,9 +78,21 @@ struct PipelineResult {
   std::vector<std::string> classes;  // the recognition's, when it runs (the rejection class after them)
 };
 
+// The stages that map each frame on its own (no state across frames), so can be replicated:
+// noise_reduction, proposals, backbone, reduction_layer, roi_heads, mil_aggregation. The
+// source, the alignment (it keeps the previous frames) and the sink cannot.
+const std::vector<std::string>& replicable_stages();
+
 // Throws std::runtime_error naming the file when the video cannot be opened, and GazeFileError
 // for a bad gaze file, before the graph is built.
 Graph build_gaze_graph(const PipelineOptions& o, PipelineResult& out);
+
+// The frame with what the pipeline made of it drawn over: the aligned gaze points (kept green,
+// rejected red), the KDE estimate, the crop, the 9 proposals and the chosen box with its class
+// and probability. `image` is the frame as read.
+cv::Mat draw_frame(const cv::Mat& image, const FrameResult& r, const std::vector<std::string>& classes);
+// Reads frame `index` of a video or image folder again (for the picture). Throws naming the file.
+cv::Mat read_frame(const std::filesystem::path& video, long index);
 
 // One JSON line of a frame: frame, gaze, points_used, points_rejected, the crop and the
 // proposals, box, class and probabilities (when recognition ran; class "none" is the rejection

@@ -18,7 +18,7 @@ namespace mcpl::gaze {
 
 struct SampleOptions {
   std::uint64_t seed = 1;       // sequences seed, seed + 1, ...
-  int sequences = 16;
+  int sequences = 40;
   int frames = 60;              // per sequence
   int every = 3;                // a frame in `every`
   double point_jitter_px = 8;   // the gaze estimate's error the head must tolerate
