@@ -46,7 +46,7 @@ RunOptions GazeInputs::run_options() const {
 }
 
 void add_gaze_inputs(CLI::App* a, GazeInputs& in) {
-  a->add_option("--video", in.o.video, "A video file or a folder of images")->required();
+  a->add_option("--video", in.o.video, "A video file, a folder of images, or a V4L2 camera (/dev/videoN)")->required();
   a->add_option("--gaze", in.o.gaze, "The gaze file: CSV with header frame,x,y")->required();
   a->add_option("--bandwidth", in.o.bandwidth_px, "The KDE's bandwidth h in pixels (the paper's 1)")->check(CLI::PositiveNumber);
   a->add_option("--cluster-radius", in.o.cluster_radius_px, "Outlier rejection: the linking radius in pixels")->check(CLI::PositiveNumber);

@@ -45,6 +45,7 @@ check gaze_bad_header 1 "header.csv:1: the header must be 'frame,x,y'" -- "$mcpl
 check gaze_nan 1 "nan.csv:3: x 'nan' is not a finite number" -- "$mcpl" gaze run --video "$s/frames" --gaze "$out/nan.csv" --out "$out/x.jsonl"
 check gaze_bad_frame 1 "frame.csv:3: frame 'abc' is not a whole number" -- "$mcpl" gaze run --video "$s/frames" --gaze "$out/frame.csv" --out "$out/x.jsonl"
 check gaze_no_video 1 "nope.avi: no such video file or image folder" -- "$mcpl" gaze run --video "$out/nope.avi" --gaze "$s/gaze.csv" --out "$out/x.jsonl"
+check gaze_no_camera 1 "/dev/video97: no such camera" -- "$mcpl" gaze run --video /dev/video97 --gaze "$s/gaze.csv" --out "$out/x.jsonl"
 printf 'not a video' > "$out/fake.avi"
 check gaze_not_a_video 1 "fake.avi: cannot be opened as a video|fake.avi: no frame could be read" -- "$mcpl" gaze run --video "$out/fake.avi" --gaze "$s/gaze.csv" --out "$out/x.jsonl"
 mkdir -p "$out/empty"

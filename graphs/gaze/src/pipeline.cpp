@@ -41,6 +41,13 @@ class FrameReader {
       }
       std::sort(files_.begin(), files_.end());
       if (files_.empty()) throw std::runtime_error(p.string() + ": a folder with no images (png, jpg, bmp, tif)");
+    } else if (p.string().rfind("/dev/video", 0) == 0) {
+      // A V4L2 camera: it gives frames at its own rate until the run stops (--frames).
+      if (!fs::exists(p)) throw std::runtime_error(p.string() + ": no such camera (no V4L2 device at that path)");
+      cap_ = std::make_unique<cv::VideoCapture>(p.string(), cv::CAP_V4L2);
+      if (!cap_->isOpened()) throw std::runtime_error(p.string() + ": the V4L2 camera cannot be opened (in use, or no permission?)");
+      cap_->set(cv::CAP_PROP_FRAME_WIDTH, 1280);
+      cap_->set(cv::CAP_PROP_FRAME_HEIGHT, 720);
     } else {
       if (!fs::exists(p)) throw std::runtime_error(p.string() + ": no such video file or image folder");
       // FFmpeg reads video files; letting OpenCV try every backend in turn would also start
@@ -87,6 +94,7 @@ struct AlignedToken {
   std::string why;
   Clock::time_point read_at;
   double ms_read = 0, ms_align = 0;
+  double ms_sift = 0, ms_match = 0, ms_homography = 0, ms_project = 0;
 };
 
 struct EstimateToken {
@@ -157,6 +165,10 @@ struct Align : Process {
       a.read_at = t->read_at;
       a.ms_read = t->ms_read;
       a.ms_align = ms_between(t0, Clock::now());
+      a.ms_sift = s.ms_sift;
+      a.ms_match = s.ms_match;
+      a.ms_homography = s.ms_homography;
+      a.ms_project = s.ms_project;
       co_await out.write(std::move(a));
     }
   }
@@ -243,6 +255,10 @@ struct Propose : Process {
       r.fixation = e->a.fixation;
       r.ms_read = e->a.ms_read;
       r.ms_align = e->a.ms_align;
+      r.ms_sift = e->a.ms_sift;
+      r.ms_match = e->a.ms_match;
+      r.ms_homography = e->a.ms_homography;
+      r.ms_project = e->a.ms_project;
       r.ms_kde = e->ms_kde;
       RecognitionToken t;
       if (r.gaze) {
@@ -476,7 +492,8 @@ std::string frame_json(const FrameResult& r, const std::vector<std::string>& cla
     }
   }
   if (r.restarted) j["alignment_restarted"] = r.why;
-  j["ms"] = {{"read", r.ms_read}, {"align", r.ms_align}, {"kde", r.ms_kde}, {"propose", r.ms_propose}};
+  j["ms"] = {{"read", r.ms_read},   {"align", r.ms_align},       {"sift", r.ms_sift},  {"flann", r.ms_match},
+             {"homography", r.ms_homography}, {"projection", r.ms_project}, {"kde", r.ms_kde}, {"propose", r.ms_propose}};
   if (!classes.empty()) {
     j["ms"]["backbone"] = r.ms_backbone;
     j["ms"]["reduction"] = r.ms_reduce;

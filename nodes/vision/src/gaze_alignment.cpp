@@ -2,6 +2,7 @@
 #include "mcpl/vision/gaze_alignment.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -45,17 +46,29 @@ std::string degenerate(const cv::Matx33d& h, double max_scale) {
   return "";
 }
 
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
 struct Pairing {
   std::optional<cv::Matx33d> h;
   int matches = 0, inliers = 0;
   std::string why;
+  double ms_match = 0, ms_homography = 0;
 };
 
 Pairing pair_up(cv::DescriptorMatcher& matcher, const std::vector<cv::KeyPoint>& ka, const cv::Mat& da, const std::vector<cv::KeyPoint>& kb,
                 const cv::Mat& db, const AlignmentOptions& o) {
   Pairing p;
   cv::theRNG().state = 0x6d63706c;  // FLANN's and RANSAC's draws: the same pair gives the same answer
+  const auto t0 = Clock::now();
   const std::vector<cv::DMatch> m = ratio_matches(matcher, da, db, o.ratio);
+  p.ms_match = ms_since(t0);
+  const auto t1 = Clock::now();
+  struct Stamp {
+    Pairing& p;
+    Clock::time_point t;
+    ~Stamp() { p.ms_homography = ms_since(t); }
+  } stamp{p, t1};
   p.matches = static_cast<int>(m.size());
   if (p.matches < std::max(4, o.min_inliers)) {
     p.why = std::to_string(p.matches) + " matches (of " + std::to_string(ka.size()) + " and " + std::to_string(kb.size()) + " keypoints)";
@@ -135,7 +148,9 @@ AlignmentStep GazeAligner::push(const cv::Mat& frame, const std::optional<cv::Po
   const cv::Point2d centre = have_prev_ ? prev_centre_ : (fixation ? *fixation : cv::Point2d(grey.cols / 2.0, grey.rows / 2.0));
   std::vector<cv::KeyPoint> keys;
   cv::Mat desc;
+  auto t0 = Clock::now();
   detect(grey, centre, radius_, keys, desc);
+  s.ms_sift = ms_since(t0);
   s.keypoints = static_cast<int>(keys.size());
   if (!have_prev_) {
     s.why = "no previous frame";
@@ -143,12 +158,16 @@ AlignmentStep GazeAligner::push(const cv::Mat& frame, const std::optional<cv::Po
     const Pairing p = pair_up(matcher_, prev_keys_, prev_desc_, keys, desc, options_);
     s.matches = p.matches;
     s.inliers = p.inliers;
+    s.ms_match = p.ms_match;
+    s.ms_homography = p.ms_homography;
     if (p.h) {
       s.homography = p.h;
+      t0 = Clock::now();
       std::vector<cv::Point2d> from, to;
       for (const Held& h : held_) from.push_back(h.point);
       cv::perspectiveTransform(from, to, cv::Mat(*p.h));
       for (std::size_t i = 0; i < held_.size(); ++i) held_[i].point = to[i];
+      s.ms_project = ms_since(t0);
     } else {
       s.restarted = true;
       s.why = p.why;
@@ -178,7 +197,9 @@ AlignmentStep GazeAligner::push(const cv::Mat& frame, const std::optional<cv::Po
   // disc (exploration, a saccade): then the disc follows it, at the cost of a second detection.
   prev_centre_ = centre;
   if (centre_ && cv::norm(*centre_ - centre) > used_radius / 2) {
+    t0 = Clock::now();
     detect(grey, *centre_, radius_, keys, desc);
+    s.ms_sift += ms_since(t0);
     prev_centre_ = *centre_;
   }
   prev_keys_ = std::move(keys);

@@ -66,6 +66,7 @@ struct FrameResult {
   std::vector<float> probabilities;
   vision::PixelBox box{0, 0, 0, 0};
   // Milliseconds per stage (its work on this frame), and from the source's read to the sink.
+  double ms_sift = 0, ms_match = 0, ms_homography = 0, ms_project = 0;  // inside the alignment
   double ms_read = 0, ms_align = 0, ms_kde = 0, ms_propose = 0, ms_backbone = 0, ms_reduce = 0, ms_roi = 0, ms_mil = 0, ms_latency = 0;
   std::chrono::steady_clock::time_point read_at{};  // when the source read the frame
 };

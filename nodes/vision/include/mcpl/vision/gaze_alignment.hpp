@@ -46,6 +46,9 @@ struct AlignmentStep {
   int matches = 0;          // after the ratio test
   int inliers = 0;          // of the homography
   double radius = 0;        // of the disc used
+  // Milliseconds per module of the paper's Table 9: SIFT (every detection of this frame), FLANN
+  // with the ratio test, the homography (RANSAC and the refits), the gaze points' projection.
+  double ms_sift = 0, ms_match = 0, ms_homography = 0, ms_project = 0;
 };
 
 class GazeAligner {
