@@ -53,6 +53,7 @@ struct TrainCli {
   std::string out;
   std::vector<int> channels = {128};
   std::string backbone;
+  int input_side = dnn::BackboneOptions{}.input_side;
   gaze::SampleOptions train, test;
   dnn::TrainOptions t;
   bool quiet = false;
@@ -66,7 +67,9 @@ int run_train(TrainCli c) {
   if (!std::filesystem::is_directory(c.train.media))
     throw std::runtime_error(c.train.media.string() + ": no such folder (the sequences use the photographs of Debian's opencv-doc: apt-get install opencv-doc)");
   const std::filesystem::path backbone_file = c.backbone.empty() ? dnn::default_backbone() : std::filesystem::path(c.backbone);
-  dnn::Backbone net(backbone_file);  // throws naming the file when it does not load or does not give a map
+  dnn::BackboneOptions bo;
+  bo.input_side = c.input_side;
+  dnn::Backbone net(backbone_file, bo);  // throws naming the file when it does not load or does not give a map
   make_out_dir(c.out);
   const auto t0 = std::chrono::steady_clock::now();
   const auto sequences = [&](const char* what) {
@@ -262,6 +265,7 @@ void add_gaze(CLI::App& app, Command& selected) {
   t->add_option("--out", tc->out, "Output folder")->required();
   t->add_option("--channels", tc->channels, "The reduction layer's channel counts, comma separated")->delimiter(',');
   t->add_option("--backbone", tc->backbone, "The backbone CNN as ONNX (default: the converted MobileNetV3)");
+  t->add_option("--input-side", tc->input_side, "The side the crop is resized to for the backbone (224: the converted MobileNetV3's)")->check(CLI::Range(32, 2048));
   t->add_option("--seed", tc->train.seed, "The first training sequence's seed");
   t->add_option("--sequences", tc->train.sequences, "Training sequences")->check(CLI::PositiveNumber);
   t->add_option("--test-seed", tc->test.seed, "The first test sequence's seed (keep the two ranges apart)");

@@ -95,7 +95,7 @@ HeadWeights load_head(const fs::path& file) {
     w.gamma = h.at("gamma").get<float>();
     w.classes = h.at("classes").get<std::vector<std::string>>();
     w.backbone = h.value("backbone", "");
-    w.input_side = h.value("input_side", 300);
+    w.input_side = h.value("input_side", 224);
     w.trained = h.value("trained", "");
   } catch (const nlohmann::json::exception& e) {
     throw HeadFileError(file.string() + ": its header is not valid: " + e.what());

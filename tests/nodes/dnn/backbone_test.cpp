@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 #include <cmath>
+#include <cstdio>
 
 #include <opencv2/imgproc.hpp>
 
@@ -72,21 +73,26 @@ TEST(Backbone, ConvertedModelMatchesTheOriginalGraph) {
   std::istringstream hs(header);
   std::string in_dims, out_dims;
   hs >> in_dims >> out_dims;
-  ASSERT_EQ(in_dims, "1x3x300x300");
-  std::vector<float> input(3 * 300 * 300);
+  int side = 0;
+  ASSERT_EQ(std::sscanf(in_dims.c_str(), "1x3x%dx%*d", &side), 1) << in_dims;
+  const std::size_t plane = static_cast<std::size_t>(side) * side;
+  std::vector<float> input(3 * plane);
   f.read(reinterpret_cast<char*>(input.data()), static_cast<std::streamsize>(input.size() * sizeof(float)));
-  Backbone b(onnx);
+  BackboneOptions o;
+  o.input_side = side;
+  Backbone b(onnx, o);
   ASSERT_EQ(out_dims, "1x" + std::to_string(b.channels()) + "x" + std::to_string(b.map_side()) + "x" + std::to_string(b.map_side()));
   std::vector<float> ref(static_cast<std::size_t>(b.channels()) * b.map_side() * b.map_side());
   f.read(reinterpret_cast<char*>(ref.data()), static_cast<std::streamsize>(ref.size() * sizeof(float)));
   ASSERT_TRUE(f) << check << ": shorter than its header says";
   // The reference input is whole pixel values over 255 (the converter makes it so): as an 8-bit
   // BGR image it is the same input.
-  cv::Mat bgr(300, 300, CV_8UC3);
-  for (int y = 0; y < 300; ++y)
-    for (int x = 0; x < 300; ++x)
+  cv::Mat bgr(side, side, CV_8UC3);
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x)
       for (int c = 0; c < 3; ++c)
-        bgr.at<cv::Vec3b>(y, x)[2 - c] = cv::saturate_cast<uchar>(std::lround(input[static_cast<std::size_t>(c) * 90000 + y * 300 + x] * 255.0f));
+        bgr.at<cv::Vec3b>(y, x)[2 - c] =
+            cv::saturate_cast<uchar>(std::lround(input[static_cast<std::size_t>(c) * plane + static_cast<std::size_t>(y) * side + x] * 255.0f));
   const FeatureMap m = b.forward(bgr);
   double worst = 0, scale = 0, dot = 0, n1 = 0, n2 = 0;
   for (int c = 0; c < m.channels; ++c)

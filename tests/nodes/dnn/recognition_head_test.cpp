@@ -53,6 +53,7 @@ TEST(RoiHeads, PoolingFirstGivesTheSameScores) {
   // The training pools the backbone's map, the pipeline the reduced one: the same scores.
   const FeatureMap map = random_map(19, 40, 3);
   HeadWeights w = HeadWeights::random(40, 16, 12, 3, {"a", "b", "c"}, 9);
+  w.input_side = 300;  // the boxes below are in a 300 x 300 input's pixels
   std::mt19937 rng(5);
   std::normal_distribution<float> n(0, 0.3f);
   for (Eigen::Index i = 0; i < w.reduce_b.size(); ++i) w.reduce_b[i] = n(rng);

@@ -29,7 +29,9 @@ struct FeatureMap {
 };
 
 struct BackboneOptions {
-  int input_side = 300;      // the crop is resized to S x S (the paper's 300)
+  // The crop (300 x 300) is resized to S x S: 224 for the converted MobileNetV3, which
+  // scripts/models.sh writes for that size (its padding is TensorFlow's for 224).
+  int input_side = 224;
   double scale = 1.0 / 255;  // input = (pixel - mean) * scale, in RGB order
   double mean[3] = {0, 0, 0};
   int threads = 1;           // OpenCV's threads inside one forward pass (0: OpenCV's default)

@@ -36,7 +36,7 @@ struct HeadWeights {
   float gamma = 3.0f;    // Eq. 3's open parameter
   std::vector<std::string> classes;  // the object classes; the rejection class comes after them
   std::string backbone;  // the backbone's file name it was trained on (informative)
-  int input_side = 300;  // the backbone's input side it was trained with
+  int input_side = 224;  // the backbone's input side it was trained with
   RowMatrix reduce_w;    // CH x C
   Eigen::VectorXf reduce_b;  // CH
   RowMatrix fc1_w;       // hidden x (P P CH), the input ordered bin-major, channel-minor
@@ -70,7 +70,7 @@ FeatureMap reduce(const HeadWeights& w, const FeatureMap& backbone);
 RowMatrix roi_heads(const HeadWeights& w, const FeatureMap& reduced, const std::vector<Box>& boxes);
 // The same from boxes already pooled on the backbone's map (P P C floats each): the reduction
 // is linear and RoI-align's weights sum to one, so pooling first gives the same scores; the
-// training uses it because it is 20 times less work.
+// training uses it: 81 pooled cells per crop go through the reduction instead of the map's 361.
 RowMatrix roi_heads_pooled(const HeadWeights& w, const RowMatrix& pooled_backbone);
 
 struct Recognition {
