@@ -58,6 +58,7 @@ void add_gaze_inputs(CLI::App* a, GazeInputs& in) {
   a->add_option("--channels", in.channels, "The reduction layer's channels CH: picks the committed weights (data/gaze/heads/)")->check(CLI::PositiveNumber);
   a->add_option("--weights", in.weights, "The recognition head's weights (mcpl gaze train writes them); overrides --channels");
   a->add_flag("--no-recognition", in.no_recognition, "Stop after the proposals (no CNN)");
+  a->add_option("--depth", in.o.depth, "The depth of the streams between stages (fewer frames in flight: less latency)")->check(CLI::Range(1, 64));
   a->add_option("--replicas", in.replicas, "Copies of stages, e.g. backbone=2 (mcpl gaze balance finds them)");
   a->add_option("--executor", in.executor, "tbb or sequential")->check(CLI::IsMember({"tbb", "sequential"}));
   a->add_option("--threads", in.threads, "Threads (0: one per core)")->check(CLI::NonNegativeNumber);

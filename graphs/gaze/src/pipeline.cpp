@@ -149,7 +149,7 @@ struct Align : Process {
   In<FrameToken> in{this, "in"};
   Out<AlignedToken> out{this, "out"};
   vision::GazeAligner aligner;
-  explicit Align(const vision::AlignmentOptions& o) : aligner(o) {}
+  Align(const vision::AlignmentOptions& o, cv::Size frame) : aligner(o) { aligner.warm_up(frame); }
   std::string kind() const override { return "gaze_alignment"; }
   Task run() override {
     while (auto t = co_await in.read()) {
@@ -281,7 +281,12 @@ struct BackboneStage : Process {
   In<RecognitionToken> in{this, "in"};
   Out<RecognitionToken> out{this, "out"};
   dnn::Backbone net;
-  BackboneStage(const fs::path& onnx, const dnn::BackboneOptions& o) : net(onnx, o) {}
+  BackboneStage(const fs::path& onnx, const dnn::BackboneOptions& o) : net(onnx, o) {
+    // A network's first pass sets it up (buffers, repacked weights) and takes several times a
+    // pass's time: done here, while the graph is built, not on the first frame, whose latency
+    // would otherwise hold up every frame behind it.
+    (void)net.forward(cv::Mat(o.input_side, o.input_side, CV_8UC3, cv::Scalar(128, 128, 128)));
+  }
   std::string kind() const override { return "backbone"; }
   Task run() override {
     while (auto t = co_await in.read()) {
@@ -414,7 +419,7 @@ Graph build_gaze_graph(const PipelineOptions& o, PipelineResult& out) {
   auto reader = std::make_shared<FrameReader>(o.video);
   GraphBuilder b("gaze");
   auto& source = b.add<Source>("frame_source", reader, std::move(track), o.max_frames, o.pace_fps, &out);
-  auto& align = b.add<Align>("gaze_alignment", o.alignment);
+  auto& align = b.add<Align>("gaze_alignment", o.alignment, cv::Size(out.width, out.height));
   for (const auto& [name, k] : o.replicas) {
     const auto& ok = replicable_stages();
     if (std::find(ok.begin(), ok.end(), name) == ok.end())

@@ -122,6 +122,17 @@ GazeAligner::GazeAligner(AlignmentOptions o) : options_(o), sift_(cv::SIFT::crea
   if (o.keypoints < 4) throw std::invalid_argument("gaze alignment: at least 4 keypoints are needed for a homography");
 }
 
+void GazeAligner::warm_up(cv::Size size) {
+  cv::Mat noise(size, CV_8U);
+  cv::RNG rng(1);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(noise, noise, cv::Size(5, 5), 0);
+  std::vector<cv::KeyPoint> keys;
+  cv::Mat desc;
+  detect(noise, cv::Point2d(size.width / 2.0, size.height / 2.0), radius_, keys, desc);
+  if (desc.rows >= 2) (void)ratio_matches(matcher_, desc, desc, options_.ratio);
+}
+
 void GazeAligner::detect(const cv::Mat& grey, const cv::Point2d& centre, double radius, std::vector<cv::KeyPoint>& keys, cv::Mat& desc) {
   const int r = static_cast<int>(std::lround(radius));
   const cv::Rect all(0, 0, grey.cols, grey.rows);

@@ -37,7 +37,10 @@ struct PipelineOptions {
   // Frames fed at this rate, as a camera gives them (0: as fast as they can be read). The source
   // waits by yielding to every runnable stage, so the wait never takes a thread from the work.
   double pace_fps = 0;
-  std::size_t depth = 2;  // of the streams between stages
+  // Of the streams between stages: 1 keeps one frame in flight per stage, which is what holds
+  // the latency when frames come at a camera's rate (docs/gaze.md: at 2 the scheduler starts new
+  // frames' reads and alignments before it finishes the old frames' recognition).
+  std::size_t depth = 1;
   // Copies of a stage (mcpl gaze balance): any of replicable_stages(), behind an order-keeping
   // distribute / collect pair, so the results do not change.
   std::map<std::string, std::size_t> replicas;

@@ -61,6 +61,10 @@ class GazeAligner {
 
   const AlignmentOptions& options() const { return options_; }
 
+  // Runs SIFT once on a textured image of this size, changing nothing: its first call sets up
+  // tables and takes several times a call's time, which a pipeline would pay on its first frame.
+  void warm_up(cv::Size size);
+
  private:
   struct Held {
     cv::Point2d point;
