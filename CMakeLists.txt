@@ -16,6 +16,15 @@ option(MCPL_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MCPL_BUILD_BENCH "Build the benchmarks" ON)
 option(MCPL_BUILD_APPS "Build the mcpl command-line program" ON)
 option(MCPL_RUNTIME_ONLY "Build only the runtime and its tests (the TSan job)" OFF)
+# Unity builds compile a target's sources a few at a time in one translation unit: the headers
+# (Eigen, OpenCV, nlohmann/json, CLI11) are parsed and their templates instantiated once per
+# batch instead of once per file, which more than halves a fresh build (docs/testing.md). Off
+# for quick incremental rebuilds of one file: -DMCPL_UNITY_BUILD=OFF.
+option(MCPL_UNITY_BUILD "Build targets as unity (batched) translation units" ON)
+if(MCPL_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 6)
+endif()
 
 if(MCPL_SANITIZE AND MCPL_TSAN)
   message(FATAL_ERROR "MCPL_SANITIZE and MCPL_TSAN cannot be combined: build them in separate trees")

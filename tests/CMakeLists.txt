@@ -1,4 +1,7 @@
 # One GoogleTest executable per folder of the project.
+# Test files repeat their helpers' names (load, kPi, EXPECT_HAS, the small processes): each is
+# its own translation unit, whatever MCPL_UNITY_BUILD says for the libraries.
+set(CMAKE_UNITY_BUILD OFF)
 # mcpl_test(name [SERIAL] sources...): SERIAL for tests that measure time and need the cores
 # to themselves (ctest then runs them alone).
 function(mcpl_test name)

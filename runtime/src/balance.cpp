@@ -39,7 +39,7 @@ std::string fmt(double x, int prec = 1) {
   std::snprintf(b, sizeof b, "%.*f", prec, x);
   return b;
 }
-std::string pct(double x) { return (x >= 0 ? "+" : "") + fmt(100.0 * x) + "%"; }
+std::string signed_pct(double x) { return (x >= 0 ? "+" : "") + fmt(100.0 * x) + "%"; }
 
 std::string hex(std::uint64_t h) {
   char b[24];
@@ -366,10 +366,10 @@ BalanceResult balance(const std::vector<BalanceStage>& stages, const BalanceMeas
       st.point = predict ? predicted(next, "replicating " + st.label()) : measured(next, "replicating " + st.label(), false);
       st.gain = (cur.ms_per_iteration - st.point.ms_per_iteration) / cur.ms_per_iteration;
       st.accepted = st.gain >= o.min_gain;
-      st.note = st.accepted ? "kept" : "dropped: gain " + pct(st.gain) + " < " + fmt(100.0 * o.min_gain) + "%";
-      say("trial " + std::to_string(trial) + ": " + st.label() + ": " + describe(st.point) + ", " + pct(-st.gain) + " time, " +
+      st.note = st.accepted ? "kept" : "dropped: gain " + signed_pct(st.gain) + " < " + fmt(100.0 * o.min_gain) + "%";
+      say("trial " + std::to_string(trial) + ": " + st.label() + ": " + describe(st.point) + ", " + signed_pct(-st.gain) + " time, " +
           (st.accepted ? "kept" : "dropped"));
-      tried += (tried.empty() ? "" : ", ") + st.label() + " " + pct(-st.gain);
+      tried += (tried.empty() ? "" : ", ") + st.label() + " " + signed_pct(-st.gain);
       res.steps.push_back(st);
       if (st.accepted) {
         cur = st.point;
@@ -451,7 +451,7 @@ std::string BalanceResult::to_text() const {
       o << std::right << std::setw(10) << fmt(s.point.ms_per_iteration) << std::setw(10)
         << (s.point.predicted ? std::string("-") : fmt(s.point.wall_ms_per_iteration))
         << std::setw(10) << (s.point.dataflow_ms_per_iteration ? fmt(*s.point.dataflow_ms_per_iteration) : std::string("-"))
-        << std::setw(9) << pct(-s.gain) << "  " << std::left << std::setw(6) << (s.accepted ? "yes" : "no") << s.point.bottleneck << "\n";
+        << std::setw(9) << signed_pct(-s.gain) << "  " << std::left << std::setw(6) << (s.accepted ? "yes" : "no") << s.point.bottleneck << "\n";
     }
   }
   if (steps.empty()) o << "(no trial)\n";

@@ -44,10 +44,17 @@ cv::Mat read_media(const fs::path& dir, const std::string& file) {
   return m;
 }
 
+}  // namespace
+// Named, not anonymous: a class outside this file's anonymous namespace holds one (a unity
+// build puts several files in one translation unit, where that is an error).
+namespace sequence_sprites {
 struct Sprite {
   cv::Mat bgr, alpha;  // alpha: CV_32F in [0, 1]
   int cls = 0;
 };
+}  // namespace sequence_sprites
+namespace {
+using sequence_sprites::Sprite;
 
 Sprite make_sprite(const fs::path& media, int cls, int long_side) {
   const ClassSource& c = kClasses[cls];

@@ -90,7 +90,11 @@ const std::map<std::string, std::vector<const char*>, std::less<>>& numeric_attr
   return table;
 }
 
-// What the pre-pass learns from the XML that urdfdom does not keep.
+}  // namespace
+// What the pre-pass learns from the XML that urdfdom does not keep. Named, not anonymous: a
+// class outside this file's anonymous namespace holds one (a unity build puts several files in
+// one translation unit, where that is an error).
+namespace urdf_prepass {
 struct XmlInfo {
   std::string robot_name;
   std::map<std::string, int, std::less<>> joint_order;  // document position
@@ -99,6 +103,9 @@ struct XmlInfo {
   // Per link, per <visual> in document order: the colour its material gives, if any.
   std::map<std::string, std::vector<std::optional<Eigen::Vector4d>>, std::less<>> visual_rgba;
 };
+}  // namespace urdf_prepass
+namespace {
+using urdf_prepass::XmlInfo;
 
 // The last <link name=...> or <joint name=...> opened before (row, col), for XML errors.
 std::string element_near(const std::string& xml, int row, int col) {
