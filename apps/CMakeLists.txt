@@ -14,6 +14,7 @@ add_executable(mcpl
   mcpl/cmd_dse.cpp
   mcpl/cmd_gaze.cpp
   mcpl/cmd_gaze_tune.cpp
+  mcpl/cmd_gaze_partition.cpp
   mcpl/gaze_args.cpp
   mcpl/design_args.cpp
   mcpl/output.cpp)

@@ -12,10 +12,11 @@ target_link_libraries(mcpl_hls_sim PUBLIC mcpl_hls Threads::Threads)
 mcpl_warnings(mcpl_hls_sim)
 
 # The lowering's graph-independent half: a dataflow region as data, the canonical form's rules,
-# the top function's text.
-add_library(mcpl_hw_lower STATIC lower/src/dataflow.cpp)
+# the top function's text, the project's folder and shared files, the recording's writer.
+add_library(mcpl_hw_lower STATIC lower/src/dataflow.cpp lower/src/project.cpp)
 add_library(mcpl::hw_lower ALIAS mcpl_hw_lower)
 target_include_directories(mcpl_hw_lower PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lower/include)
+target_link_libraries(mcpl_hw_lower PUBLIC nlohmann_json::nlohmann_json)
 mcpl_warnings(mcpl_hw_lower)
 
 # The hardware model: the device, the replay of a CPU run's record in the FPGA's cycles

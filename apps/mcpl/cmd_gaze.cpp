@@ -307,6 +307,7 @@ void add_gaze(CLI::App& app, Command& selected) {
   e->add_flag("--json", ec->json, "One JSON object on stdout");
   e->callback([ec, &selected] { selected = [ec] { return run_eval(*ec); }; });
   add_gaze_tuning(g, selected);
+  add_gaze_partition(g, selected);
 }
 
 }  // namespace mcpl::cli

@@ -13,9 +13,13 @@ pose::GraphOptions DesignArgs::graph_options() const {
   return go;
 }
 
-void add_design_options(CLI::App* s, DesignArgs& a, bool scene_required) {
-  s->add_option("--synth", a.synth, "synth.yaml")->required()->check(CLI::ExistingFile);
-  s->add_option("--runtime", a.runtime, "runtime.yaml")->required()->check(CLI::ExistingFile);
+void add_design_options(CLI::App* s, DesignArgs& a, bool scene_required, bool design_required) {
+  auto* synth = s->add_option("--synth", a.synth, "synth.yaml")->check(CLI::ExistingFile);
+  auto* runtime = s->add_option("--runtime", a.runtime, "runtime.yaml")->check(CLI::ExistingFile);
+  if (design_required) {
+    synth->required();
+    runtime->required();
+  }
   auto* scene = s->add_option("--scene", a.scene, "The frame: any of its files (rgb, depth, poses, labels) or its prefix");
   if (scene_required) scene->required();
   s->add_option("--executor", a.executor, "tbb or sequential")->check(CLI::IsMember({"tbb", "sequential"}));

@@ -26,6 +26,8 @@ struct DesignArgs {
 
 // --synth --runtime --scene --executor --threads --quiet --package-path (--scene optional for a
 // command that can make its own frame).
-void add_design_options(CLI::App* s, DesignArgs& a, bool scene_required = true);
+// `design_required` false: --synth and --runtime may be left out (a command that also lowers
+// graphs other than a pose design checks them itself).
+void add_design_options(CLI::App* s, DesignArgs& a, bool scene_required = true, bool design_required = true);
 
 }  // namespace mcpl::cli

@@ -11,6 +11,7 @@ namespace mcpl::cli {
 gaze::PipelineOptions GazeInputs::options() const {
   gaze::PipelineOptions p = o;
   p.reject_outliers = !no_rejection;
+  p.numeric = gaze::parse_kernel_numeric(numeric);
   if (!no_recognition) {
     p.backbone = backbone.empty() ? dnn::default_backbone() : std::filesystem::path(backbone);
     p.weights = weights.empty() ? gaze::default_weights(channels) : std::filesystem::path(weights);
@@ -51,6 +52,8 @@ void add_gaze_inputs(CLI::App* a, GazeInputs& in) {
   a->add_option("--bandwidth", in.o.bandwidth_px, "The KDE's bandwidth h in pixels (the paper's 1)")->check(CLI::PositiveNumber);
   a->add_option("--cluster-radius", in.o.cluster_radius_px, "Outlier rejection: the linking radius in pixels")->check(CLI::PositiveNumber);
   a->add_flag("--no-rejection", in.no_rejection, "The paper's method: the KDE of every aligned point");
+  a->add_option("--numeric", in.numeric, "The numbers of the noise reduction and the proposals: double, float or fixed (the lowered design's ap_fixed<32,13>)")
+      ->check(CLI::IsMember({"double", "float", "fixed"}));
   a->add_option("--window", in.o.alignment.window, "Frames of fixations aligned into the current one (10: 400 ms at 25 fps)")->check(CLI::Range(1, 16));
   a->add_option("--frames", in.o.max_frames, "Stop after this many frames (0: all)")->check(CLI::NonNegativeNumber);
   a->add_option("--pace", in.o.pace_fps, "Feed the frames at this rate, as a camera would (0: as fast as they are read)")->check(CLI::NonNegativeNumber);

@@ -13,7 +13,7 @@ namespace mcpl::cli {
 
 struct GazeInputs {
   gaze::PipelineOptions o;
-  std::string backbone, weights, replicas, executor = "tbb";
+  std::string backbone, weights, replicas, executor = "tbb", numeric = "double";
   int channels = 128;
   bool no_recognition = false, no_rejection = false, quiet = false;
   int threads = 0;

@@ -18,6 +18,6 @@ if(MCPL_SANITIZE OR MCPL_TSAN)
   target_compile_definitions(pose_accuracy_tests PRIVATE MCPL_FIXED_ON_ONE_TOOL)
 endif()
 
-mcpl_test(gaze_tests gaze/gaze_file_test.cpp gaze/pipeline_test.cpp)
+mcpl_test(gaze_tests gaze/gaze_file_test.cpp gaze/pipeline_test.cpp gaze/lower_partition_test.cpp)
 target_link_libraries(gaze_tests PRIVATE mcpl::gaze mcpl::datagen_gaze nlohmann_json::nlohmann_json)
 target_compile_definitions(gaze_tests PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,6 +4,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMC REQUIRED IMPORTED_TARGET systemc)
 mcpl_test(hw_fixed_tests ap_int_test.cpp ap_fixed_test.cpp systemc_main.cpp)
 target_link_libraries(hw_fixed_tests PRIVATE mcpl::hls PkgConfig::SYSTEMC)
+# Its files are each minutes of instantiations: apart, they compile on both cores at once.
+set_target_properties(hw_fixed_tests PROPERTIES UNITY_BUILD OFF)
 # Debian builds libsystemc as C++17; its headers check that the program says the same.
 target_compile_definitions(hw_fixed_tests PRIVATE SC_CPLUSPLUS=201703L)
 if(MCPL_SANITIZE OR MCPL_TSAN)
@@ -52,6 +54,9 @@ if(TARGET mcpl AND NOT MCPL_SANITIZE AND NOT MCPL_TSAN)
   add_test(NAME cli_lower_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_lower_test.sh $<TARGET_FILE:mcpl> ${PROJECT_SOURCE_DIR}
                                              ${CMAKE_CURRENT_BINARY_DIR}/cli_lower_out)
   set_tests_properties(cli_lower_end_to_end PROPERTIES TIMEOUT 1200)
+  add_test(NAME cli_lower_gaze_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_lower_gaze_test.sh $<TARGET_FILE:mcpl> ${PROJECT_SOURCE_DIR}
+                                                  ${CMAKE_CURRENT_BINARY_DIR}/cli_lower_gaze_out)
+  set_tests_properties(cli_lower_gaze_end_to_end PROPERTIES TIMEOUT 900)
 endif()
 
 # The canonical form's rules on regions that break them one at a time.

@@ -27,7 +27,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
 
-constexpr int kMaxPoints = 16, kMaxR = 24;
+constexpr int kMaxPoints = hls_region::kMaxPoints;  // the newest aligned points the kernel takes
 
 // Frames from a folder of images (by name) or from anything cv::VideoCapture opens.
 class FrameReader {
@@ -103,6 +103,8 @@ struct EstimateToken {
   int used = 0, rejected = 0;
   std::vector<std::pair<double, double>> kept, dropped;  // the aligned points, by the rejection's verdict
   double ms_kde = 0;
+  Points<double> kernel_in = zeroed<Points<double>>();  // what the kernel read (quantised)
+  Estimate<double> kernel_out = zeroed<Estimate<double>>();
 };
 
 struct Source : Process {
@@ -178,45 +180,49 @@ struct NoiseReduction : Process {
   In<AlignedToken> in{this, "in"};
   Out<EstimateToken> out{this, "out"};
   PipelineOptions o;
-  int width, height;
-  NoiseReduction(const PipelineOptions& opts, int w, int h) : o(opts), width(w), height(h) {}
+  Config<double> config, config_all;  // with the rejection as asked, and without
+  NoiseReduction(const PipelineOptions& opts, int w, int h)
+      : o(opts),
+        config(kernel_config(o.numeric, o.bandwidth_px, o.cluster_radius_px, o.reject_outliers, w, h)),
+        config_all(kernel_config(o.numeric, o.bandwidth_px, o.cluster_radius_px, false, w, h)) {}
   std::string kind() const override { return "noise_reduction"; }
+
+  // The kernel's estimate; where it could not prove its peak (h too wide for its radius), the
+  // paper's search of the kept points' box, on the CPU only.
+  std::optional<std::pair<int, int>> peak(const Config<double>& c, const Points<double>& pts, Estimate<double>& e) const {
+    e = run_reduce_noise(o.numeric, c, pts);
+    if (e.found) return std::make_pair(e.x, e.y);
+    if (e.exact || e.used == 0) return std::nullopt;
+    vision::GazePoint<double> kept[hls_region::kMaxPoints];
+    int m = 0;
+    for (int i = 0; i < pts.count; ++i)
+      if (e.kept[i]) kept[m++] = pts.p[i];
+    const vision::KdePeak<double> pk = vision::kde_full_search<double, hls_region::kMaxPoints>(kept, m, c.bandwidth, c.width, c.height);
+    if (!pk.found) return std::nullopt;
+    return std::make_pair(pk.x, pk.y);
+  }
+
   Task run() override {
     while (auto a = co_await in.read()) {
       const auto t0 = Clock::now();
       EstimateToken e;
-      vision::GazePoint<double> pts[kMaxPoints];
-      int n = 0;
       // The newest points when the window holds more than the kernel takes.
+      Points<double> pts = zeroed<Points<double>>();
       const std::size_t first = a->points.size() > static_cast<std::size_t>(kMaxPoints) ? a->points.size() - kMaxPoints : 0;
-      for (std::size_t i = first; i < a->points.size(); ++i) {
-        const cv::Point2d& p = a->points[i];
-        if (p.x < 0 || p.y < 0 || p.x > width - 1 || p.y > height - 1) continue;  // carried out of the frame
-        pts[n++] = {p.x, p.y};
+      for (std::size_t i = first; i < a->points.size(); ++i) pts.p[pts.count++] = {a->points[i].x, a->points[i].y};
+      pts = quantised(o.numeric, pts);
+      if (o.also_without_rejection) {
+        Estimate<double> all;
+        e.gaze_all = peak(config_all, pts, all);
       }
-      const int aligned = n;
-      const auto peak = [&](int count) -> std::optional<std::pair<int, int>> {
-        if (count == 0) return std::nullopt;
-        vision::KdePeak<double> pk = vision::kde_peak<double, kMaxPoints, kMaxR>(pts, count, o.bandwidth_px, width, height);
-        if (!pk.exact) pk = vision::kde_full_search<double, kMaxPoints>(pts, count, o.bandwidth_px, width, height);
-        if (!pk.found) return std::nullopt;
-        return std::make_pair(pk.x, pk.y);
-      };
-      if (o.also_without_rejection) e.gaze_all = peak(n);
-      if (o.reject_outliers && n > 0) {
-        uint8_t keep[kMaxPoints];
-        vision::keep_main_cluster<double, kMaxPoints>(pts, n, o.cluster_radius_px, keep);
-        int m = 0;
-        for (int i = 0; i < n; ++i) {
-          if (!keep[i]) e.dropped.emplace_back(pts[i].x, pts[i].y);
-          if (keep[i]) pts[m++] = pts[i];
-        }
-        n = m;
+      e.gaze = peak(config, pts, e.kernel_out);
+      for (int i = 0; i < pts.count; ++i) {
+        if (e.kernel_out.outside[i]) continue;  // carried out of the frame
+        (e.kernel_out.kept[i] ? e.kept : e.dropped).emplace_back(a->points[first + static_cast<std::size_t>(i)].x, a->points[first + static_cast<std::size_t>(i)].y);
       }
-      for (int i = 0; i < n; ++i) e.kept.emplace_back(pts[i].x, pts[i].y);
-      e.used = n;
-      e.rejected = aligned - n;
-      e.gaze = peak(n);
+      e.used = e.kernel_out.used;
+      e.rejected = e.kernel_out.rejected;
+      e.kernel_in = pts;
       e.ms_kde = ms_between(t0, Clock::now());
       e.a = std::move(*a);
       co_await out.write(std::move(e));
@@ -236,8 +242,9 @@ struct RecognitionToken {
 struct Propose : Process {
   In<EstimateToken> in{this, "in"};
   Out<RecognitionToken> out{this, "out"};
-  int width, height;
-  Propose(int w, int h) : width(w), height(h) {}
+  PipelineOptions o;
+  Config<double> config;
+  Propose(const PipelineOptions& opts, int w, int h) : o(opts), config(kernel_config(o.numeric, o.bandwidth_px, o.cluster_radius_px, o.reject_outliers, w, h)) {}
   std::string kind() const override { return "proposals"; }
   Task run() override {
     while (auto e = co_await in.read()) {
@@ -261,11 +268,23 @@ struct Propose : Process {
       r.ms_project = e->a.ms_project;
       r.ms_kde = e->ms_kde;
       RecognitionToken t;
-      if (r.gaze) {
-        r.crop = vision::crop_around(r.gaze->first, r.gaze->second, width, height);
-        vision::PixelBox b[vision::kProposals];
-        vision::proposals_around(r.gaze->first, r.gaze->second, r.crop, b);
-        r.boxes.assign(b, b + vision::kProposals);
+      // The kernel's boxes around its estimate; around the CPU's search's when only that found one.
+      Estimate<double> k = e->kernel_out;
+      if (r.gaze && !k.found) {
+        k.found = 1;
+        k.x = r.gaze->first;
+        k.y = r.gaze->second;
+      }
+      const Proposals p = run_propose(o.numeric, config, k);
+      if (o.record_kernels) {
+        Result<double> written = zeroed<Result<double>>();
+        written.estimate = e->kernel_out;
+        written.proposals = e->kernel_out.found ? p : run_propose(o.numeric, config, e->kernel_out);
+        o.record_kernels(r.frame, e->kernel_in, written);
+      }
+      if (p.found) {
+        r.crop = p.crop;
+        r.boxes.assign(p.boxes, p.boxes + vision::kProposals);
         t.crop = e->a.image(cv::Rect(r.crop.x0, r.crop.y0, r.crop.x1 - r.crop.x0, r.crop.y1 - r.crop.y0));
       }
       r.ms_propose = ms_between(t0, Clock::now());
@@ -416,6 +435,8 @@ Graph build_gaze_graph(const PipelineOptions& o, PipelineResult& out) {
     out.width = first.cols;
     out.height = first.rows;
   }
+  if (const std::string why = kernel_problem(o.numeric, o.bandwidth_px, o.cluster_radius_px, out.width, out.height); !why.empty())
+    throw std::invalid_argument("gaze pipeline: --numeric " + to_string(o.numeric) + ": " + why);
   auto reader = std::make_shared<FrameReader>(o.video);
   GraphBuilder b("gaze");
   auto& source = b.add<Source>("frame_source", reader, std::move(track), o.max_frames, o.pace_fps, &out);
@@ -433,7 +454,7 @@ Graph build_gaze_graph(const PipelineOptions& o, PipelineResult& out) {
   };
   const DepthOf depth = [&o](const PortBase&) { return o.depth; };
   auto kde = replicate<NoiseReduction>(b, "noise_reduction", copies("noise_reduction"), depth, o, out.width, out.height);
-  auto propose = replicate<Propose>(b, "proposals", copies("proposals"), depth, out.width, out.height);
+  auto propose = replicate<Propose>(b, "proposals", copies("proposals"), depth, o, out.width, out.height);
   auto& sink = b.add<Sink>("sink", &out, o.progress, o.progress_every);
   b.connect(source.out, align.in, o.depth);
   b.connect(align.out, kde.in, o.depth);

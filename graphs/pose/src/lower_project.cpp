@@ -4,10 +4,10 @@
 // a failed lowering never leaves a half-written project that looks complete.
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
+#include "mcpl/hw/project.hpp"
 #include "mcpl/pose/lower.hpp"
 
 namespace fs = std::filesystem;
@@ -16,185 +16,17 @@ namespace mcpl::pose {
 
 namespace {
 
-void write_file(const fs::path& f, const std::string& text) {
-  fs::create_directories(f.parent_path());
-  std::ofstream o(f, std::ios::binary);
-  o << text;
-  if (!o) throw std::runtime_error(f.string() + ": cannot write");
-}
-
 // The headers the project compiles against, from the source tree: (folder in the tree, folder
-// in the project).
-void copy_headers(const fs::path& src, const fs::path& out) {
-  const std::pair<const char*, const char*> include[] = {
-      {"nodes/geometry/kernels/mcpl", "include/mcpl"}, {"nodes/raster/kernels/mcpl", "include/mcpl"}, {"nodes/nbp/kernels/mcpl", "include/mcpl"},
-      {"nodes/numeric/include/mcpl", "include/mcpl"},  {"graphs/pose/kernels/mcpl", "include/mcpl"}, {"hw/include", "sim"}};
-  for (const auto& [from, to] : include) {
-    const fs::path dir = src / from;
-    if (!fs::is_directory(dir))
-      throw std::runtime_error(dir.string() + ": not found; mcpl lower copies the kernels from the mcpl source tree (set MCPL_SOURCE_DIR to it)");
-    for (const auto& e : fs::recursive_directory_iterator(dir)) {
-      if (!e.is_regular_file()) continue;
-      const fs::path target = out / to / fs::relative(e.path(), dir);
-      fs::create_directories(target.parent_path());
-      fs::copy_file(e.path(), target, fs::copy_options::overwrite_existing);
-    }
-  }
-  for (const auto& [from, to] : {std::pair<const char*, const char*>{"runtime/include/mcpl/runtime/rng.hpp", "include/mcpl/runtime/rng.hpp"},
-                                 {"hw/sim/hls_sim.cpp", "sim/hls_sim.cpp"}}) {
-    fs::create_directories((out / to).parent_path());
-    fs::copy_file(src / from, out / to, fs::copy_options::overwrite_existing);
-  }
-}
-
-const char* kDataflowHeader = R"(// Written by mcpl lower. The dataflow region's three macros: for Vitis plain calls; in
-// scripts/csim.sh our hls_stream.h (sim/) defines them for its two simulation modes.
-#ifndef MCPL_DATAFLOW_H
-#define MCPL_DATAFLOW_H
-#include "hls_stream.h"
-#ifndef MCPL_DATAFLOW_BEGIN
-#define MCPL_DATAFLOW_BEGIN(name)
-#define MCPL_DATAFLOW_CALL(fn, ...) fn(__VA_ARGS__)
-#define MCPL_DATAFLOW_END
-#endif
-#endif
-)";
-
-const char* kRecordHeader = R"(// Written by mcpl lower: reads a recording of `mcpl run --record` (graphs/pose/src/record.cpp
-// says the format) for the testbench.
-#ifndef MCPL_TB_RECORD_H
-#define MCPL_TB_RECORD_H
-#include <stdint.h>
-#include <stdio.h>
-#include <string.h>
-
-#include <map>
-#include <string>
-#include <vector>
-
-namespace mcpl_tb {
-
-class Record {
- public:
-  bool load(const char* path) {
-    path_ = path;
-    FILE* f = fopen(path, "rb");
-    if (!f) {
-      fprintf(stderr, "tb: %s: cannot read the recording (make it with: mcpl run ... --record %s)\n", path, path);
-      return false;
-    }
-    char magic[8];
-    bool ok = fread(magic, 1, 8, f) == 8 && memcmp(magic, "MCPLREC1", 8) == 0;
-    while (ok) {
-      uint32_t len = 0;
-      if (fread(&len, sizeof len, 1, f) != 1) break;
-      std::string name(len, '\0');
-      uint64_t bytes = 0;
-      ok = len < 4096 && fread(&name[0], 1, len, f) == len && fread(&bytes, sizeof bytes, 1, f) == 1;
-      if (!ok) break;
-      std::vector<char>& v = entries_[name];
-      v.resize(bytes);
-      ok = bytes == 0 || fread(&v[0], 1, bytes, f) == bytes;
-    }
-    fclose(f);
-    if (!ok) fprintf(stderr, "tb: %s: not a complete mcpl recording\n", path);
-    return ok;
-  }
-  static std::string at(const std::string& pattern, int call) {
-    std::string s = pattern;
-    const size_t i = s.find("{call}");
-    if (i != std::string::npos) s.replace(i, 6, std::to_string(call));
-    return s;
-  }
-  const std::vector<char>* find(const std::string& name) const {
-    std::map<std::string, std::vector<char> >::const_iterator it = entries_.find(name);
-    if (it == entries_.end()) {
-      fprintf(stderr, "tb: %s: no entry '%s'\n", path_.c_str(), name.c_str());
-      return 0;
-    }
-    return &it->second;
-  }
-  // An input memory: the entry's elements, the rest of the array zero.
-  template <class T>
-  bool memory(const std::string& name, std::vector<T>& out, size_t elements) const {
-    const std::vector<char>* v = find(name);
-    if (!v) return false;
-    if (v->size() % sizeof(T) != 0 || v->size() > elements * sizeof(T)) {
-      fprintf(stderr, "tb: entry '%s' has %zu bytes; the design holds %zu elements of %zu bytes\n", name.c_str(), v->size(), elements, sizeof(T));
-      return false;
-    }
-    out.assign(elements, T());
-    if (!v->empty()) memcpy(static_cast<void*>(&out[0]), &(*v)[0], v->size());
-    return true;
-  }
-  template <class T>
-  bool config(const std::string& name, T& out) const {
-    const std::vector<char>* v = find(name);
-    if (!v) return false;
-    if (v->size() != sizeof(T)) {
-      fprintf(stderr, "tb: entry '%s' has %zu bytes; the design's configuration has %zu\n", name.c_str(), v->size(), sizeof(T));
-      return false;
-    }
-    memcpy(static_cast<void*>(&out), &(*v)[0], sizeof(T));
-    return true;
-  }
-  // An output against its recording, bit for bit; prints the first difference.
-  template <class T>
-  bool same(const std::string& name, const std::vector<T>& got, int call, const char* argument) const {
-    const std::vector<char>* v = find(name);
-    if (!v) return false;
-    if (v->size() != got.size() * sizeof(T)) {
-      fprintf(stderr, "tb: call %d, %s: %zu bytes out, the recording '%s' has %zu\n", call, argument, got.size() * sizeof(T), name.c_str(), v->size());
-      return false;
-    }
-    const char* a = reinterpret_cast<const char*>(&got[0]);
-    for (size_t b = 0; b < v->size(); ++b) {
-      if (a[b] == (*v)[b]) continue;
-      const size_t element = b / sizeof(T), word = (b % sizeof(T)) / 8 * 8;
-      double x = 0, y = 0;
-      memcpy(&x, a + element * sizeof(T) + word, sizeof x);
-      memcpy(&y, &(*v)[element * sizeof(T) + word], sizeof y);
-      fprintf(stderr, "tb: first difference: call %d, %s[%zu], bytes %zu-%zu of %zu: %.17g here, %.17g recorded\n", call, argument, element, word,
-              word + 7, sizeof(T), x, y);
-      return false;
-    }
-    return true;
-  }
-
- private:
-  std::string path_;
-  std::map<std::string, std::vector<char> > entries_;
-};
-
-}  // namespace mcpl_tb
-#endif
-)";
-
-std::string kind_name(hw::Argument::Kind k) {
-  switch (k) {
-    case hw::Argument::Kind::scalar: return "scalar";
-    case hw::Argument::Kind::config: return "config";
-    case hw::Argument::Kind::memory_in: return "memory_in";
-    case hw::Argument::Kind::memory_out: return "memory_out";
-  }
-  return "";
-}
-
-std::string top_declaration(const hw::Region& r) {
-  std::ostringstream os;
-  os << "void " << r.top << "(";
-  for (std::size_t i = 0; i < r.arguments.size(); ++i) {
-    const hw::Argument& a = r.arguments[i];
-    os << (i ? ",\n    " : "\n    ");
-    switch (a.kind) {
-      case hw::Argument::Kind::scalar: os << a.type << " " << a.name; break;
-      case hw::Argument::Kind::config: os << "const " << a.type << " " << a.name; break;
-      case hw::Argument::Kind::memory_in: os << "const " << a.type << " " << a.name << "[" << a.elements << "]"; break;
-      case hw::Argument::Kind::memory_out: os << a.type << " " << a.name << "[" << a.elements << "]"; break;
-    }
-  }
-  os << ");\n";
-  return os.str();
+// in the project), then single files.
+void copy_headers(hw::ProjectFolder& folder, const fs::path& src) {
+  folder.copy_trees(src,
+                    {{"nodes/geometry/kernels/mcpl", "include/mcpl"},
+                     {"nodes/raster/kernels/mcpl", "include/mcpl"},
+                     {"nodes/nbp/kernels/mcpl", "include/mcpl"},
+                     {"nodes/numeric/include/mcpl", "include/mcpl"},
+                     {"graphs/pose/kernels/mcpl", "include/mcpl"},
+                     {"hw/include", "sim"}},
+                    {{"runtime/include/mcpl/runtime/rng.hpp", "include/mcpl/runtime/rng.hpp"}, {"hw/sim/hls_sim.cpp", "sim/hls_sim.cpp"}});
 }
 
 std::string sizes_header(const Problem& p) {
@@ -235,7 +67,7 @@ std::string testbench(const hw::Region& r) {
      << "//   tb [RECORD]   default tb/record.bin\n"
      << "#include <stdio.h>\n\n#include \"hls_stream.h\"\n#include \"mcpl/pose/region_types.hpp\"\n#include \"record.h\"\n#include \"sizes.h\"\n\n"
      << "using namespace mcpl;\nnamespace hls_region = mcpl::pose::hls_region;\ntypedef mcpl::pose::UniformNumbers<double> D;\n\n"
-     << top_declaration(r) << "\n"
+     << hw::top_declaration(r) << "\n"
      << "// A recorded array in the design's formats.\ntemplate <class T, class R>\nstatic bool load(const mcpl_tb::Record& rec, const std::string& name, "
         "std::vector<T>& out, size_t elements) {\n  std::vector<R> raw;\n  if (!rec.memory(name, raw, elements)) return false;\n  out.resize(elements);\n"
         "  for (size_t i = 0; i < elements; ++i) hls_region::assign(out[i], raw[i]);\n  return true;\n}\n"
@@ -284,26 +116,13 @@ std::string testbench(const hw::Region& r) {
 
 std::string tcl(const Problem& p, const LowerOptions& o) {
   // The recording's formats, as scripts/csim.sh builds them (sizes.h: fixed is the default).
-  const std::string define = o.numeric == Numeric::double_ ? " -DMCPL_NUMERIC_DOUBLE" : o.numeric == Numeric::float_ ? " -DMCPL_NUMERIC_FLOAT" : "";
-  std::ostringstream os;
-  os << "# Written by mcpl lower. With Vitis HLS: vitis_hls -f run_hls.tcl (from this folder).\n"
-     << "# The testbench's recording is in " << to_string(o.numeric) << (define.empty() ? "" : "; the region is built in it too (" + define.substr(1) + ")")
-     << ". Paths are made absolute: Vitis runs the testbench in the solution's folder.\n"
-     << "set here [file normalize [file dirname [info script]]]\n"
-     << "set cflags \"-std=c++14 -I$here/include -I$here/src" << define << "\"\n"
-     << "open_project -reset mcpl_" << hw::c_identifier(p.model.name()) << "\n"
-     << "set_top mcpl_region\n"
-     << "add_files $here/src/region.cpp -cflags $cflags\n"
-     << "add_files -tb $here/tb/tb.cpp -cflags $cflags\n"
-     << "open_solution -reset solution1 -flow_target vivado\n"
-     << "set_part {" << o.part << "}\n"
-     << "create_clock -period " << 1000.0 / o.clock_mhz << " -name default\n"
-     << "csim_design -argv $here/tb/record.bin\n"
-     << "csynth_design\n"
-     << "cosim_design -argv $here/tb/record.bin\n"
-     << "export_design -format ip_catalog\n"
-     << "exit\n";
-  return os.str();
+  hw::VitisScript v;
+  v.project = "mcpl_" + hw::c_identifier(p.model.name());
+  v.part = o.part;
+  v.clock_mhz = o.clock_mhz;
+  v.numeric = to_string(o.numeric);
+  v.define = o.numeric == Numeric::double_ ? "-DMCPL_NUMERIC_DOUBLE" : o.numeric == Numeric::float_ ? "-DMCPL_NUMERIC_FLOAT" : "";
+  return hw::vitis_tcl(v);
 }
 
 std::string readme(const Problem& p, const hw::Region& r, const LowerOptions& o) {
@@ -326,19 +145,6 @@ std::string readme(const Problem& p, const hw::Region& r, const LowerOptions& o)
   return os.str();
 }
 
-nlohmann::json region_json(const hw::Region& r) {
-  nlohmann::json j = {{"schema", "mcpl.region/1"}, {"top", r.top}};
-  for (const hw::Argument& a : r.arguments)
-    j["arguments"].push_back({{"name", a.name}, {"type", a.type}, {"kind", kind_name(a.kind)}, {"elements", a.elements}, {"bundle", a.bundle}, {"record", a.record}});
-  for (const hw::Stream& s : r.streams) j["streams"].push_back({{"name", s.name}, {"type", s.type}, {"depth", s.depth}, {"lowers", s.origin}, {"unrolled", s.unrolled}, {"preload", s.preload}});
-  for (const hw::Process& p : r.processes) {
-    nlohmann::json ports = nlohmann::json::array();
-    for (const hw::Port& q : p.ports) ports.push_back({{"name", q.name}, {"dir", q.dir == hw::Port::Dir::in ? "in" : "out"}, {"tokens", q.tokens}});
-    j["processes"].push_back({{"name", p.name}, {"function", p.function}, {"ports", ports}});
-  }
-  return j;
-}
-
 }  // namespace
 
 void write_project(const Problem& p, const LowerOptions& o) {
@@ -355,39 +161,23 @@ void write_project(const Problem& p, const LowerOptions& o) {
       throw std::logic_error(m);
     }
   }
-  const fs::path out = o.out;
-  if (fs::exists(out) && !fs::is_directory(out)) throw std::runtime_error(out.string() + ": exists and is not a folder; choose another --out");
-  if (fs::is_directory(out) && !fs::is_empty(out) && !fs::exists(out / "region.json"))
-    throw std::runtime_error(out.string() + ": exists and is not a lowered project (no region.json); mcpl lower replaces only its own projects");
-  const fs::path tmp = out.string() + ".partial-" + std::to_string(::getpid());
-  fs::remove_all(tmp);
-  try {
-    write_file(tmp / "src/sizes.h", sizes_header(p));
-    write_file(tmp / "src/mcpl_dataflow.h", kDataflowHeader);
-    write_file(tmp / "src/processes.h", "// Written by mcpl lower: one function per process instance of the region.\n#ifndef MCPL_PROCESSES_H\n#define MCPL_PROCESSES_H\n"
-                                        "#include \"mcpl_dataflow.h\"\n#include \"sizes.h\"\n#include \"mcpl/pose/region.hpp\"\n\n"
-                                        "using namespace mcpl;\nnamespace hls_region = mcpl::pose::hls_region;\n\n" +
-                                            processes + "#endif\n");
-    std::ostringstream top;
-    hw::write_top(r, "processes.h", top);
-    write_file(tmp / "src/region.cpp", top.str());
-    write_file(tmp / "tb/record.h", kRecordHeader);
-    write_file(tmp / "tb/tb.cpp", testbench(r));
-    write_file(tmp / "run_hls.tcl", tcl(p, o));
-    write_file(tmp / "README.md", readme(p, r, o));
-    write_file(tmp / "region.json", region_json(r).dump(1) + "\n");
-    copy_headers(o.source_dir, tmp);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
-  }
-  // The old project stays until the new one is in place.
-  const fs::path old = out.string() + ".old-" + std::to_string(::getpid());
-  if (fs::exists(out)) fs::rename(out, old);
-  fs::rename(tmp, out);
-  std::error_code ec;
-  fs::remove_all(old, ec);
+  hw::ProjectFolder folder(o.out);
+  folder.write("src/sizes.h", sizes_header(p));
+  folder.write("src/mcpl_dataflow.h", hw::kDataflowHeader);
+  folder.write("src/processes.h", "// Written by mcpl lower: one function per process instance of the region.\n#ifndef MCPL_PROCESSES_H\n#define MCPL_PROCESSES_H\n"
+                                  "#include \"mcpl_dataflow.h\"\n#include \"sizes.h\"\n#include \"mcpl/pose/region.hpp\"\n\n"
+                                  "using namespace mcpl;\nnamespace hls_region = mcpl::pose::hls_region;\n\n" +
+                                      processes + "#endif\n");
+  std::ostringstream top;
+  hw::write_top(r, "processes.h", top);
+  folder.write("src/region.cpp", top.str());
+  folder.write("tb/record.h", hw::kRecordHeader);
+  folder.write("tb/tb.cpp", testbench(r));
+  folder.write("run_hls.tcl", tcl(p, o));
+  folder.write("README.md", readme(p, r, o));
+  folder.write("region.json", hw::region_json(r).dump(1) + "\n");
+  copy_headers(folder, o.source_dir);
+  folder.commit();  // the old project stays until the new one is in place
 }
 
 }  // namespace mcpl::pose

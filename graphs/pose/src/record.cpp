@@ -4,13 +4,13 @@
 // testbench (tb/record.h) reads them back. The run is the formats' loop (in double the fused
 // loop, whose bits are the graph's: the Estimator tests check output_hash of both).
 //
-// Format: "MCPLREC1", then entries: u32 name length, name, u64 byte count, bytes (little-endian,
-// as the machine that writes them: the testbench runs on the same kind of host).
+// Format: hw::RecordWriter (hw/lower/include/mcpl/hw/project.hpp).
 #include <fstream>
 
 #include <nlohmann/json.hpp>
 
 #include "mcpl/geometry/eigen.hpp"
+#include "mcpl/hw/project.hpp"
 #include "mcpl/pose/lower.hpp"
 #include "mcpl/pose/numeric.hpp"
 #include "mcpl/pose/region_types.hpp"
@@ -22,42 +22,7 @@ namespace {
 namespace hr = hls_region;
 using D = UniformNumbers<double>;
 
-class RecordWriter {
- public:
-  explicit RecordWriter(const std::filesystem::path& file) : file_(file), out_(file, std::ios::binary) {
-    if (!out_) throw std::runtime_error(file.string() + ": cannot write the recording");
-    out_.write("MCPLREC1", 8);
-  }
-  template <class T>
-  void put(const std::string& name, const T* data, std::size_t n) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    const auto len = static_cast<std::uint32_t>(name.size());
-    const auto bytes = static_cast<std::uint64_t>(n * sizeof(T));
-    out_.write(reinterpret_cast<const char*>(&len), sizeof len);
-    out_.write(name.data(), static_cast<std::streamsize>(name.size()));
-    out_.write(reinterpret_cast<const char*>(&bytes), sizeof bytes);
-    if (n) out_.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(bytes));
-    entries_.push_back({{"name", name}, {"bytes", bytes}});
-  }
-  template <class T>
-  void put(const std::string& name, const T& one) {
-    put(name, &one, 1);
-  }
-  template <class T>
-  void put(const std::string& name, const std::vector<T>& v) {
-    put(name, v.data(), v.size());
-  }
-  const nlohmann::json& entries() const { return entries_; }
-  void close() {
-    out_.close();
-    if (!out_) throw std::runtime_error(file_.string() + ": writing the recording failed");
-  }
-
- private:
-  std::filesystem::path file_;
-  std::ofstream out_;
-  nlohmann::json entries_ = nlohmann::json::array();
-};
+using hw::RecordWriter;
 
 std::vector<hr::MessageSlot<D>> slots(const Message& m) {
   std::vector<hr::MessageSlot<D>> out(m.particles.size());

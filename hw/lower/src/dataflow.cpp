@@ -109,7 +109,7 @@ std::string c_identifier(const std::string& name) {
 }
 
 void write_top(const Region& r, const std::string& processes_header, std::ostream& os) {
-  os << "// Written by mcpl lower: the dataflow region of one iteration. Do not edit; lower again.\n"
+  os << "// Written by mcpl lower: the dataflow region (one call per iteration or frame). Do not edit; lower again.\n"
      << "#include \"" << processes_header << "\"\n\n";
   os << "void " << r.top << "(";
   for (std::size_t i = 0; i < r.arguments.size(); ++i) {

@@ -15,6 +15,7 @@
 
 #include "mcpl/dnn/backbone.hpp"
 #include "mcpl/gaze/gaze_file.hpp"
+#include "mcpl/gaze/kernels.hpp"
 #include "mcpl/runtime.hpp"
 #include "mcpl/vision/gaze_alignment.hpp"
 #include "mcpl/vision/proposals.hpp"
@@ -30,6 +31,12 @@ struct PipelineOptions {
   // that one run compares both (mcpl gaze eval).
   bool also_without_rejection = false;
   double cluster_radius_px = 25.0;
+  // The numbers of the noise reduction and the proposals (kernels.hpp): fixed is the lowered
+  // design's format, whose C simulation gives the same bits (mcpl lower --graph gaze).
+  KernelNumeric numeric = KernelNumeric::double_;
+  // Called by the proposals process for every frame with what its two kernels read and wrote
+  // (mcpl lower's recording); from several threads at once only if proposals is replicated.
+  std::function<void(long frame, const Points<double>& in, const Result<double>& out)> record_kernels;
   vision::AlignmentOptions alignment;
   // Recognition: the backbone's ONNX file and our head's weights (both, or neither).
   std::filesystem::path backbone, weights;
