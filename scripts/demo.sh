@@ -29,7 +29,13 @@ build/apps/mcpl gaze run --video "$out/gaze/frames" --gaze "$out/gaze/gaze.csv" 
   --out "$out/gaze/run.jsonl" --picture "$out/gaze/frame.png"
 build/apps/mcpl gaze eval --video "$out/gaze/frames" --gaze "$out/gaze/gaze.csv" --truth "$out/gaze/truth.csv" --skip 12 --threads 2
 echo
+echo "== the gaze pipeline to the FPGA: its noise reduction and proposals lowered to HLS and simulated, and the PS/PL partition =="
+build/apps/mcpl lower --graph gaze --video "$out/gaze/frames" --gaze "$out/gaze/gaze.csv" --out "$out/gaze/hls"
+scripts/csim.sh "$out/gaze/hls" | tail -1
+build/apps/mcpl gaze partition --video "$out/gaze/frames" --gaze "$out/gaze/gaze.csv" --quiet --picture "$out/gaze/partition.png" | tail -2
+echo
 echo "demo: artefacts in $out/ (overlay.png: the estimate over the image; profile.json; trace.json for Perfetto;"
 echo "      graph.svg: the NBP graph coloured by stall; synth.yaml and runtime.yaml: the design;"
 echo "      gaze/frame.png: a frame with the aligned gaze points, the estimate, the 9 boxes and the recognised object;"
-echo "      gaze/run.jsonl: a JSON line per frame)"
+echo "      gaze/run.jsonl: a JSON line per frame; gaze/hls: the lowered HLS project;"
+echo "      gaze/partition.png: one frame's timeline on the processors and the FPGA logic)"

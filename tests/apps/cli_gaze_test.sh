@@ -34,6 +34,16 @@ if grep -Eq "recognition over [0-9]+ frames: accuracy [01][.][0-9]+" "$out/gaze_
 check gaze_eval_json 0 "\"mean_iou\"" -- "$mcpl" gaze eval --video "$s/frames" --gaze "$s/gaze.csv" --truth "$s/truth.csv" --json
 check gaze_eval_bad_truth 1 "gaze.csv:1: the header must be 'frame,x,y,class,x0,y0,x1,y1'" -- "$mcpl" gaze eval --video "$s/frames" --gaze "$s/gaze.csv" --truth "$s/gaze.csv"
 # A real video file (opencv-doc's), not a folder of images.
+# The PS/PL partition: every module measured, the paper's assignment beside, JSON and picture.
+check gaze_partition 0 "paper's Tables 1-2 \(SIFT \+ Backbone on the PL\)" -- "$mcpl" gaze partition --video "$s/frames" --gaze "$s/gaze.csv" \
+  --json "$out/partition.json" --picture "$out/partition.png" --quiet
+exists "$out/partition.json"
+exists "$out/partition.png"
+check gaze_partition_json 0 "\"schema\": \"mcpl.gaze.partition/1\"" -- grep -m1 schema "$out/partition.json"
+check gaze_partition_a53 0 "no assignment meets both targets" -- "$mcpl" gaze partition --video "$s/frames" --gaze "$s/gaze.csv" --ps a53 --ps-cores 4 --quiet
+check gaze_partition_loose 0 "chosen: all on the PS" -- "$mcpl" gaze partition --video "$s/frames" --gaze "$s/gaze.csv" --frame-ms 1000 --latency-ms 1000 --quiet
+check gaze_partition_no_cnn 1 "drop --no-recognition" -- "$mcpl" gaze partition --video "$s/frames" --gaze "$s/gaze.csv" --no-recognition
+check gaze_partition_bad_ps 2 "ps" -- "$mcpl" gaze partition --video "$s/frames" --gaze "$s/gaze.csv" --ps gpu
 check gaze_run_video 0 "5 frames of 768 x 576" -- "$mcpl" gaze run --video /usr/share/doc/opencv-doc/examples/data/vtest.avi --gaze "$s/gaze.csv" --out "$out/v.jsonl" --frames 5
 check gaze_run_paper 0 "an estimate in" -- "$mcpl" gaze run --video "$s/frames" --gaze "$s/gaze.csv" --out "$out/paper.jsonl" --no-rejection --frames 10
 

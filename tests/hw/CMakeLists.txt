@@ -2,7 +2,7 @@
 # libsystemc-dev), whose quantisation and overflow modes are the ones Vitis implements.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMC REQUIRED IMPORTED_TARGET systemc)
-mcpl_test(hw_fixed_tests ap_int_test.cpp ap_fixed_test.cpp systemc_main.cpp)
+mcpl_test(hw_fixed_tests ap_int_test.cpp ap_fixed_test.cpp ap_fixed_conversion_test.cpp ap_fixed_arith_test.cpp systemc_main.cpp)
 target_link_libraries(hw_fixed_tests PRIVATE mcpl::hls PkgConfig::SYSTEMC)
 # Its files are each minutes of instantiations: apart, they compile on both cores at once.
 set_target_properties(hw_fixed_tests PROPERTIES UNITY_BUILD OFF)
