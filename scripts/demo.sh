@@ -32,7 +32,7 @@ echo
 echo "== the gaze pipeline to the FPGA: its noise reduction and proposals lowered to HLS and simulated, and the PS/PL partition =="
 build/apps/mcpl lower --graph gaze --video "$out/gaze/frames" --gaze "$out/gaze/gaze.csv" --out "$out/gaze/hls"
 scripts/csim.sh "$out/gaze/hls" | tail -1
-build/apps/mcpl gaze partition --video "$out/gaze/frames" --gaze "$out/gaze/gaze.csv" --quiet --picture "$out/gaze/partition.png" | tail -2
+build/apps/mcpl gaze partition --video "$out/gaze/frames" --gaze "$out/gaze/gaze.csv" --quiet --picture "$out/gaze/partition.png" | tail -3
 echo
 echo "demo: artefacts in $out/ (overlay.png: the estimate over the image; profile.json; trace.json for Perfetto;"
 echo "      graph.svg: the NBP graph coloured by stall; synth.yaml and runtime.yaml: the design;"
