@@ -267,12 +267,7 @@ void write_project(const PipelineOptions& run, const LowerOptions& o) {
     const Graph g = build_gaze_graph(plain, unused);
     if (const std::string why = kernel_problem(o.numeric, run.bandwidth_px, run.cluster_radius_px, unused.width, unused.height); !why.empty())
       throw std::invalid_argument("lower: " + why);
-    const std::vector<std::string> bad = lowering_mismatches(r, g);
-    if (!bad.empty()) {
-      std::string m = "lower: the region does not match the graph it lowers (a bug in the lowering; please report it):";
-      for (const std::string& b : bad) m += "\n  " + b;
-      throw std::logic_error(m);
-    }
+    hw::require_matching_graph(lowering_mismatches(r, g));
   }
   hw::ProjectFolder folder(o.out);
   folder.write("src/sizes.h", kSizesHeader);

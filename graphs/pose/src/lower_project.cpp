@@ -154,12 +154,7 @@ void write_project(const Problem& p, const LowerOptions& o) {
   {  // the region is the CPU graph's, stream for channel
     EstimateResult unused;
     const Graph g = build_graph(p, unused, {});
-    const std::vector<std::string> bad = lowering_mismatches(r, g);
-    if (!bad.empty()) {
-      std::string m = "lower: the region does not match the graph it lowers (a bug in the lowering; please report it):";
-      for (const std::string& b : bad) m += "\n  " + b;
-      throw std::logic_error(m);
-    }
+    hw::require_matching_graph(lowering_mismatches(r, g));
   }
   hw::ProjectFolder folder(o.out);
   folder.write("src/sizes.h", sizes_header(p));

@@ -108,9 +108,8 @@ std::string c_identifier(const std::string& name) {
   return out;
 }
 
-void write_top(const Region& r, const std::string& processes_header, std::ostream& os) {
-  os << "// Written by mcpl lower: the dataflow region (one call per iteration or frame). Do not edit; lower again.\n"
-     << "#include \"" << processes_header << "\"\n\n";
+std::string top_signature(const Region& r) {
+  std::ostringstream os;
   os << "void " << r.top << "(";
   for (std::size_t i = 0; i < r.arguments.size(); ++i) {
     const Argument& a = r.arguments[i];
@@ -122,7 +121,21 @@ void write_top(const Region& r, const std::string& processes_header, std::ostrea
       case Argument::Kind::memory_out: os << a.type << " " << a.name << "[" << a.elements << "]"; break;
     }
   }
-  os << ") {\n";
+  os << ")";
+  return os.str();
+}
+
+void require_matching_graph(const std::vector<std::string>& mismatches) {
+  if (mismatches.empty()) return;
+  std::string m = "lower: the region does not match the graph it lowers (a bug in the lowering; please report it):";
+  for (const std::string& b : mismatches) m += "\n  " + b;
+  throw std::logic_error(m);
+}
+
+void write_top(const Region& r, const std::string& processes_header, std::ostream& os) {
+  os << "// Written by mcpl lower: the dataflow region (one call per iteration or frame). Do not edit; lower again.\n"
+     << "#include \"" << processes_header << "\"\n\n";
+  os << top_signature(r) << " {\n";
   for (const Argument& a : r.arguments) {
     if (a.kind == Argument::Kind::memory_in || a.kind == Argument::Kind::memory_out)
       os << "#pragma HLS INTERFACE m_axi port=" << a.name << " bundle=" << (a.bundle.empty() ? "gmem" : a.bundle) << " depth=" << a.elements

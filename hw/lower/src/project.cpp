@@ -149,22 +149,7 @@ class Record {
 #endif
 )";
 
-std::string top_declaration(const Region& r) {
-  std::ostringstream os;
-  os << "void " << r.top << "(";
-  for (std::size_t i = 0; i < r.arguments.size(); ++i) {
-    const Argument& a = r.arguments[i];
-    os << (i ? ",\n    " : "\n    ");
-    switch (a.kind) {
-      case Argument::Kind::scalar: os << a.type << " " << a.name; break;
-      case Argument::Kind::config: os << "const " << a.type << " " << a.name; break;
-      case Argument::Kind::memory_in: os << "const " << a.type << " " << a.name << "[" << a.elements << "]"; break;
-      case Argument::Kind::memory_out: os << a.type << " " << a.name << "[" << a.elements << "]"; break;
-    }
-  }
-  os << ");\n";
-  return os.str();
-}
+std::string top_declaration(const Region& r) { return top_signature(r) + ";\n"; }
 
 
 nlohmann::json region_json(const Region& r) {

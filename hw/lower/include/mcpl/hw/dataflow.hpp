@@ -82,6 +82,14 @@ struct DataflowError : std::runtime_error {
 // Throws DataflowError with every violation, one per line, when there is any.
 void require_dataflow(const Region& r);
 
+// A graph's lowering compares its region with the CPU graph it lowers; with any mismatch it
+// throws std::logic_error listing them (the lowering's bug, not the user's input).
+void require_matching_graph(const std::vector<std::string>& mismatches);
+
+// The top function's signature ("void top(...)"), as write_top writes it and a testbench
+// declares it.
+std::string top_signature(const Region& r);
+
 // The top function: interface pragmas, the DATAFLOW region, one stream declaration per stream
 // (with its depth), one call per process. Processes are declared in `processes_header`.
 void write_top(const Region& r, const std::string& processes_header, std::ostream& os);
