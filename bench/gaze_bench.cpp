@@ -3,6 +3,8 @@
 //   1 thread and 2 threads as fast as the frames can be read: throughput (fps_1t, fps_2t);
 //   2 threads fed at 25 fps as the camera would: the sustained rate and the latency per frame
 //   (source read to sink), and each stage's time per frame (its own work, p50 and p95);
+//   all as mcpl gaze run runs the graph (the backbone in two copies), and the latency once more
+//   with one backbone;
 //   the KDE's worst case: the exact peak on windows scattered over the whole frame.
 //   ./bench/gaze_bench [--json] [--frames N] [--seed S] [--channels CH] [--backbone F]
 #include <algorithm>
@@ -89,6 +91,13 @@ int main(int argc, char** argv) {
   }
   try {
     const fs::path dir = fs::temp_directory_path() / ("mcpl_gaze_bench_" + std::to_string(::getpid()));
+    struct RemoveOnExit {
+      fs::path d;
+      ~RemoveOnExit() {
+        std::error_code ec;
+        fs::remove_all(d, ec);
+      }
+    } remove_on_exit{dir};
     gazegen::SequenceOptions so;
     so.seed = seed;
     so.frames = frames;
@@ -98,17 +107,23 @@ int main(int argc, char** argv) {
     o.gaze = dir / "gaze.csv";
     o.backbone = backbone.empty() ? dnn::default_backbone() : fs::path(backbone);
     o.weights = gaze::default_weights(channels);
+    // The graph as mcpl gaze run runs it: the backbone in two copies (docs/gaze.md, "The
+    // latency"); the plain graph once more at 25 fps to show what the copy buys.
+    gaze::PipelineOptions plain = o;
+    o.replicas["backbone"] = 2;
     std::fprintf(stderr, "gaze_bench: %d frames of 1280 x 720, CH %d; 1 thread ...\n", frames, channels);
     const Run one = run_pipeline(o, 1, 0);
     std::fprintf(stderr, "gaze_bench: 2 threads ...\n");
     const Run two = run_pipeline(o, 2, 0);
     std::fprintf(stderr, "gaze_bench: 2 threads at 25 fps ...\n");
     const Run paced = run_pipeline(o, 2, 25.0);
-    fs::remove_all(dir);
+    std::fprintf(stderr, "gaze_bench: 2 threads at 25 fps, one backbone ...\n");
+    const Run paced_plain = run_pipeline(plain, 2, 25.0);
 
     const auto fps = [](const Run& r) { return r.seconds > 0 ? static_cast<double>(r.r.frames.size()) / r.seconds : 0.0; };
-    std::vector<double> latency;
+    std::vector<double> latency, latency_plain;
     for (const auto& f : paced.r.frames) latency.push_back(f.ms_latency);
+    for (const auto& f : paced_plain.r.frames) latency_plain.push_back(f.ms_latency);
     struct StageTimes {
       const char* name;
       double gaze::FrameResult::*ms;
@@ -146,6 +161,11 @@ int main(int argc, char** argv) {
                                 {"latency_ms_p50", pct(latency, 0.5)},
                                 {"latency_ms_p95", pct(latency, 0.95)},
                                 {"latency_ms_max", pct(latency, 1.0)},
+                                {"replicas", {{"backbone", 2}}},
+                                {"one_backbone", {{"fps_2t_paced_25", fps(paced_plain)},
+                                                  {"latency_ms_p50", pct(latency_plain, 0.5)},
+                                                  {"latency_ms_p95", pct(latency_plain, 0.95)},
+                                                  {"latency_ms_max", pct(latency_plain, 1.0)}}},
                                 {"kde_worst_ms", kde_worst},
                                 {"stage_ms_p95_worst", worst_p95},
                                 {"stages", st},
@@ -156,7 +176,8 @@ int main(int argc, char** argv) {
     }
     std::printf("gaze pipeline, %d frames of 1280 x 720, CH %d\n", frames, channels);
     std::printf("  throughput: %.1f fps on 1 thread, %.1f fps on 2 threads; fed at 25 fps: %.1f fps sustained\n", fps(one), fps(two), fps(paced));
-    std::printf("  latency (source read to sink, fed at 25 fps): p50 %.1f ms, p95 %.1f ms\n", pct(latency, 0.5), pct(latency, 0.95));
+    std::printf("  latency (source read to sink, fed at 25 fps): p50 %.1f ms, p95 %.1f ms (one backbone copy: p50 %.1f ms, p95 %.1f ms)\n", pct(latency, 0.5),
+                pct(latency, 0.95), pct(latency_plain, 0.5), pct(latency_plain, 0.95));
     std::printf("  KDE worst case %.3f ms\n", kde_worst);
     std::printf("  %-16s %9s %9s %9s   %-40s %9s %9s\n", "stage", "p50 ms", "p95 ms", "p50 1t", "paper (Table 9)", "i5 ms", "hybrid ms");
     for (const auto& s : st)

@@ -292,6 +292,7 @@ void add_gaze(CLI::App& app, Command& selected) {
                                   "Run the gaze pipeline on a recording: alignment, outlier rejection, the KDE estimate, the crop and the 9 "
                                   "proposals, then the CNN (backbone, reduction layer, ROI heads, MIL): class, box and probabilities per frame, one "
                                   "JSON line each");
+  rc->in.default_replicas = "backbone=2";
   add_gaze_inputs(r, rc->in);
   r->add_option("--out", rc->out, "The JSON-lines file to write")->required();
   r->add_option("--picture", rc->picture, "Also draw a frame (PNG): the aligned gaze points, the estimate, the 9 boxes, the chosen one and its class");
@@ -300,6 +301,7 @@ void add_gaze(CLI::App& app, Command& selected) {
 
   auto ec = std::make_shared<EvalCli>();
   CLI::App* e = g->add_subcommand("eval", "Evaluate against truth.csv: the gaze estimate (ours, the paper's KDE, the last fixation) and the recognition (class accuracy, box IoU)");
+  ec->in.default_replicas = "backbone=2";
   add_gaze_inputs(e, ec->in);
   e->add_option("--truth", ec->truth, "truth.csv: frame,x,y,class,x0,y0,x1,y1 (mcpl gaze sequence writes it)")->required();
   e->add_option("--skip", ec->skip, "Frames at the start not counted (the wearer exploring; mcpl gaze sequence's default is 12)")

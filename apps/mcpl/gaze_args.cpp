@@ -20,10 +20,13 @@ gaze::PipelineOptions GazeInputs::options() const {
                                " (train them: mcpl gaze train --channels " + std::to_string(channels) + " --out DIR, then --weights DIR/head-ch" +
                                std::to_string(channels) + ".bin)");
   }
-  std::stringstream ss(replicas);
+  const bool given = !replicas.empty();
+  std::stringstream ss(given ? replicas : default_replicas);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    if (item.empty()) continue;
+    if (item.empty() || item == "none") continue;
+    // The default's recognition copies do not apply when the recognition is off.
+    if (!given && no_recognition && item.rfind("noise_reduction=", 0) != 0 && item.rfind("proposals=", 0) != 0) continue;
     const auto eq = item.find('=');
     std::size_t used = 0;
     long k = 0;
@@ -55,6 +58,9 @@ void add_gaze_inputs(CLI::App* a, GazeInputs& in) {
   a->add_option("--numeric", in.numeric, "The numbers of the noise reduction and the proposals: double, float or fixed (the lowered design's ap_fixed<32,13>)")
       ->check(CLI::IsMember({"double", "float", "fixed"}));
   a->add_option("--window", in.o.alignment.window, "Frames of fixations aligned into the current one (10: 400 ms at 25 fps)")->check(CLI::Range(1, 16));
+  a->add_option("--detect-scale", in.o.alignment.detect_scale,
+                "SIFT runs on the gaze disc resized by this (1: full resolution, as the paper; 0.5: a quarter of the work)")
+      ->check(CLI::Range(0.06, 1.0));
   a->add_option("--frames", in.o.max_frames, "Stop after this many frames (0: all)")->check(CLI::NonNegativeNumber);
   a->add_option("--pace", in.o.pace_fps, "Feed the frames at this rate, as a camera would (0: as fast as they are read)")->check(CLI::NonNegativeNumber);
   a->add_option("--backbone", in.backbone, "The backbone CNN as ONNX (default: the converted MobileNetV3, scripts/models.sh)");
@@ -62,7 +68,9 @@ void add_gaze_inputs(CLI::App* a, GazeInputs& in) {
   a->add_option("--weights", in.weights, "The recognition head's weights (mcpl gaze train writes them); overrides --channels");
   a->add_flag("--no-recognition", in.no_recognition, "Stop after the proposals (no CNN)");
   a->add_option("--depth", in.o.depth, "The depth of the streams between stages (fewer frames in flight: less latency)")->check(CLI::Range(1, 64));
-  a->add_option("--replicas", in.replicas, "Copies of stages, e.g. backbone=2 (mcpl gaze balance finds them)");
+  a->add_option("--replicas", in.replicas,
+                "Copies of stages, e.g. backbone=2 (mcpl gaze balance finds them); none: one of each" +
+                    (in.default_replicas.empty() ? std::string() : " (default: " + in.default_replicas + ")"));
   a->add_option("--executor", in.executor, "tbb or sequential")->check(CLI::IsMember({"tbb", "sequential"}));
   a->add_option("--threads", in.threads, "Threads (0: one per core)")->check(CLI::NonNegativeNumber);
   a->add_flag("--quiet", in.quiet, "No progress lines");

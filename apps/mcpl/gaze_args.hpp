@@ -14,6 +14,10 @@ namespace mcpl::cli {
 struct GazeInputs {
   gaze::PipelineOptions o;
   std::string backbone, weights, replicas, executor = "tbb", numeric = "double";
+  // What --replicas is when not given: run and eval replicate the backbone (its work is ~80% of
+  // a frame's period at 25 fps, so one slow pass would hold every frame behind it: docs/gaze.md,
+  // "The latency"); profile, balance and partition start from the plain graph. "none": no copies.
+  std::string default_replicas;
   int channels = 128;
   bool no_recognition = false, no_rejection = false, quiet = false;
   int threads = 0;

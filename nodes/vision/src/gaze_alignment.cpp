@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/flann.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace mcpl::vision {
@@ -117,9 +118,12 @@ Pairing pair_up(cv::DescriptorMatcher& matcher, const std::vector<cv::KeyPoint>&
 
 }  // namespace
 
-GazeAligner::GazeAligner(AlignmentOptions o) : options_(o), sift_(cv::SIFT::create()), radius_(std::clamp(150.0, 1.0 * o.min_radius, 1.0 * o.max_radius)) {
+GazeAligner::GazeAligner(AlignmentOptions o)
+    : options_(o), sift_(cv::SIFT::create()), matcher_(cv::makePtr<cv::flann::LinearIndexParams>()), radius_(std::clamp(150.0, 1.0 * o.min_radius, 1.0 * o.max_radius)) {
   if (o.window < 1) throw std::invalid_argument("gaze alignment: the window must hold at least 1 frame");
   if (o.keypoints < 4) throw std::invalid_argument("gaze alignment: at least 4 keypoints are needed for a homography");
+  if (!(o.detect_scale > 0.05 && o.detect_scale <= 1))
+    throw std::invalid_argument("gaze alignment: the detection scale must lie in (0.05, 1], not " + std::to_string(o.detect_scale));
 }
 
 void GazeAligner::warm_up(cv::Size size) {
@@ -140,10 +144,20 @@ void GazeAligner::detect(const cv::Mat& grey, const cv::Point2d& centre, double 
   keys.clear();
   desc.release();
   if (roi.area() < 16) return;
-  cv::Mat mask(roi.size(), CV_8U, cv::Scalar(0));
-  cv::circle(mask, cv::Point(static_cast<int>(std::lround(centre.x)) - roi.x, static_cast<int>(std::lround(centre.y)) - roi.y), r, cv::Scalar(255), cv::FILLED);
-  sift_->detectAndCompute(grey(roi), mask, keys, desc);
-  for (cv::KeyPoint& k : keys) k.pt += cv::Point2f(static_cast<float>(roi.x), static_cast<float>(roi.y));
+  const double s = options_.detect_scale;
+  cv::Mat patch = grey(roi);
+  if (s < 1) cv::resize(grey(roi), patch, cv::Size(), s, s, cv::INTER_AREA);
+  // The disc in the patch's pixels: a patch pixel i covers the frame's pixels [i / s, (i + 1) / s).
+  const auto to_patch = [s](double v) { return (v + 0.5) * s - 0.5; };
+  cv::Mat mask(patch.size(), CV_8U, cv::Scalar(0));
+  cv::circle(mask, cv::Point(static_cast<int>(std::lround(to_patch(centre.x - roi.x))), static_cast<int>(std::lround(to_patch(centre.y - roi.y)))),
+             static_cast<int>(std::lround(r * s)), cv::Scalar(255), cv::FILLED);
+  sift_->detectAndCompute(patch, mask, keys, desc);
+  const float inv = static_cast<float>(1 / s);
+  for (cv::KeyPoint& k : keys) {
+    k.pt = (k.pt + cv::Point2f(0.5f, 0.5f)) * inv - cv::Point2f(0.5f, 0.5f) + cv::Point2f(static_cast<float>(roi.x), static_cast<float>(roi.y));
+    k.size *= inv;
+  }
 }
 
 AlignmentStep GazeAligner::push(const cv::Mat& frame, const std::optional<cv::Point2d>& fixation) {

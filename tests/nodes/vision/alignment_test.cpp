@@ -47,10 +47,15 @@ cv::Point2d apply(const cv::Matx33d& h, const cv::Point2d& p) {
   return {q[0] / q[2], q[1] / q[2]};
 }
 
-TEST(GazeAlignment, PastFixationsLandOnTheWorldPointInTheCurrentFrame) {
+// At the paper's full resolution and at the default half (SIFT on the disc resized by 0.5): the
+// carried points stay within 1.5 px of the world point either way.
+void expect_points_land(double detect_scale) {
+  SCOPED_TRACE("detect_scale " + std::to_string(detect_scale));
   const cv::Mat world = scene();
   const cv::Point2d target(800, 520);  // a world point the wearer looks at
-  GazeAligner al;
+  AlignmentOptions o;
+  o.detect_scale = detect_scale;
+  GazeAligner al(o);
   AlignmentStep s;
   for (int t = 0; t < 15; ++t) {
     cv::Mat frame;
@@ -69,6 +74,16 @@ TEST(GazeAlignment, PastFixationsLandOnTheWorldPointInTheCurrentFrame) {
   EXPECT_EQ(s.points.size(), 10u);  // the window: the last 10 frames
   EXPECT_GT(s.keypoints, 30);
   EXPECT_LT(s.keypoints, 400);  // the disc adapts towards 100
+}
+
+TEST(GazeAlignment, PastFixationsLandOnTheWorldPointInTheCurrentFrame) {
+  expect_points_land(1.0);
+  expect_points_land(0.5);
+  AlignmentOptions bad;
+  bad.detect_scale = 0;
+  EXPECT_THROW(GazeAligner{bad}, std::invalid_argument);
+  bad.detect_scale = 1.5;
+  EXPECT_THROW(GazeAligner{bad}, std::invalid_argument);
 }
 
 TEST(GazeAlignment, AFrameWithoutTextureRestartsTheWindowAndSaysWhy) {

@@ -12,7 +12,12 @@
 // about `keypoints` keypoints (100, as the paper). A frame is matched in the disc of the
 // previous frame's keypoints, so both see the same part of the scene; when the gaze has moved
 // away (exploration, a saccade) the disc moves to it for the next frame. SIFT runs on the disc's
-// bounding square only, not on the whole frame: that keeps the stage within a frame's time.
+// bounding square only, not on the whole frame, and on that square at half its resolution
+// (`detect_scale`): OpenCV's SIFT doubles its input before the first octave, so half the
+// resolution costs a quarter of the pyramid and loses only keypoints finer than the frame's
+// own pixels (docs/gaze.md, "Where the latency goes", measures both on the gaze error).
+// The descriptors are matched by FLANN's linear index: for a hundred descriptors it is exact
+// and twice as fast as its randomised kd-trees, which would be rebuilt for every frame.
 //
 // A pair of frames with too few matches, too few RANSAC inliers or a degenerate homography (not
 // finite, folding, scaling by more than `max_scale`) is reported and the window restarts from the
@@ -35,6 +40,7 @@ struct AlignmentOptions {
   int min_inliers = 10;       // below this the pair is not trusted
   double max_scale = 4.0;     // the homography's local scale must lie in [1 / max_scale, max_scale]
   int min_radius = 48, max_radius = 400;  // the disc's radius bounds, pixels
+  double detect_scale = 0.5;  // SIFT runs on the disc's square resized by this, in (0, 1] (1: the paper's full resolution)
 };
 
 struct AlignmentStep {
