@@ -2,15 +2,18 @@
 # The gaze pipeline's accuracy over several generated sequences: for each seed, mcpl gaze eval's
 # gaze errors (ours, the paper's KDE, the last fixation) and the recognition's accuracy and box
 # IoU; then the means over the seeds. One JSON object on stdout.
-#   bench/gaze_eval.sh [--frames N] [--channels CH] SEED...     (default: seeds 101 to 105)
+#   bench/gaze_eval.sh [--frames N] [--channels CH] SEED... [-- EVAL_OPTIONS]   (default: seeds 101 to 105)
+# Options after -- go to every mcpl gaze eval (e.g. -- --detect-scale 1).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 mcpl=${MCPL:-$root/build/apps/mcpl}
 frames=100
 channels=128
 seeds=()
+extra=()
 while [ $# -gt 0 ]; do
   case $1 in
+    --) shift; extra=("$@"); break ;;
     --frames) frames=$2; shift 2 ;;
     --channels) channels=$2; shift 2 ;;
     *) seeds+=("$1"); shift ;;
@@ -23,7 +26,7 @@ for s in "${seeds[@]}"; do
   echo "gaze_eval: seed $s" >&2
   "$mcpl" gaze sequence --out "$tmp/$s" --seed "$s" --frames "$frames" --quiet >/dev/null
   "$mcpl" gaze eval --video "$tmp/$s/frames" --gaze "$tmp/$s/gaze.csv" --truth "$tmp/$s/truth.csv" --skip 12 \
-    --channels "$channels" --threads 2 --json > "$tmp/$s.json"
+    --channels "$channels" --threads 2 --json "${extra[@]}" > "$tmp/$s.json"
 done
 /usr/bin/python3 - "$tmp" "${seeds[@]}" <<'PY'
 import json, sys
