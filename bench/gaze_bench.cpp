@@ -141,13 +141,19 @@ int main(int argc, char** argv) {
         {"mil_aggregation", &gaze::FrameResult::ms_mil, "MIL aggregation", 0.142, 0.727},
     };
     nlohmann::json st = nlohmann::json::array();
-    double worst_p95 = 0;
+    // A stage's time is one copy's work on a frame; its period, the time between the frames it
+    // delivers, is that over its copies (what must stay under a frame's 40 ms at 25 fps).
+    double worst_p95 = 0, worst_period = 0;
     for (const StageTimes& s : stages) {
       std::vector<double> v1, v2;
       for (const auto& f : one.r.frames) v1.push_back(f.*(s.ms));
       for (const auto& f : paced.r.frames) v2.push_back(f.*(s.ms));
+      const auto it = o.replicas.find(s.name);
+      const std::size_t copies = it == o.replicas.end() ? 1 : it->second;
       worst_p95 = std::max(worst_p95, pct(v2, 0.95));
-      st.push_back({{"name", s.name}, {"ms_p50", pct(v2, 0.5)}, {"ms_p95", pct(v2, 0.95)}, {"ms_p50_1t", pct(v1, 0.5)}, {"ms_p95_1t", pct(v1, 0.95)},
+      worst_period = std::max(worst_period, pct(v2, 0.95) / static_cast<double>(copies));
+      st.push_back({{"name", s.name}, {"copies", copies}, {"ms_p50", pct(v2, 0.5)}, {"ms_p95", pct(v2, 0.95)},
+                    {"period_ms_p95", pct(v2, 0.95) / static_cast<double>(copies)}, {"ms_p50_1t", pct(v1, 0.5)}, {"ms_p95_1t", pct(v1, 0.95)},
                     {"paper_modules", s.paper}, {"paper_i5_ms", s.i5}, {"paper_hybrid_ms", s.hybrid}});
     }
     std::vector<double> kde_in_run;
@@ -168,6 +174,7 @@ int main(int argc, char** argv) {
                                                   {"latency_ms_max", pct(latency_plain, 1.0)}}},
                                 {"kde_worst_ms", kde_worst},
                                 {"stage_ms_p95_worst", worst_p95},
+                                {"stage_period_ms_p95_worst", worst_period},
                                 {"stages", st},
                                 {"paper_total_ms", {{"i5", 182.782}, {"hybrid", 236.507}}}};
     if (json) {

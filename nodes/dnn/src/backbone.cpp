@@ -52,6 +52,10 @@ Backbone::Backbone(const fs::path& onnx, const BackboneOptions& o) : net_(std::m
   if (net_->net.empty()) throw BackboneError(onnx.string() + ": does not load as an ONNX network in OpenCV DNN");
   net_->net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
   net_->net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  // OpenCV's thread count is the process's, and setting it rebuilds OpenCV's TBB arena: so it is
+  // set here, while a graph is being built, never during a pass, where another stage (SIFT, a
+  // second copy of this one) may be inside that arena.
+  if (o.threads > 0) cv::setNumThreads(o.threads);
   // One run on a grey crop: the output must be one feature map [1, C, H, W].
   cv::Mat out;
   try {
@@ -78,7 +82,6 @@ Backbone::Backbone(Backbone&&) noexcept = default;
 Backbone& Backbone::operator=(Backbone&&) noexcept = default;
 
 FeatureMap Backbone::forward(const cv::Mat& bgr) {
-  if (o_.threads > 0) cv::setNumThreads(o_.threads);
   net_->net.setInput(blob_of(bgr, o_));
   const cv::Mat out = net_->net.forward();
   FeatureMap f;

@@ -34,7 +34,7 @@ struct BackboneOptions {
   int input_side = 224;
   double scale = 1.0 / 255;  // input = (pixel - mean) * scale, in RGB order
   double mean[3] = {0, 0, 0};
-  int threads = 1;           // OpenCV's threads inside one forward pass (0: OpenCV's default)
+  int threads = 1;           // OpenCV's threads (process-wide, set when the network loads; 0: leave OpenCV's)
 };
 
 class Backbone {
