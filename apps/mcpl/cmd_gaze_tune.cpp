@@ -65,22 +65,7 @@ int run_profile_gaze(const ProfileGazeCli& c) {
   std::snprintf(line, sizeof line, "gaze pipeline: %zu frames of %d x %d, %.2f ms per frame (%.1f fps)\n\n", res.frames.size(), res.width, res.height,
                 run.profile.wall_ns / 1e6 / frames, frames / (run.profile.wall_ns / 1e9));
   text << line << rep.to_text();
-  const fs::path dir(c.out);
-  write_file((dir / "report.txt").string(), text.str());
-  write_file((dir / "report.json").string(), rep.to_json());
-  write_file((dir / "profile.json").string(), run.profile.to_json());
-  if (run.trace) {
-    std::ostringstream os;
-    run.trace->write_chrome(os);
-    write_file((dir / "trace.json").string(), os.str());
-    write_file((dir / "occupancy.svg").string(), occupancy_svg(run.profile, *run.trace));
-  }
-  write_file((dir / "graph.dot").string(), run.profile.to_dot(true));
-  const bool svg = render_svg((dir / "graph.dot").string(), (dir / "graph.svg").string());
-  std::cout << text.str();
-  if (!c.in.quiet)
-    std::cerr << "mcpl: wrote " << (dir / "report.txt").string() << ", report.json, profile.json, trace.json, graph.dot" << (svg ? ", graph.svg" : "")
-              << ", occupancy.svg\n";
+  write_profile_folder(c.out, text.str(), rep, run, true, c.in.quiet);
   return kOk;
 }
 

@@ -71,24 +71,7 @@ int run_profile(const ProfileCli& c) {
     }
   }
 
-  const fs::path dir(c.out);
-  write_file((dir / "report.txt").string(), text.str());
-  write_file((dir / "report.json").string(), rep.to_json());
-  write_file((dir / "profile.json").string(), run.profile.to_json());
-  if (run.trace) {
-    std::ostringstream os;
-    run.trace->write_chrome(os);
-    write_file((dir / "trace.json").string(), os.str());
-    write_file((dir / "occupancy.svg").string(), occupancy_svg(run.profile, *run.trace));
-    if (run.trace->truncated)
-      std::cerr << "mcpl: note: the trace reached its cap of " << run.trace->cap << " events and stops there; raise it with --trace-cap\n";
-  }
-  write_file((dir / "graph.dot").string(), run.profile.to_dot(c.full));
-  const bool svg = render_svg((dir / "graph.dot").string(), (dir / "graph.svg").string());
-  std::cout << text.str();
-  if (!c.quiet)
-    std::cerr << "mcpl: wrote " << (dir / "report.txt").string() << ", report.json, profile.json, trace.json (open it in "
-              << "https://ui.perfetto.dev), graph.dot" << (svg ? ", graph.svg" : "") << ", occupancy.svg\n";
+  write_profile_folder(c.out, text.str(), rep, run, c.full, c.quiet);
   return kOk;
 }
 }  // namespace

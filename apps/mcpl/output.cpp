@@ -99,4 +99,26 @@ void write_artefacts(const RunResult& r, const std::string& profile_json, const 
   if (!svg.empty() && render_svg(dot_path, svg)) std::cerr << "mcpl: graph picture written to " << svg << "\n";
 }
 
+void write_profile_folder(const std::string& dir, const std::string& text, const ProfileReport& report, const RunResult& r, bool full_graph,
+                          bool quiet) {
+  const std::filesystem::path d(dir);
+  write_file((d / "report.txt").string(), text);
+  write_file((d / "report.json").string(), report.to_json());
+  write_file((d / "profile.json").string(), r.profile.to_json());
+  if (r.trace) {
+    std::ostringstream os;
+    r.trace->write_chrome(os);
+    write_file((d / "trace.json").string(), os.str());
+    write_file((d / "occupancy.svg").string(), occupancy_svg(r.profile, *r.trace));
+    if (r.trace->truncated)
+      std::cerr << "mcpl: note: the trace reached its cap of " << r.trace->cap << " events and stops there; raise it with --trace-cap\n";
+  }
+  write_file((d / "graph.dot").string(), r.profile.to_dot(full_graph));
+  const bool svg = render_svg((d / "graph.dot").string(), (d / "graph.svg").string());
+  std::cout << text;
+  if (!quiet)
+    std::cerr << "mcpl: wrote " << (d / "report.txt").string() << ", report.json, profile.json" << (r.trace ? ", trace.json (open it in https://ui.perfetto.dev)" : "")
+              << ", graph.dot" << (svg ? ", graph.svg" : "") << (r.trace ? ", occupancy.svg" : "") << "\n";
+}
+
 }  // namespace mcpl::cli

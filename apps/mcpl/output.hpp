@@ -24,5 +24,10 @@ double process_cpu_ns();
 // Writes what was asked for; the paths may be empty.
 void write_artefacts(const RunResult& r, const std::string& profile_json, const std::string& trace_json, const std::string& dot,
                      const std::string& svg, bool full_graph = false);
+// The folder of mcpl profile and mcpl gaze profile: report.txt (the text, also on stdout),
+// report.json, profile.json, trace.json and occupancy.svg (when traced), graph.dot and .svg;
+// unless quiet, the files written on stderr.
+void write_profile_folder(const std::string& dir, const std::string& text, const ProfileReport& report, const RunResult& r, bool full_graph,
+                          bool quiet);
 
 }  // namespace mcpl::cli
