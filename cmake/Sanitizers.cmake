@@ -11,3 +11,11 @@ if(MCPL_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
 endif()
+# The sanitizer trees compile at -O1 with line tables only (-g1) rather than RelWithDebInfo's
+# -O2 -g: a report still names every frame's function, file and line, and a file compiles in
+# about half the time (tests/runtime/analysis_test.cpp under ASan: 73.5 s at -O2 -g, 37.0 s at
+# -O1 -g1; docs/testing.md).
+if(MCPL_SANITIZE OR MCPL_TSAN)
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG")
+  set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG")
+endif()

@@ -1,3 +1,4 @@
 add_subdirectory(example)
 add_subdirectory(pose)
 add_subdirectory(gaze)
+add_subdirectory(hpe)

@@ -28,6 +28,7 @@ void add_dse(CLI::App& app, Command& selected);
 void add_gaze(CLI::App& app, Command& selected);  // gaze sequence, train, run, eval, profile, balance
 void add_gaze_tuning(CLI::App* gaze, Command& selected);  // gaze profile, balance
 void add_gaze_partition(CLI::App* gaze, Command& selected);  // gaze partition
+void add_hpe(CLI::App& app, Command& selected);  // hpe geometry, triangulate
 
 // LoadOptions from --package-path values.
 model::LoadOptions load_options(const std::vector<std::string>& package_paths);

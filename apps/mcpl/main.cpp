@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   mcpl::cli::add_lower(app, selected);
   mcpl::cli::add_dse(app, selected);
   mcpl::cli::add_gaze(app, selected);
+  mcpl::cli::add_hpe(app, selected);
 
   try {
     app.parse(argc, argv);

@@ -14,6 +14,13 @@ if(MCPL_SANITIZE OR MCPL_TSAN)
   target_compile_definitions(hw_fixed_tests PRIVATE MCPL_HW_FEWER_FORMATS)
   target_compile_options(hw_fixed_tests PRIVATE -g0)
 endif()
+if(MCPL_SANITIZE)
+  # The exhaustive conversions are value types on the stack: UBSan (its bounds check included)
+  # is what can find a fault in them, and ASan's instrumentation of their thousands of
+  # instantiations took 428 of the file's s to compile (174 s without). The other three files
+  # test the same headers under ASan too.
+  set_source_files_properties(ap_fixed_conversion_test.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=address)
+endif()
 
 # The headers as an HLS tool sees them: C++14, no exceptions, no RTTI.
 add_executable(hls_headers_cxx14 cxx14_check.cpp)

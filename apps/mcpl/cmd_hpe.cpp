@@ -1,0 +1,156 @@
+// mcpl hpe: the multi-camera human pose pipeline (the third seed paper; docs/hpe.md).
+//   hpe geometry     the triangulation against known 3D people seen through real cameras
+//   hpe triangulate  the master alone on recorded 2D detections
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "mcpl/commands.hpp"
+#include "mcpl/hpe/detections.hpp"
+#include "mcpl/hpe/geometry.hpp"
+#include "mcpl/hpe/master.hpp"
+#include "mcpl/multiview/calibration.hpp"
+#include "mcpl/output.hpp"
+
+namespace mcpl::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CalibrationArgs {
+  std::string file, type = "hd";
+  double mm_per_unit = 0;
+  std::string cameras;  // comma separated names; empty: all
+
+  std::vector<multiview::Camera> read() const {
+    multiview::CalibrationOptions o;
+    o.type = type;
+    o.mm_per_unit = mm_per_unit;
+    std::vector<multiview::Camera> all = multiview::read_calibration(file, o);
+    if (cameras.empty()) return all;
+    std::vector<multiview::Camera> chosen;
+    std::stringstream ss(cameras);
+    std::string name;
+    while (std::getline(ss, name, ','))
+      if (!name.empty()) {
+        const multiview::Camera* c = multiview::find_camera(all, name);
+        if (!c) throw std::invalid_argument("--cameras: '" + name + "' is not in " + file);
+        chosen.push_back(*c);
+      }
+    return chosen;
+  }
+};
+
+void add_calibration_args(CLI::App* a, CalibrationArgs& c) {
+  a->add_option("--calibration", c.file, "Calibration JSON: CMU Panoptic ({\"cameras\": [...]}) or the seed's ({name: {intrinsic, extrinsic, distortion}})")
+      ->required();
+  a->add_option("--camera-type", c.type, "Panoptic cameras of this type only (hd, vga, kinect; '' for all)")->capture_default_str();
+  a->add_option("--mm-per-unit", c.mm_per_unit, "Millimetres per unit of the file's translations (default: 10 for Panoptic, 1000 for the seed's)")
+      ->check(CLI::PositiveNumber);
+  a->add_option("--cameras", c.cameras, "Use these cameras only, comma separated (default: all of the type)");
+}
+
+struct GeometryCli {
+  CalibrationArgs calib;
+  std::vector<std::string> truth;
+  hpe::GeometryOptions o;
+  bool outlier = false;
+  std::string json;
+};
+
+int run_geometry(const GeometryCli& c) {
+  const std::vector<multiview::Camera> cams = c.calib.read();
+  std::vector<std::vector<hpe::TruePerson>> frames;
+  for (const std::string& t : c.truth) {
+    const fs::path p(t);
+    std::vector<fs::path> files;
+    if (fs::is_directory(p)) {
+      for (const auto& e : fs::directory_iterator(p))
+        if (e.path().extension() == ".json") files.push_back(e.path());
+      std::sort(files.begin(), files.end());
+      if (files.empty()) throw std::invalid_argument(t + ": no body3DScene .json file");
+    } else {
+      files.push_back(p);
+    }
+    for (const auto& f : files) frames.push_back(hpe::read_panoptic_bodies(f));
+  }
+  hpe::GeometryOptions o = c.o;
+  o.synthetic.outlier_camera = c.outlier ? 0 : -1;
+  const auto rows = hpe::evaluate_geometry(cams, frames, o);
+  std::cout << hpe::geometry_text(rows, o);
+  if (!c.json.empty()) {
+    write_file(c.json, hpe::geometry_json(rows, o));
+    std::cout << "wrote " << c.json << "\n";
+  }
+  return kOk;
+}
+
+struct TriangulateCli {
+  CalibrationArgs calib;
+  std::string detections, out;
+  hpe::MasterOptions o;
+  bool quiet = false;
+};
+
+int run_triangulate(const TriangulateCli& c) {
+  const std::vector<multiview::Camera> cams = c.calib.read();
+  const hpe::DetectionSet set = hpe::read_detections(c.detections, cams);
+  hpe::Master master(cams, c.o);
+  std::ostringstream lines;
+  for (const auto& [frame, views] : set.frames) lines << hpe::frame_set_json(master.step(frame, views), cams) << "\n";
+  write_file(c.out, lines.str());
+  const hpe::MasterStats& s = master.stats();
+  std::cout << "mcpl hpe triangulate: " << set.files << " detection files, " << s.frame_sets << " frame sets, " << s.people << " people triangulated; "
+            << s.stale << " views stale (older than " << c.o.window_s << " s), " << s.backwards << " going back in time, " << s.unmatched
+            << " skeletons no other camera agreed with, " << set.keypoints_dropped << " keypoints dropped (not finite or outside the image); wrote " << c.out
+            << "\n";
+  return kOk;
+}
+
+}  // namespace
+
+void add_hpe(CLI::App& app, Command& selected) {
+  CLI::App* h = app.add_subcommand("hpe", "Multi-camera 3D human pose (the third seed paper): camera nodes, the master, the triangulation");
+  h->require_subcommand(1);
+
+  auto g = std::make_shared<GeometryCli>();
+  CLI::App* gs = h->add_subcommand("geometry",
+                                   "The triangulation against known 3D people (Panoptic body3DScene files) seen through the calibration's cameras with "
+                                   "pixel noise, dropped joints and views, and an outlier camera: the seed's method as run, as meant, and ours, for 2..N cameras");
+  add_calibration_args(gs, g->calib);
+  gs->add_option("--truth", g->truth, "body3DScene JSON files or folders of them")->required();
+  gs->add_option("--min-cameras", g->o.min_cameras, "Fewest cameras")->check(CLI::Range(2, 64))->capture_default_str();
+  gs->add_option("--max-cameras", g->o.max_cameras, "Most cameras (spread evenly over the calibration's list)")->check(CLI::Range(2, 64))->capture_default_str();
+  gs->add_option("--noise", g->o.synthetic.noise_px, "Pixel noise (sigma) per coordinate")->check(CLI::NonNegativeNumber)->capture_default_str();
+  gs->add_option("--drop-joints", g->o.synthetic.drop_joint, "Probability that a joint is not detected in a view")->check(CLI::Range(0.0, 1.0));
+  gs->add_option("--drop-views", g->o.synthetic.drop_view, "Probability that a camera misses a person")->check(CLI::Range(0.0, 1.0));
+  gs->add_flag("--outlier", g->outlier, "The first camera of each subset sees every skeleton displaced (--outlier-px)");
+  gs->add_option("--outlier-px", g->o.synthetic.outlier_px, "The outlier camera's displacement")->check(CLI::PositiveNumber)->capture_default_str();
+  gs->add_option("--repeats", g->o.repeats, "Draws of the faults per frame")->check(CLI::Range(1, 1000))->capture_default_str();
+  gs->add_option("--seed", g->o.synthetic.seed, "Seed of the draws")->capture_default_str();
+  gs->add_option("--json", g->json, "Also write the table as JSON");
+  gs->callback([g, &selected] { selected = [g] { return run_geometry(*g); }; });
+
+  auto t = std::make_shared<TriangulateCli>();
+  CLI::App* ts = h->add_subcommand("triangulate",
+                                   "The master alone on recorded 2D detections (one JSON file per camera and frame): the synchronisation window, the "
+                                   "association of people across views, the triangulation; one JSON line per frame set");
+  add_calibration_args(ts, t->calib);
+  ts->add_option("--detections", t->detections, "A folder of detection files {\"camera\", \"frame\", \"stamp\", \"people\"}")->required();
+  ts->add_option("--out", t->out, "The JSON-lines file to write")->required();
+  ts->add_option("--window", t->o.window_s, "Views older than the set's newest by more than this (seconds) are stale")->check(CLI::PositiveNumber)->capture_default_str();
+  ts->add_option("--smoothing", t->o.smoothing, "Temporal smoothing of a followed person's joints, in [0, 1) (0: none)")->check(CLI::Range(0.0, 0.999));
+  ts->add_option("--inlier-px", t->o.reconstruction.triangulation.inlier_px, "RANSAC: a camera agrees within this reprojection error")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  ts->add_option("--epipolar-px", t->o.reconstruction.association.epipolar_px, "Association: two skeletons agree within this epipolar distance")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  ts->add_flag("--quiet", t->quiet, "No progress lines");
+  ts->callback([t, &selected] { selected = [t] { return run_triangulate(*t); }; });
+}
+
+}  // namespace mcpl::cli

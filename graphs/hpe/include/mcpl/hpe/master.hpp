@@ -1,0 +1,62 @@
+#pragma once
+// The master's work on one frame set (the third seed paper's master node, done right): the
+// latest view of each camera; views older than the synchronisation window (against the newest
+// of the set) and views whose stamp goes back in time for their camera are rejected and counted
+// (the seed's filter never rejected anything); the people associated across views and
+// triangulated; each person given an id that follows it from set to set, and optionally its
+// joints smoothed over time.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mcpl/hpe/detections.hpp"
+#include "mcpl/multiview/reconstruction.hpp"
+
+namespace mcpl::hpe {
+
+struct MasterOptions {
+  multiview::ReconstructionOptions reconstruction;
+  double window_s = 0.1;  // a view more than this older than the set's newest is stale
+  double smoothing = 0;   // 0: none; a in (0, 1): joint = a * previous + (1 - a) * new, for a followed person
+  double follow_mm = 300; // a person is the same as last set's when their joints are this close (mean)
+};
+
+struct MasterStats {
+  std::size_t frame_sets = 0, views = 0, stale = 0, backwards = 0, unmatched = 0, people = 0;
+  std::map<std::string, std::size_t> views_per_camera;  // used views
+};
+
+struct FrameSet {
+  long frame = 0;
+  double stamp = 0;  // the newest view's
+  std::vector<std::string> used, stale, backwards;  // camera names
+  multiview::Reconstruction reconstruction;
+  std::vector<int> ids;  // per person
+};
+
+class Master {
+ public:
+  Master(std::vector<multiview::Camera> cameras, MasterOptions o);
+  FrameSet step(long frame, const std::vector<Detection>& views);
+  const MasterStats& stats() const { return stats_; }
+  const std::vector<multiview::Camera>& cameras() const { return cameras_; }
+
+ private:
+  struct Track {
+    int id;
+    multiview::Person3d person;
+  };
+  std::vector<multiview::Camera> cameras_;
+  MasterOptions o_;
+  MasterStats stats_;
+  std::map<std::string, double> last_stamp_;
+  std::vector<Track> tracks_;
+  int next_id_ = 0;
+};
+
+// One JSON line: frame, stamp, people (id, joints as [x, y, z] mm or null, per joint the cameras
+// used and the reprojection error), the cameras used, stale and going backwards, unmatched.
+std::string frame_set_json(const FrameSet& f, const std::vector<multiview::Camera>& cameras);
+
+}  // namespace mcpl::hpe

@@ -1,0 +1,34 @@
+#pragma once
+// One instant's 3D people from every camera's 2D skeletons: the association across views, then
+// the triangulation of each person's joints. Also the seed's method for comparison: the first
+// skeleton of each camera taken as the one person.
+#include <array>
+#include <vector>
+
+#include "mcpl/multiview/association.hpp"
+#include "mcpl/multiview/triangulation.hpp"
+
+namespace mcpl::multiview {
+
+struct ReconstructionOptions {
+  AssociationOptions association;
+  TriangulationOptions triangulation;
+  bool associate = true;  // false: the first skeleton per camera is the one person (the seed)
+  int min_joints = 3;     // a person with fewer joints triangulated is dropped
+};
+
+struct Reconstruction {
+  std::vector<Person3d> people;
+  // Per person and joint: the mean confidence of the views used (0 for a missing joint).
+  std::vector<std::array<double, kJoints>> confidence;
+  int unmatched = 0;  // skeletons no other camera agreed with
+};
+
+Reconstruction reconstruct(const std::vector<Camera>& cameras, const std::vector<CameraView>& views, const ReconstructionOptions& o = {});
+
+// The triangulation as the seed's code ran it (pixels through K only, the linear solution, no
+// RANSAC, the first skeleton per camera) and as it was meant (with its weighted passes).
+ReconstructionOptions seed_as_ran();
+ReconstructionOptions seed_as_meant();
+
+}  // namespace mcpl::multiview
