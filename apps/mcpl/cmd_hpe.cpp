@@ -149,6 +149,9 @@ void add_hpe(CLI::App& app, Command& selected) {
   ts->add_option("--epipolar-px", t->o.reconstruction.association.epipolar_px, "Association: two skeletons agree within this epipolar distance")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  ts->add_option("--max-mm-per-px", t->o.reconstruction.triangulation.max_mm_per_px,
+                 "A joint more uncertain than this (mm per pixel of noise) is missing (0: keep every joint two cameras agree on)")
+      ->check(CLI::NonNegativeNumber);
   ts->add_flag("--quiet", t->quiet, "No progress lines");
   ts->callback([t, &selected] { selected = [t] { return run_triangulate(*t); }; });
 }

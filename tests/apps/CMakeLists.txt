@@ -13,3 +13,5 @@ add_test(NAME cli_dse_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_ds
 set_tests_properties(cli_dse_end_to_end PROPERTIES TIMEOUT 600)
 add_test(NAME cli_gaze_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_gaze_test.sh $<TARGET_FILE:mcpl> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_gaze_out)
 set_tests_properties(cli_gaze_end_to_end PROPERTIES TIMEOUT 600)
+add_test(NAME cli_hpe_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_hpe_test.sh $<TARGET_FILE:mcpl> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_hpe_out)
+set_tests_properties(cli_hpe_end_to_end PROPERTIES TIMEOUT 300)

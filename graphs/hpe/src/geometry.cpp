@@ -23,8 +23,13 @@ std::vector<GeometryRow> evaluate_geometry(const std::vector<multiview::Camera>&
   if (static_cast<std::size_t>(o.max_cameras) > cameras.size())
     throw std::invalid_argument("geometry: " + std::to_string(o.max_cameras) + " cameras asked for, the calibration has " + std::to_string(cameras.size()));
   if (frames.empty()) throw std::invalid_argument("geometry: no frame of truth");
-  const std::pair<const char*, multiview::ReconstructionOptions> methods[] = {
-      {"seed (as run)", multiview::seed_as_ran()}, {"seed (as meant)", multiview::seed_as_meant()}, {"ours", o.ours}};
+  // The seed's triangulation given our association: what its lens and weighting cost alone.
+  multiview::ReconstructionOptions meant_associated = multiview::seed_as_meant();
+  meant_associated.associate = true;
+  const std::pair<const char*, multiview::ReconstructionOptions> methods[] = {{"seed (as run)", multiview::seed_as_ran()},
+                                                                              {"seed (as meant)", multiview::seed_as_meant()},
+                                                                              {"seed, associated", meant_associated},
+                                                                              {"ours", o.ours}};
   std::vector<GeometryRow> rows;
   for (int n = o.min_cameras; n <= o.max_cameras; ++n) {
     const std::vector<multiview::Camera> cams = spread(cameras, n);
@@ -77,13 +82,13 @@ std::string geometry_text(const std::vector<GeometryRow>& rows, const GeometryOp
                                                 : "no outlier camera",
                 o.repeats);
   os << line;
-  std::snprintf(line, sizeof line, "%-17s %7s %11s %9s %9s %9s %10s %9s %8s %9s\n", "method", "cameras", "MPJPE mm", "PCK@250", "PCK@150", "HC-PCK", "worst mm",
-                "people", "ms", "seen by 2");
+  std::snprintf(line, sizeof line, "%-17s %7s %11s %9s %9s %9s %10s %12s %9s %8s %9s\n", "method", "cameras", "MPJPE mm", "PCK@250", "PCK@150", "HC-PCK", "worst mm",
+                "worst, 3+ mm", "people", "ms", "seen by 2");
   os << line;
   for (const GeometryRow& r : rows) {
     const Scores& s = r.scores;
-    std::snprintf(line, sizeof line, "%-17s %7d %11.2f %9.3f %9.3f %9.3f %10.1f %4d/%-4d %8.3f %9.3f\n", r.method.c_str(), r.cameras, s.mpjpe_mm, s.pck_250,
-                  s.pck_150, s.hc_pck_250, s.worst_mm, s.people_matched, s.people_true, r.ms_per_frame, r.seen_by_two);
+    std::snprintf(line, sizeof line, "%-17s %7d %11.2f %9.3f %9.3f %9.3f %10.1f %12.1f %4d/%-4d %8.3f %9.3f\n", r.method.c_str(), r.cameras, s.mpjpe_mm,
+                  s.pck_250, s.pck_150, s.hc_pck_250, s.worst_mm, s.worst_3_mm, s.people_matched, s.people_true, r.ms_per_frame, r.seen_by_two);
     os << line;
   }
   return os.str();
@@ -108,6 +113,7 @@ std::string geometry_json(const std::vector<GeometryRow>& rows, const GeometryOp
                          {"pck_150", s.pck_150},
                          {"hc_pck_250", s.hc_pck_250},
                          {"worst_mm", s.worst_mm},
+                         {"worst_3_cameras_mm", s.worst_3_mm},
                          {"people_true", s.people_true},
                          {"people_found", s.people_found},
                          {"people_matched", s.people_matched},

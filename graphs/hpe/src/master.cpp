@@ -110,6 +110,7 @@ std::string frame_set_json(const FrameSet& f, const std::vector<multiview::Camer
     pj["cameras"] = nlohmann::json::array();
     pj["reprojection_px"] = nlohmann::json::array();
     pj["confidence"] = nlohmann::json::array();
+    pj["mm_per_px"] = nlohmann::json::array();
     for (int k = 0; k < kJoints; ++k) {
       const auto& x = person.joints[static_cast<std::size_t>(k)];
       if (x) {
@@ -118,10 +119,12 @@ std::string frame_set_json(const FrameSet& f, const std::vector<multiview::Camer
         for (int c : person.cameras[static_cast<std::size_t>(k)]) names.push_back(cameras[static_cast<std::size_t>(c)].name);
         pj["cameras"].push_back(names);
         pj["reprojection_px"].push_back(person.reprojection_px[static_cast<std::size_t>(k)]);
+        pj["mm_per_px"].push_back(person.mm_per_px[static_cast<std::size_t>(k)]);
       } else {
         pj["joints"].push_back(nullptr);
         pj["cameras"].push_back(nlohmann::json::array());
         pj["reprojection_px"].push_back(nullptr);
+        pj["mm_per_px"].push_back(nullptr);
       }
       pj["confidence"].push_back(f.reconstruction.confidence[p][static_cast<std::size_t>(k)]);
     }

@@ -89,6 +89,7 @@ Scores score(const std::vector<TruePerson>& truth, const std::vector<multiview::
       ++s.joints_found;
       sum += d;
       s.worst_mm = std::max(s.worst_mm, d);
+      if (est[static_cast<std::size_t>(match[t])].cameras[static_cast<std::size_t>(k)].size() >= 3) s.worst_3_mm = std::max(s.worst_3_mm, d);
       within250 += d < 250;
       within150 += d < 150;
       if (confidence && (*confidence)[static_cast<std::size_t>(match[t])][static_cast<std::size_t>(k)] > 0.6) {
@@ -114,6 +115,7 @@ Scores combine(const std::vector<Scores>& frames) {
     c.joints_found += s.joints_found;
     c.hc_joints += s.hc_joints;
     c.worst_mm = std::max(c.worst_mm, s.worst_mm);
+    c.worst_3_mm = std::max(c.worst_3_mm, s.worst_3_mm);
     sum += s.mpjpe_mm * s.joints_found;
     p250 += s.pck_250 * s.joints_true;
     p150 += s.pck_150 * s.joints_true;

@@ -28,19 +28,27 @@ double line_distance(const Eigen::Matrix3d& e, const Eigen::Vector2d& p, const E
   return std::abs(l.dot(Eigen::Vector3d(q.x(), q.y(), 1))) / n;
 }
 
-}  // namespace
+// A skeleton's joints as undistorted normalised points (none below the confidence asked).
+using Rays = std::array<std::optional<Eigen::Vector2d>, kJoints>;
 
-double epipolar_distance(const Camera& a, const Skeleton2d& sa, const Camera& b, const Skeleton2d& sb, const AssociationOptions& o) {
+Rays rays_of(const Camera& c, const Skeleton2d& s, const AssociationOptions& o) {
+  Rays r;
+  for (int j = 0; j < kJoints; ++j) {
+    const Keypoint& k = s.joints[static_cast<std::size_t>(j)];
+    if (k.confidence >= o.min_confidence) r[static_cast<std::size_t>(j)] = c.normalised(k.pixel);
+  }
+  return r;
+}
+
+double distance_of(const Camera& a, const Rays& ra, const Camera& b, const Rays& rb, const AssociationOptions& o) {
   // b's frame from a's: X_b = R_ab X_a + t_ab; the essential matrix maps a's points to b's lines.
   const Eigen::Matrix3d r_ab = b.R * a.R.transpose();
   const Eigen::Vector3d t_ab = b.t - r_ab * a.t;
   const Eigen::Matrix3d e = skew(t_ab) * r_ab;
   std::vector<double> d;
   for (int j = 0; j < kJoints; ++j) {
-    const Keypoint& ka = sa.joints[static_cast<std::size_t>(j)];
-    const Keypoint& kb = sb.joints[static_cast<std::size_t>(j)];
-    if (!(ka.confidence >= o.min_confidence) || !(kb.confidence >= o.min_confidence)) continue;
-    const auto pa = a.normalised(ka.pixel), pb = b.normalised(kb.pixel);
+    const auto& pa = ra[static_cast<std::size_t>(j)];
+    const auto& pb = rb[static_cast<std::size_t>(j)];
     if (!pa || !pb) continue;
     d.push_back(0.5 * (line_distance(e, *pa, *pb) * b.focal() + line_distance(e.transpose(), *pb, *pa) * a.focal()));
   }
@@ -49,12 +57,23 @@ double epipolar_distance(const Camera& a, const Skeleton2d& sa, const Camera& b,
   return d[d.size() / 2];
 }
 
+}  // namespace
+
+double epipolar_distance(const Camera& a, const Skeleton2d& sa, const Camera& b, const Skeleton2d& sb, const AssociationOptions& o) {
+  return distance_of(a, rays_of(a, sa, o), b, rays_of(b, sb, o), o);
+}
+
 Association associate(const std::vector<Camera>& cameras, const std::vector<CameraView>& views, const AssociationOptions& o) {
   // Every skeleton is a node (view, person); the distances between nodes of different cameras.
   std::vector<std::pair<int, int>> nodes;
   for (std::size_t v = 0; v < views.size(); ++v)
     for (std::size_t p = 0; p < views[v].people.size(); ++p) nodes.emplace_back(static_cast<int>(v), static_cast<int>(p));
   const std::size_t n = nodes.size();
+  std::vector<Rays> rays;
+  for (const auto& [v, p] : nodes) {
+    const CameraView& cv = views[static_cast<std::size_t>(v)];
+    rays.push_back(rays_of(cameras[static_cast<std::size_t>(cv.camera)], cv.people[static_cast<std::size_t>(p)], o));
+  }
   std::vector<double> dist(n * n, -1);
   struct Edge {
     double d;
@@ -66,8 +85,7 @@ Association associate(const std::vector<Camera>& cameras, const std::vector<Came
       const CameraView& va = views[static_cast<std::size_t>(nodes[i].first)];
       const CameraView& vb = views[static_cast<std::size_t>(nodes[k].first)];
       if (va.camera == vb.camera) continue;
-      const double d = epipolar_distance(cameras[static_cast<std::size_t>(va.camera)], va.people[static_cast<std::size_t>(nodes[i].second)],
-                                         cameras[static_cast<std::size_t>(vb.camera)], vb.people[static_cast<std::size_t>(nodes[k].second)], o);
+      const double d = distance_of(cameras[static_cast<std::size_t>(va.camera)], rays[i], cameras[static_cast<std::size_t>(vb.camera)], rays[k], o);
       dist[i * n + k] = dist[k * n + i] = d;
       if (d >= 0 && d < o.epipolar_px) edges.push_back({d, i, k});
     }

@@ -66,6 +66,24 @@ std::optional<Eigen::Vector3d> fit(const std::vector<Camera>& cams, const std::v
   return x;
 }
 
+// The largest standard deviation of the point for 1 px of noise on every view: J stacks each
+// camera's d(pixel)/dX at the point (the pinhole's; the lens changes it by a few per cent).
+double uncertainty(const std::vector<Camera>& cams, const std::vector<Ray>& rays, const std::vector<std::size_t>& use, const Eigen::Vector3d& x) {
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+  for (std::size_t k : use) {
+    const Camera& c = cams[static_cast<std::size_t>(rays[k].camera)];
+    const Eigen::Vector3d p = c.to_camera(x);
+    if (!(p.z() > 1e-9)) return std::numeric_limits<double>::infinity();
+    Eigen::Matrix<double, 2, 3> j;
+    j.row(0) = c.K(0, 0) / p.z() * (c.R.row(0) - p.x() / p.z() * c.R.row(2));
+    j.row(1) = c.K(1, 1) / p.z() * (c.R.row(1) - p.y() / p.z() * c.R.row(2));
+    h += j.transpose() * j;
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(h);
+  const double smallest = es.eigenvalues()(0);
+  return smallest > 0 ? 1 / std::sqrt(smallest) : std::numeric_limits<double>::infinity();
+}
+
 }  // namespace
 
 double reprojection_px(const Camera& c, const Eigen::Vector3d& point, const Eigen::Vector2d& pixel) {
@@ -122,8 +140,11 @@ JointResult triangulate_joint(const std::vector<Camera>& cams, const std::vector
     std::size_t best_count = 0;
     double best_cost = std::numeric_limits<double>::infinity();
     std::vector<std::size_t> best;
+    // A hypothesis is the pair's linear solution: the weighted passes only refine the final fit.
+    TriangulationOptions linear = o;
+    linear.weighted_passes = 0;
     for (const auto& [a, b] : pairs) {
-      const auto x = fit(cams, rays, {a, b}, o);
+      const auto x = fit(cams, rays, {a, b}, linear);
       if (!x) continue;
       double cost = 0;
       std::vector<std::size_t> in = inliers_of(*x, cost);
@@ -157,6 +178,8 @@ JointResult triangulate_joint(const std::vector<Camera>& cams, const std::vector
   }
   res.reprojection_px = std::sqrt(sq / static_cast<double>(use.size()));
   if (o.ransac && res.reprojection_px > o.inlier_px) return res;
+  res.mm_per_px = uncertainty(cams, rays, use, *x);
+  if (o.max_mm_per_px > 0 && !(res.mm_per_px <= o.max_mm_per_px)) return res;
   res.found = true;
   res.point = *x;
   std::vector<bool> used(rays.size(), false);
@@ -181,6 +204,7 @@ Person3d triangulate_person(const std::vector<Camera>& cameras, const std::vecto
     p.joints[static_cast<std::size_t>(j)] = r.point;
     p.cameras[static_cast<std::size_t>(j)] = r.cameras;
     p.reprojection_px[static_cast<std::size_t>(j)] = r.reprojection_px;
+    p.mm_per_px[static_cast<std::size_t>(j)] = r.mm_per_px;
   }
   return p;
 }

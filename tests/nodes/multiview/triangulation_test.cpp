@@ -32,6 +32,19 @@ TEST(MultiviewTriangulation, ExactViewsGiveThePointAndNoiseStaysSmall) {
   EXPECT_LT((exact.point - x).norm(), 1e-6);
   EXPECT_EQ(exact.cameras.size(), 6u);
   EXPECT_LT(exact.reprojection_px, 1e-6);
+  // Six cameras around the point fix it to about a millimetre per pixel; two neighbours of a
+  // ring of twelve, 30 degrees apart, fix its depth several times worse.
+  EXPECT_LT(exact.mm_per_px, 1.5);
+  const std::vector<Camera> twelve = test::ring(12);
+  std::vector<Observation> pair = views_of(twelve, x, 0, rng);
+  pair.resize(2);
+  const JointResult narrow = triangulate_joint(twelve, pair);
+  ASSERT_TRUE(narrow.found);
+  EXPECT_GT(narrow.mm_per_px, 3 * exact.mm_per_px);
+  TriangulationOptions strict;
+  strict.max_mm_per_px = 0.5 * (narrow.mm_per_px + exact.mm_per_px);
+  EXPECT_FALSE(triangulate_joint(twelve, pair, strict).found);
+  EXPECT_TRUE(triangulate_joint(cams, views_of(cams, x, 0, rng), strict).found);
   // One pixel of noise, 200 points: the mean error a few millimetres at 3 m (a pixel is ~2 mm).
   std::uniform_real_distribution<double> u(-600, 600), h(100, 1800);
   double sum = 0;

@@ -33,6 +33,7 @@ struct Scores {
   double mpjpe_mm = 0;    // mean over the joints found
   double pck_250 = 0, pck_150 = 0;  // fractions of the true joints within 250 / 150 mm (missing: a miss)
   double worst_mm = 0;    // the largest joint error found
+  double worst_3_mm = 0;  // ... among the joints triangulated from 3 cameras or more
   double hc_pck_250 = 0;  // PCK at 250 mm over the joints estimated with confidence > 0.6
   int hc_joints = 0;
 };

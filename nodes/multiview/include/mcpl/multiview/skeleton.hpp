@@ -36,6 +36,7 @@ struct Person3d {
   // reprojection error over them in pixels.
   std::array<std::vector<int>, kJoints> cameras{};
   std::array<double, kJoints> reprojection_px{};
+  std::array<double, kJoints> mm_per_px{};  // the uncertainty per pixel of noise (triangulation.hpp)
   // The views the person was associated from: (camera index, person index in that camera).
   std::vector<std::pair<int, int>> views;
   int found() const {

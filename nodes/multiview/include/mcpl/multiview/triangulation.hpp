@@ -34,6 +34,10 @@ struct TriangulationOptions {
   double inlier_px = 15;        // a camera agrees when it sees the point within this
   int max_pairs = 64;           // camera pairs tried at most (all of them when fewer)
   std::uint64_t seed = 1;       // of the pairs' draw when there are more
+  // A joint whose position is more uncertain than this per pixel of image noise is missing
+  // (0: every joint two cameras agree on is kept). Two cameras at a narrow angle fix the depth
+  // poorly: at 3.5 m, 19 degrees apart, one pixel is 7 mm along the rays.
+  double max_mm_per_px = 0;
 };
 
 struct JointResult {
@@ -42,6 +46,9 @@ struct JointResult {
   std::vector<int> cameras;   // the cameras used (inliers)
   std::vector<int> rejected;  // observations left out by RANSAC
   double reprojection_px = 0;  // RMS over the cameras used
+  // The point's largest standard deviation (mm) per pixel of independent noise on each view:
+  // from the projections' Jacobians at the point (the covariance (J^T J)^-1 for 1 px noise).
+  double mm_per_px = 0;
 };
 
 // The observations are of one joint in distinct cameras.

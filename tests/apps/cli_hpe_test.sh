@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# End-to-end checks of mcpl hpe triangulate: a calibration in the seed's format and recorded
+# detections of two people by four cameras (made here by a pinhole projection), the 3D joints
+# found, a stale view and a stamp going back in time counted; and the bad inputs: a camera the calibration lacks, an R that is
+# not a rotation, a detection that is not one, a missing folder.
+# Usage: cli_hpe_test.sh path/to/mcpl source_dir outdir
+source "$(dirname "$0")/../cli_check.sh"
+cli_args "$@"
+d="$out/detections"
+mkdir -p "$d"
+/usr/bin/python3 - "$out" <<'PY'
+import json, math, sys
+out = sys.argv[1]
+cams = {}
+for i in range(4):
+    a = 2 * math.pi * i / 4 + 0.3
+    c = [3.0 * math.cos(a), 3.0 * math.sin(a), 1.5]                 # metres
+    z = [-c[0], -c[1], 1.0 - c[2]]; n = math.sqrt(sum(v * v for v in z)); z = [v / n for v in z]
+    x = [z[1], -z[0], 0.0]; n = math.sqrt(sum(v * v for v in x)); x = [v / n for v in x]
+    y = [z[1] * x[2] - z[2] * x[1], z[2] * x[0] - z[0] * x[2], z[0] * x[1] - z[1] * x[0]]
+    R = [x, y, z]
+    t = [-sum(R[r][k] * c[k] for k in range(3)) for r in range(3)]
+    cams["c%d" % i] = {"intrinsic": [[1500, 0, 960], [0, 1500, 540], [0, 0, 1]],
+                       "extrinsic": [R[0] + [t[0]], R[1] + [t[1]], R[2] + [t[2]], [0, 0, 0, 1]],
+                       "distortion": [0, 0, 0, 0, 0], "resolution": [1920, 1080]}
+json.dump(cams, open(out + "/calibration.json", "w"))
+bad = json.loads(json.dumps(cams)); bad["c2"]["extrinsic"][0][0] = 2.0
+json.dump(bad, open(out + "/bad_calibration.json", "w"))
+def person(px, py):   # 17 joints in mm: a column of points from the ankles (z 90) to the nose (z 1640)
+    return [[px + 30 * math.sin(k), py + 30 * math.cos(k), 90 + k * 97] for k in range(17)]
+people = [person(-400, 100), person(500, -200)]
+json.dump(people, open(out + "/truth.json", "w"))
+for f in range(3):
+    for name, cam in cams.items():
+        R = [row[:3] for row in cam["extrinsic"][:3]]; t = [row[3] * 1000 for row in cam["extrinsic"][:3]]
+        ps = []
+        for p in (people if name != "c1" else people[::-1]):   # another order in one camera
+            kp = []
+            for X in p:
+                Xc = [sum(R[r][k] * X[k] for k in range(3)) + t[r] for r in range(3)]
+                kp.append([1500 * Xc[0] / Xc[2] + 960, 1500 * Xc[1] / Xc[2] + 540, 0.9])
+            ps.append({"keypoints": kp, "box": [0, 0, 10, 10]})
+        stamp = f * 0.04 - (0.5 if (f == 0 and name == "c3") else 0) - (0.06 if (f == 2 and name == "c2") else 0)
+        json.dump({"camera": name, "frame": f, "stamp": stamp, "people": ps}, open("%s/detections/%s_%d.json" % (out, name, f), "w"))
+PY
+check triangulate 0 "3 frame sets, 6 people triangulated; 1 views stale \(older than 0.1 s\), 1 going back in time" -- "$mcpl" hpe triangulate --calibration "$out/calibration.json" --detections "$d" --out "$out/people.jsonl"
+if /usr/bin/python3 - "$out" <<'PY'
+import json, sys
+out = sys.argv[1]
+truth = json.load(open(out + "/truth.json"))
+lines = [json.loads(l) for l in open(out + "/people.jsonl")]
+assert len(lines) == 3, len(lines)
+for l in lines:
+    assert len(l["people"]) == 2, l
+    for p in l["people"]:
+        t = min(truth, key=lambda t: abs(t[0][0] - p["joints"][0][0]))
+        err = max(sum((a - b) ** 2 for a, b in zip(j, tj)) ** 0.5 for j, tj in zip(p["joints"], t))
+        assert err < 1.0, err
+assert lines[0]["stale"] == ["c3"], lines[0]
+assert lines[2]["backwards"] == ["c2"], lines[2]
+assert sorted(p["id"] for p in lines[0]["people"]) == sorted(p["id"] for p in lines[2]["people"])
+PY
+then ok "two people per frame within 1 mm, the stale and the backward views named, the ids kept"; else bad "people.jsonl"; fi
+check triangulate_bad_rotation 1 "bad_calibration.json: camera c2: an R that is not a rotation" -- "$mcpl" hpe triangulate --calibration "$out/bad_calibration.json" --detections "$d" --out "$out/x.jsonl"
+mkdir -p "$out/unknown"
+echo '{"camera": "c9", "frame": 0, "stamp": 0, "people": []}' > "$out/unknown/a.json"
+check triangulate_unknown_camera 1 "a.json: camera 'c9' is not in the calibration" -- "$mcpl" hpe triangulate --calibration "$out/calibration.json" --detections "$out/unknown" --out "$out/x.jsonl"
+echo '{"camera": "c0", "frame": 0, "stamp": "soon", "people": []}' > "$out/unknown/a.json"
+check triangulate_bad_detection 1 "a.json: no 'stamp'" -- "$mcpl" hpe triangulate --calibration "$out/calibration.json" --detections "$out/unknown" --out "$out/x.jsonl"
+check triangulate_no_folder 1 "not a folder of detection files" -- "$mcpl" hpe triangulate --calibration "$out/calibration.json" --detections "$out/none" --out "$out/x.jsonl"
+check triangulate_no_calibration 1 "cannot be opened" -- "$mcpl" hpe triangulate --calibration "$out/none.json" --detections "$d" --out "$out/x.jsonl"
+finish
