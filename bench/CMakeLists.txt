@@ -54,3 +54,13 @@ if(NOT MCPL_RUNTIME_ONLY)
   target_link_libraries(gaze_bench PRIVATE mcpl::gaze mcpl::datagen_gaze nlohmann_json::nlohmann_json)
   mcpl_warnings(gaze_bench)
 endif()
+
+# hpe_bench: the multi-camera pose master's accuracy on the Panoptic truth and its time per
+# frame set (docs/hpe.md).
+#   ./bench/hpe_bench [--json] [--panoptic DIR] [--cameras N] [--repeats K]
+if(NOT MCPL_RUNTIME_ONLY)
+  add_executable(hpe_bench hpe_bench.cpp)
+  target_link_libraries(hpe_bench PRIVATE mcpl::hpe nlohmann_json::nlohmann_json)
+  target_compile_definitions(hpe_bench PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  mcpl_warnings(hpe_bench)
+endif()
