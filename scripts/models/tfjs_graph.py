@@ -111,6 +111,13 @@ class Graph:
                 consts[w["name"]] = value.reshape(shape)
         return consts
 
+    def cut_input(self, name, shape):
+        """Makes an inner node the graph's input (its producers, such as an integer input's cast
+        and an image resize the caller does itself, are left out)."""
+        self.node(name)
+        self.nodes[name] = Node({"name": name, "op": "Placeholder", "input": []})
+        self.inputs = {name: list(shape)}
+
     def node(self, name):
         if name not in self.nodes:
             raise GraphError(f"{self.path}: no node named {name!r}")

@@ -51,6 +51,29 @@ def depthwise(x, w, strides, padding, dilations):
     return out.reshape(out.shape[0], out.shape[1], out.shape[2], cin * mult)
 
 
+def resize_bilinear(x, size, align_corners, half_pixel_centers):
+    """TensorFlow's ResizeBilinear on NHWC: source coordinates (d + 0.5) * in / out - 0.5 with
+    half-pixel centres (clamped at 0), d * in / out otherwise; the last row and column repeat."""
+    n, h, w, c = x.shape
+    oh, ow = int(size[0]), int(size[1])
+
+    def axis(out, inp):
+        if align_corners and out > 1:
+            src = np.arange(out) * (inp - 1) / (out - 1)
+        elif half_pixel_centers:
+            src = np.maximum((np.arange(out) + 0.5) * inp / out - 0.5, 0)
+        else:
+            src = np.arange(out) * inp / out
+        i0 = np.minimum(np.floor(src).astype(int), inp - 1)
+        i1 = np.minimum(i0 + 1, inp - 1)
+        return i0, i1, (src - i0).astype(np.float32)
+
+    y0, y1, fy = axis(oh, h)
+    x0, x1, fx = axis(ow, w)
+    top = x[:, y0] * (1 - fy)[None, :, None, None] + x[:, y1] * fy[None, :, None, None]
+    return (top[:, :, x0] * (1 - fx)[None, None, :, None] + top[:, :, x1] * fx[None, None, :, None]).astype(np.float32)
+
+
 def _fused(node, y, args):
     ops = node.strings("fused_ops")
     rest = list(args)
@@ -113,6 +136,8 @@ def _eval(n, a):
         return 1 / (1 + np.exp(-a[0]))
     if op == "Mean":
         return np.mean(a[0], axis=tuple(int(i) for i in np.atleast_1d(a[1])), keepdims=n.boolean("keep_dims"))
+    if op == "ResizeBilinear":
+        return resize_bilinear(a[0], np.atleast_1d(a[1]), n.boolean("align_corners"), n.boolean("half_pixel_centers"))
     if op == "Cast":
         return a[0].astype(np.float32)
     raise GraphError(f"{n.name}: op {op} is not supported by the reference")

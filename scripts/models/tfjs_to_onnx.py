@@ -2,6 +2,7 @@
 """Converts a TF.js graph model to an ONNX file that OpenCV 4.6's DNN module loads.
 
   tfjs_to_onnx.py MODEL.json OUT.onnx --input-size H W [--output NODE ...] [--check OUT.check]
+                 [--input NODE] [--input-range R]
 
 The graph is cut at the given output nodes (default: the model's own outputs), converted from
 TensorFlow's NHWC layout to ONNX's NCHW, with TensorFlow's SAME padding written out as
@@ -113,6 +114,22 @@ class Emitter:
             y = dst
         return out
 
+    def resize_bilinear(self, n, x, out):
+        """A x2 bilinear resize with half-pixel centres (a feature pyramid's) in opset 10's terms:
+        nearest x2, a reflecting pad of 1 and a depthwise [1/4, 1/2, 1/4] x [1/4, 1/2, 1/4]
+        convolution give TensorFlow's values exactly, its clamped borders included (output 2i
+        is x[i-1] / 4 + 3 x[i] / 4, 2i + 1 is 3 x[i] / 4 + x[i+1] / 4)."""
+        _, h, w, c = self.shapes[x]
+        _, oh, ow, _ = self.shapes[out]
+        if (oh, ow) != (2 * h, 2 * w) or not n.boolean("half_pixel_centers") or n.boolean("align_corners"):
+            raise GraphError(f"{n.name}: only a x2 ResizeBilinear with half-pixel centres is supported ({h}x{w} -> {oh}x{ow})")
+        up = self.add("Resize", [x, self.const(n.name + "_scales", np.array([1, 1, 2, 2], np.float32))], self.fresh(out), mode="nearest")
+        padded = self.add("Pad", [up], self.fresh(out), mode="reflect", pads=[0, 0, 1, 1, 0, 0, 1, 1])
+        k = np.outer([0.25, 0.5, 0.25], [0.25, 0.5, 0.25]).astype(np.float32)
+        weights = np.broadcast_to(k, (c, 1, 3, 3)).copy()
+        return self.add("Conv", [padded, self.const(n.name + "_blur", weights)], out, kernel_shape=[3, 3], strides=[1, 1],
+                        pads=[0, 0, 0, 0], group=c)
+
     def emit(self, n, out):
         op = n.op
         ins = n.inputs
@@ -135,6 +152,8 @@ class Emitter:
             return self.add("Clip", [ins[0]], out, min=0.0, max=6.0)
         if op == "Sigmoid":
             return self.add("Sigmoid", [ins[0]], out)
+        if op == "ResizeBilinear":
+            return self.resize_bilinear(n, ins[0], out)
         if op == "Mean":
             axes = sorted(int(i) for i in np.atleast_1d(self.g.consts[ins[1]]))
             if self.rank(ins[0]) == 4 and axes == [1, 2] and n.boolean("keep_dims"):
@@ -143,8 +162,10 @@ class Emitter:
         raise GraphError(f"{n.name}: op {op} is not supported by the converter")
 
 
-def convert(json_path, onnx_path, size, outputs, check_path=None, seed=7):
+def convert(json_path, onnx_path, size, outputs, check_path=None, seed=7, input_node=None, input_range=1.0):
     g = Graph(json_path)
+    if input_node:
+        g.cut_input(input_node, [1, size[0], size[1], 3])
     if len(g.inputs) != 1:
         raise GraphError(f"{json_path}: the converter handles models with one input, this one has {len(g.inputs)}")
     (input_name, input_shape), = g.inputs.items()
@@ -156,7 +177,7 @@ def convert(json_path, onnx_path, size, outputs, check_path=None, seed=7):
     rng = np.random.default_rng(seed)
     # Whole pixel values over 255: the input an 8-bit image gives, so that a test can feed the
     # same input through an image and expect the same output.
-    sample = (rng.integers(0, 256, size=(1, h, w, channels)).astype(np.float64) / 255.0).astype(np.float32)
+    sample = (rng.integers(0, 256, size=(1, h, w, channels)).astype(np.float64) / 255.0 * input_range).astype(np.float32)
     values = {}
     results = tfjs_numpy.run(g, {input_name: sample}, outputs, values)
     shapes = {k: list(np.shape(v)) for k, v in values.items()}
@@ -203,9 +224,12 @@ def main():
     ap.add_argument("--input-size", nargs=2, type=int, required=True, metavar=("H", "W"))
     ap.add_argument("--output", action="append", default=[], help="cut the graph at this node (repeatable)")
     ap.add_argument("--check", help="write a reference input and output here")
+    ap.add_argument("--input", help="start the graph at this node instead of the model's input")
+    ap.add_argument("--input-range", type=float, default=1.0, help="the reference input's pixels lie in [0, this]")
     args = ap.parse_args()
     try:
-        shapes, count = convert(args.model, args.out, args.input_size, args.output, args.check)
+        shapes, count = convert(args.model, args.out, args.input_size, args.output, args.check, input_node=args.input,
+                                input_range=args.input_range)
     except GraphError as e:
         sys.exit(f"tfjs_to_onnx: error: {e}")
     desc = ", ".join(f"{k} {'x'.join(map(str, v))}" for k, v in shapes.items())

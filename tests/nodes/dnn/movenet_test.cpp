@@ -1,0 +1,133 @@
+// MoveNet: the converted networks against the original graph's numpy reference, the decoding on
+// hand-made heads, and a real photograph (opencv-doc's messi5.jpg): one person whose keypoints
+// come out in the body's order from head to feet.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "mcpl/dnn/movenet.hpp"
+
+namespace mcpl::dnn {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(MoveNet, ConvertedModelsMatchTheOriginalGraph) {
+  for (bool thunder : {false, true}) {
+    const fs::path onnx = movenet_path(thunder);
+    fs::path check = onnx;
+    check.replace_extension(".check");
+    ASSERT_TRUE(fs::exists(onnx) && fs::exists(check)) << onnx << ": missing; scripts/models.sh converts it (scripts/test.sh runs it)";
+    MoveNet net(onnx);
+    std::ifstream f(check, std::ios::binary);
+    std::string header;
+    std::getline(f, header);
+    std::istringstream hs(header);
+    std::string dims;
+    std::vector<std::size_t> sizes;
+    while (hs >> dims) {
+      std::size_t n = 1;
+      std::stringstream ds(dims);
+      std::string d;
+      while (std::getline(ds, d, 'x')) n *= static_cast<std::size_t>(std::stoul(d));
+      sizes.push_back(n);
+    }
+    ASSERT_EQ(sizes.size(), 5u) << header;
+    const int side = net.input_side();
+    ASSERT_EQ(sizes[0], static_cast<std::size_t>(3 * side * side));
+    const int shape[] = {1, 3, side, side};
+    cv::Mat blob(4, shape, CV_32F);
+    f.read(reinterpret_cast<char*>(blob.ptr<float>()), static_cast<std::streamsize>(sizes[0] * sizeof(float)));
+    const MoveNetHeads h = net.heads(blob);
+    const std::vector<float>* got[4] = {&h.heat, &h.centre, &h.regress, &h.offset};
+    for (int i = 0; i < 4; ++i) {
+      std::vector<float> ref(sizes[static_cast<std::size_t>(i) + 1]);
+      f.read(reinterpret_cast<char*>(ref.data()), static_cast<std::streamsize>(ref.size() * sizeof(float)));
+      ASSERT_TRUE(f) << check << ": shorter than its header says";
+      ASSERT_EQ(got[i]->size(), ref.size());
+      double worst = 0, scale = 0;
+      for (std::size_t k = 0; k < ref.size(); ++k) {
+        worst = std::max(worst, static_cast<double>(std::abs(ref[k] - (*got[i])[k])));
+        scale = std::max(scale, static_cast<double>(std::abs(ref[k])));
+      }
+      EXPECT_LT(worst, 1e-4 * std::max(1.0, scale)) << onnx << " head " << i;
+    }
+  }
+}
+
+TEST(MoveNet, TheDecodingFindsThePlantedPerson) {
+  MoveNetHeads h;
+  h.side = 48;
+  const std::size_t plane = 48 * 48;
+  h.heat.assign(17 * plane, 0.01f);
+  h.centre.assign(plane, 0.0f);
+  h.regress.assign(34 * plane, 0.0f);
+  h.offset.assign(34 * plane, 0.0f);
+  const auto at = [](int y, int x) { return static_cast<std::size_t>(y) * 48 + x; };
+  // Two centres: a strong one at a corner, a weaker one near the middle, which the distance
+  // weighting prefers.
+  h.centre[at(2, 2)] = 0.9f;
+  h.centre[at(20, 26)] = 0.5f;
+  for (int k = 0; k < 17; ++k) {
+    // Keypoint k regressed to (20 + k - 8, 26 + (k % 3) - 1) from the middle centre; its heatmap
+    // peaks one cell from there; a brighter decoy far away loses to the distance weighting.
+    const int ry = 20 + k - 8, rx = 26 + (k % 3) - 1;
+    h.regress[(2 * static_cast<std::size_t>(k)) * plane + at(20, 26)] = static_cast<float>(ry - 20);
+    h.regress[(2 * static_cast<std::size_t>(k) + 1) * plane + at(20, 26)] = static_cast<float>(rx - 26);
+    h.heat[static_cast<std::size_t>(k) * plane + at(ry + 1, rx)] = 0.6f;
+    h.heat[static_cast<std::size_t>(k) * plane + at(45, 3)] = 0.95f;
+    h.offset[(2 * static_cast<std::size_t>(k)) * plane + at(ry + 1, rx)] = 0.25f;
+    h.offset[(2 * static_cast<std::size_t>(k) + 1) * plane + at(ry + 1, rx)] = -0.5f;
+  }
+  const Pose2d p = decode_movenet(h);
+  for (int k = 0; k < 17; ++k) {
+    const int ry = 20 + k - 8, rx = 26 + (k % 3) - 1;
+    EXPECT_NEAR(p[static_cast<std::size_t>(k)].y * 48, ry + 1 + 0.25, 1e-4) << k;
+    EXPECT_NEAR(p[static_cast<std::size_t>(k)].x * 48, rx - 0.5, 1e-4) << k;
+    EXPECT_FLOAT_EQ(p[static_cast<std::size_t>(k)].score, 0.6f);
+  }
+  h.offset.pop_back();
+  EXPECT_THROW((void)decode_movenet(h), std::invalid_argument);
+}
+
+TEST(MoveNet, APersonInARealPhotographFromHeadToFeet) {
+  const cv::Mat img = cv::imread("/usr/share/doc/opencv-doc/examples/data/messi5.jpg", cv::IMREAD_COLOR);
+  ASSERT_FALSE(img.empty()) << "opencv-doc's messi5.jpg (package opencv-doc)";
+  // The photograph padded to a square, as a detector's box would be.
+  const int side = std::max(img.cols, img.rows);
+  cv::Mat square(side, side, CV_8UC3, cv::Scalar(0, 0, 0));
+  img.copyTo(square(cv::Rect((side - img.cols) / 2, (side - img.rows) / 2, img.cols, img.rows)));
+  for (bool thunder : {false, true}) {
+    MoveNet net(movenet_path(thunder));
+    const Pose2d p = net.forward(square);
+    const auto y = [&](int k) { return p[static_cast<std::size_t>(k)].y; };
+    const auto mean_score = [&](std::initializer_list<int> ks) {
+      float s = 0;
+      for (int k : ks) s += p[static_cast<std::size_t>(k)].score;
+      return s / static_cast<float>(ks.size());
+    };
+    std::printf("%s: nose (%.0f, %.0f) %.2f, shoulders %.2f, hips %.2f, knees %.2f, ankles %.2f\n", thunder ? "thunder" : "lightning", p[0].x, p[0].y,
+                p[0].score, mean_score({5, 6}), mean_score({11, 12}), mean_score({13, 14}), mean_score({15, 16}));
+    EXPECT_GT(mean_score({5, 6, 11, 12, 13, 14}), 0.3f);
+    // Head above shoulders above hips above knees above ankles (image y grows downwards).
+    EXPECT_LT(y(0), 0.5f * (y(5) + y(6)));
+    EXPECT_LT(0.5f * (y(5) + y(6)), 0.5f * (y(11) + y(12)));
+    EXPECT_LT(0.5f * (y(11) + y(12)), 0.5f * (y(13) + y(14)));
+    EXPECT_LT(0.5f * (y(13) + y(14)), 0.5f * (y(15) + y(16)) + 5);
+    for (const PoseKeypoint& k : p) {
+      EXPECT_GE(k.x, 0);
+      EXPECT_LE(k.x, side);
+    }
+  }
+  EXPECT_THROW(MoveNet("/nonexistent/movenet-lightning.onnx"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace mcpl::dnn
