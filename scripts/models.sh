@@ -53,6 +53,13 @@ for m in lightning:192 thunder:256; do
     --input StatefulPartitionedCall/stack --input-range 255 $heads --check "$out/movenet-$name.check"
 done
 
+# The human-pose pipeline's person detector: the whole CenterNet at its 512 x 512 input (RGB, 0 to
+# 255), cut at its two heads: the 80 COCO classes' centre heatmaps (person first) and the boxes'
+# distances to the left, top, right and bottom in input pixels, both at stride 4. The peak
+# picking and the boxes are ours, in C++.
+"$py" "$convert" "$src/package/models/centernet.json" "$out/centernet-512.onnx" --input-size 512 512 --input-range 255 \
+  --output tower_0/Sigmoid --output tower_0/mul --check "$out/centernet-512.check"
+
 rm -rf "$src"
 echo "$want" > "$stamp"
 echo "models: converted into $out"

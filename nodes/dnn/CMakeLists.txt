@@ -2,7 +2,7 @@
 # from an ONNX file through OpenCV DNN, and our reduction layer, ROI heads and MIL aggregation,
 # with their training (the backbone fixed). Host code only: the paper runs these on the ARM
 # beside the FPGA's backbone, and so do we (docs/gaze.md).
-add_library(mcpl_dnn src/backbone.cpp src/recognition_head.cpp src/head_training.cpp src/movenet.cpp)
+add_library(mcpl_dnn src/backbone.cpp src/recognition_head.cpp src/head_training.cpp src/movenet.cpp src/person_detector.cpp)
 add_library(mcpl::dnn ALIAS mcpl_dnn)
 target_include_directories(mcpl_dnn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mcpl_dnn PUBLIC opencv_core Eigen3::Eigen PRIVATE opencv_dnn opencv_imgproc nlohmann_json::nlohmann_json)

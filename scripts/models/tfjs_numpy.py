@@ -138,6 +138,8 @@ def _eval(n, a):
         return np.mean(a[0], axis=tuple(int(i) for i in np.atleast_1d(a[1])), keepdims=n.boolean("keep_dims"))
     if op == "ResizeBilinear":
         return resize_bilinear(a[0], np.atleast_1d(a[1]), n.boolean("align_corners"), n.boolean("half_pixel_centers"))
+    if op == "ConcatV2":
+        return np.concatenate(a[:-1], axis=int(np.atleast_1d(a[-1])[0]))
     if op == "Cast":
         return a[0].astype(np.float32)
     raise GraphError(f"{n.name}: op {op} is not supported by the reference")

@@ -115,19 +115,25 @@ class Emitter:
         return out
 
     def resize_bilinear(self, n, x, out):
-        """A x2 bilinear resize with half-pixel centres (a feature pyramid's) in opset 10's terms:
+        """A x2 bilinear resize in opset 10's terms. With half-pixel centres (a feature pyramid's):
         nearest x2, a reflecting pad of 1 and a depthwise [1/4, 1/2, 1/4] x [1/4, 1/2, 1/4]
         convolution give TensorFlow's values exactly, its clamped borders included (output 2i
         is x[i-1] / 4 + 3 x[i] / 4, 2i + 1 is 3 x[i] / 4 + x[i+1] / 4)."""
         _, h, w, c = self.shapes[x]
         _, oh, ow, _ = self.shapes[out]
-        if (oh, ow) != (2 * h, 2 * w) or not n.boolean("half_pixel_centers") or n.boolean("align_corners"):
-            raise GraphError(f"{n.name}: only a x2 ResizeBilinear with half-pixel centres is supported ({h}x{w} -> {oh}x{ow})")
+        if (oh, ow) != (2 * h, 2 * w) or n.boolean("align_corners"):
+            raise GraphError(f"{n.name}: only a x2 ResizeBilinear without aligned corners is supported ({h}x{w} -> {oh}x{ow})")
         up = self.add("Resize", [x, self.const(n.name + "_scales", np.array([1, 1, 2, 2], np.float32))], self.fresh(out), mode="nearest")
-        padded = self.add("Pad", [up], self.fresh(out), mode="reflect", pads=[0, 0, 1, 1, 0, 0, 1, 1])
-        k = np.outer([0.25, 0.5, 0.25], [0.25, 0.5, 0.25]).astype(np.float32)
-        weights = np.broadcast_to(k, (c, 1, 3, 3)).copy()
-        return self.add("Conv", [padded, self.const(n.name + "_blur", weights)], out, kernel_shape=[3, 3], strides=[1, 1],
+        if n.boolean("half_pixel_centers"):
+            pads, taps = [0, 0, 1, 1, 0, 0, 1, 1], [0.25, 0.5, 0.25]
+        else:
+            # TensorFlow's legacy coordinates (source = destination / 2): output k is the mean of
+            # the nearest-upsampled k and k + 1, the last mirrored onto the one before it.
+            pads, taps = [0, 0, 0, 0, 0, 0, 1, 1], [0.5, 0.5]
+        padded = self.add("Pad", [up], self.fresh(out), mode="reflect", pads=pads)
+        k = np.outer(taps, taps).astype(np.float32)
+        weights = np.broadcast_to(k, (c, 1, len(taps), len(taps))).copy()
+        return self.add("Conv", [padded, self.const(n.name + "_blur", weights)], out, kernel_shape=[len(taps), len(taps)], strides=[1, 1],
                         pads=[0, 0, 0, 0], group=c)
 
     def emit(self, n, out):
@@ -154,6 +160,11 @@ class Emitter:
             return self.add("Sigmoid", [ins[0]], out)
         if op == "ResizeBilinear":
             return self.resize_bilinear(n, ins[0], out)
+        if op == "ConcatV2":
+            axis = int(np.atleast_1d(self.g.consts[ins[-1]])[0]) % self.rank(ins[0])
+            if self.rank(ins[0]) == 4:
+                axis = (0, 2, 3, 1)[axis]  # NHWC -> NCHW
+            return self.add("Concat", list(ins[:-1]), out, axis=axis)
         if op == "Mean":
             axes = sorted(int(i) for i in np.atleast_1d(self.g.consts[ins[1]]))
             if self.rank(ins[0]) == 4 and axes == [1, 2] and n.boolean("keep_dims"):

@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mcpl/dnn/movenet.hpp"
+#include "mcpl/dnn/person_detector.hpp"
 
 namespace mcpl::dnn {
 namespace {
@@ -127,6 +128,32 @@ TEST(MoveNet, APersonInARealPhotographFromHeadToFeet) {
     }
   }
   EXPECT_THROW(MoveNet("/nonexistent/movenet-lightning.onnx"), std::runtime_error);
+}
+
+// CenterNet as the person detector: the photograph's one person found, the box around MoveNet's
+// skeleton of it.
+TEST(PersonDetector, FindsThePersonOfARealPhotograph) {
+  const cv::Mat img = cv::imread("/usr/share/doc/opencv-doc/examples/data/messi5.jpg", cv::IMREAD_COLOR);
+  ASSERT_FALSE(img.empty());
+  PersonDetector det(centernet_path());
+  const std::vector<PersonBox> people = det.detect(img);
+  ASSERT_GE(people.size(), 1u);
+  const cv::Rect2f b = people[0].box;
+  std::printf("person %.2f: %.0f, %.0f, %.0f, %.0f (image %d x %d)\n", people[0].score, b.x, b.y, b.x + b.width, b.y + b.height, img.cols, img.rows);
+  EXPECT_GT(people[0].score, 0.5f);
+  // The skeleton's keypoints lie in the box (a few pixels of slack).
+  const int side = std::max(img.cols, img.rows);
+  cv::Mat square(side, side, CV_8UC3, cv::Scalar(0, 0, 0));
+  const cv::Point at((side - img.cols) / 2, (side - img.rows) / 2);
+  img.copyTo(square(cv::Rect(at.x, at.y, img.cols, img.rows)));
+  const Pose2d p = MoveNet(movenet_path(false)).forward(square);
+  int inside = 0;
+  const cv::Rect2f slack(b.x - 15, b.y - 15, b.width + 30, b.height + 30);
+  for (const PoseKeypoint& k : p) inside += slack.contains(cv::Point2f(k.x - static_cast<float>(at.x), k.y - static_cast<float>(at.y)));
+  EXPECT_GE(inside, 15);
+  EXPECT_LT(b.width * b.height, 0.9f * static_cast<float>(img.cols * img.rows));  // a box, not the frame
+  EXPECT_TRUE(det.detect(cv::Mat(300, 300, CV_8UC3, cv::Scalar(200, 200, 200))).empty());  // nobody on a blank wall
+  EXPECT_THROW(PersonDetector("/nonexistent/centernet-512.onnx"), std::runtime_error);
 }
 
 }  // namespace
