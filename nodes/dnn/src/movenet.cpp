@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mcpl/dnn/backbone.hpp"
+#include "onnx_net.hpp"
 
 namespace mcpl::dnn {
 
@@ -81,14 +82,7 @@ MoveNet::MoveNet(const fs::path& onnx, int input_side) : net_(std::make_unique<N
   const std::string name = onnx.filename().string();
   if (side_ == 0) side_ = name.find("thunder") != std::string::npos ? 256 : name.find("lightning") != std::string::npos ? 192 : 0;
   if (side_ < 32 || side_ % 4 != 0) throw std::runtime_error(onnx.string() + ": give MoveNet's input side (192 for lightning, 256 for thunder)");
-  if (!fs::is_regular_file(onnx)) throw std::runtime_error(onnx.string() + ": no such MoveNet file (scripts/models.sh converts it)");
-  try {
-    net_->net = cv::dnn::readNetFromONNX(onnx.string());
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(onnx.string() + ": does not load as an ONNX network in OpenCV DNN: " + e.msg);
-  }
-  net_->net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
-  net_->net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  net_->net = detail::load_onnx_net(onnx, "MoveNet");
   const int shape[] = {1, 3, side_, side_};
   try {
     const MoveNetHeads h = heads(cv::Mat(4, shape, CV_32F, cv::Scalar(128)));

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mcpl/dnn/backbone.hpp"
+#include "onnx_net.hpp"
 
 namespace mcpl::dnn {
 
@@ -22,14 +23,7 @@ struct PersonDetector::Net {
 };
 
 PersonDetector::PersonDetector(const fs::path& onnx, PersonDetectorOptions o) : net_(std::make_unique<Net>()), o_(o) {
-  if (!fs::is_regular_file(onnx)) throw std::runtime_error(onnx.string() + ": no such detector file (scripts/models.sh converts it)");
-  try {
-    net_->net = cv::dnn::readNetFromONNX(onnx.string());
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(onnx.string() + ": does not load as an ONNX network in OpenCV DNN: " + e.msg);
-  }
-  net_->net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
-  net_->net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  net_->net = detail::load_onnx_net(onnx, "person detector");
   try {
     (void)detect(cv::Mat(64, 64, CV_8UC3, cv::Scalar(128, 128, 128)));
   } catch (const std::exception& e) {
