@@ -1,13 +1,18 @@
 // mcpl hpe: the multi-camera human pose pipeline (the third seed paper; docs/hpe.md).
 //   hpe geometry     the triangulation against known 3D people seen through real cameras
 //   hpe triangulate  the master alone on recorded 2D detections
+//   hpe detect       the camera nodes' work offline: images of each camera -> detection files
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "mcpl/commands.hpp"
+#include "mcpl/hpe/camera_node.hpp"
 #include "mcpl/hpe/detections.hpp"
 #include "mcpl/hpe/geometry.hpp"
 #include "mcpl/hpe/master.hpp"
@@ -92,21 +97,93 @@ struct TriangulateCli {
   CalibrationArgs calib;
   std::string detections, out;
   hpe::MasterOptions o;
-  bool quiet = false;
+  bool quiet = false, leave_one_out = false;
 };
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
 
 int run_triangulate(const TriangulateCli& c) {
   const std::vector<multiview::Camera> cams = c.calib.read();
   const hpe::DetectionSet set = hpe::read_detections(c.detections, cams);
   hpe::Master master(cams, c.o);
   std::ostringstream lines;
-  for (const auto& [frame, views] : set.frames) lines << hpe::frame_set_json(master.step(frame, views), cams) << "\n";
+  std::vector<double> loo;
+  for (const auto& [frame, views] : set.frames) {
+    const hpe::FrameSet f = master.step(frame, views);
+    lines << hpe::frame_set_json(f, cams) << "\n";
+    if (c.leave_one_out)
+      for (const auto& person : f.reconstruction.people) {
+        const std::vector<double> e = multiview::leave_one_out_px(cams, f.views, person, c.o.reconstruction.triangulation);
+        loo.insert(loo.end(), e.begin(), e.end());
+      }
+  }
   write_file(c.out, lines.str());
+  if (c.leave_one_out)
+    std::cout << "leave-one-camera-out reprojection error over " << loo.size() << " joint views (joints seen by 3+ cameras): median " << percentile(loo, 0.5)
+              << " px, 90th percentile " << percentile(loo, 0.9) << " px\n";
   const hpe::MasterStats& s = master.stats();
   std::cout << "mcpl hpe triangulate: " << set.files << " detection files, " << s.frame_sets << " frame sets, " << s.people << " people triangulated; "
             << s.stale << " views stale (older than " << c.o.window_s << " s), " << s.backwards << " going back in time, " << s.unmatched
             << " skeletons no other camera agreed with, " << set.keypoints_dropped << " keypoints dropped (not finite or outside the image); wrote " << c.out
             << "\n";
+  return kOk;
+}
+
+struct DetectCli {
+  CalibrationArgs calib;
+  std::string images, out;
+  hpe::CameraNodeOptions o;
+  double fps = 29.97;
+  bool quiet = false;
+};
+
+// The frame number of an image: the digits after the last '_' or '-' of its name, else none.
+std::optional<long> frame_number(const fs::path& p) {
+  const std::string stem = p.stem().string();
+  const auto cut = stem.find_last_of("_-");
+  const std::string digits = cut == std::string::npos ? stem : stem.substr(cut + 1);
+  if (digits.empty() || !std::all_of(digits.begin(), digits.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) return std::nullopt;
+  return std::stol(digits);
+}
+
+int run_detect(const DetectCli& c) {
+  const std::vector<multiview::Camera> cams = c.calib.read();
+  if (!fs::is_directory(c.images)) throw std::invalid_argument(c.images + ": not a folder (one subfolder of images per camera, named as in the calibration)");
+  std::vector<fs::path> dirs;
+  for (const auto& e : fs::directory_iterator(c.images))
+    if (e.is_directory()) dirs.push_back(e.path());
+  std::sort(dirs.begin(), dirs.end());
+  if (dirs.empty()) throw std::invalid_argument(c.images + ": no camera subfolder");
+  for (const auto& d : dirs)
+    if (!multiview::find_camera(cams, d.filename().string()))
+      throw std::invalid_argument(d.string() + ": camera '" + d.filename().string() + "' is not in " + c.calib.file);
+  hpe::CameraNode node(c.o);
+  fs::create_directories(c.out);
+  std::size_t files = 0, people = 0;
+  for (const auto& d : dirs) {
+    std::vector<fs::path> images;
+    for (const auto& e : fs::directory_iterator(d))
+      if (e.is_regular_file()) images.push_back(e.path());
+    std::sort(images.begin(), images.end());
+    for (std::size_t i = 0; i < images.size(); ++i) {
+      const cv::Mat img = cv::imread(images[i].string(), cv::IMREAD_COLOR);
+      if (img.empty()) throw std::runtime_error(images[i].string() + ": not an image OpenCV reads");
+      hpe::Detection det;
+      det.camera = d.filename().string();
+      det.frame = frame_number(images[i]).value_or(static_cast<long>(i));
+      det.stamp = static_cast<double>(det.frame) / c.fps;
+      det.people = node.people(img);
+      people += det.people.size();
+      write_file((fs::path(c.out) / (det.camera + "_" + std::to_string(det.frame) + ".json")).string(), hpe::detection_json(det) + "\n");
+      ++files;
+      if (!c.quiet) std::cerr << "mcpl: hpe detect: " << det.camera << " frame " << det.frame << ": " << det.people.size() << " people\n";
+    }
+  }
+  std::cout << "mcpl hpe detect: " << files << " images of " << dirs.size() << " cameras, " << people << " people; wrote " << c.out << "\n";
   return kOk;
 }
 
@@ -152,8 +229,22 @@ void add_hpe(CLI::App& app, Command& selected) {
   ts->add_option("--max-mm-per-px", t->o.reconstruction.triangulation.max_mm_per_px,
                  "A joint more uncertain than this (mm per pixel of noise) is missing (0: keep every joint two cameras agree on)")
       ->check(CLI::NonNegativeNumber);
+  ts->add_flag("--leave-one-out", t->leave_one_out, "Also check every joint seen by 3+ cameras against each camera left out (pixels)");
   ts->add_flag("--quiet", t->quiet, "No progress lines");
   ts->callback([t, &selected] { selected = [t] { return run_triangulate(*t); }; });
+
+  auto d = std::make_shared<DetectCli>();
+  CLI::App* ds = h->add_subcommand("detect",
+                                   "The camera nodes' work on recorded images: in each camera's subfolder, per image the people (CenterNet) and their "
+                                   "2D skeletons (MoveNet), one detection file per camera and frame for hpe triangulate");
+  add_calibration_args(ds, d->calib);
+  ds->add_option("--images", d->images, "A folder with one subfolder of images per camera, named as in the calibration")->required();
+  ds->add_option("--out", d->out, "The folder of detection files to write")->required();
+  ds->add_flag("--thunder", d->o.thunder, "MoveNet thunder (256 x 256) instead of lightning");
+  ds->add_option("--min-score", d->o.detector.min_score, "The detector's least person score")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  ds->add_option("--fps", d->fps, "The stamp of frame N is N / fps seconds")->check(CLI::PositiveNumber)->capture_default_str();
+  ds->add_flag("--quiet", d->quiet, "No progress lines");
+  ds->callback([d, &selected] { selected = [d] { return run_detect(*d); }; });
 }
 
 }  // namespace mcpl::cli

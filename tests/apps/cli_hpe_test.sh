@@ -3,6 +3,7 @@
 # detections of two people by four cameras (made here by a pinhole projection), the 3D joints
 # found, a stale view and a stamp going back in time counted; and the bad inputs: a camera the calibration lacks, an R that is
 # not a rotation, a detection that is not one, a missing folder.
+# And hpe detect on a real photograph (opencv-doc's messi5.jpg) as one camera's image.
 # Usage: cli_hpe_test.sh path/to/mcpl source_dir outdir
 source "$(dirname "$0")/../cli_check.sh"
 cli_args "$@"
@@ -69,4 +70,17 @@ echo '{"camera": "c0", "frame": 0, "stamp": "soon", "people": []}' > "$out/unkno
 check triangulate_bad_detection 1 "a.json: no 'stamp'" -- "$mcpl" hpe triangulate --calibration "$out/calibration.json" --detections "$out/unknown" --out "$out/x.jsonl"
 check triangulate_no_folder 1 "not a folder of detection files" -- "$mcpl" hpe triangulate --calibration "$out/calibration.json" --detections "$out/none" --out "$out/x.jsonl"
 check triangulate_no_calibration 1 "cannot be opened" -- "$mcpl" hpe triangulate --calibration "$out/none.json" --detections "$d" --out "$out/x.jsonl"
+# hpe detect: a camera folder of one real photograph (opencv-doc's), its person and skeleton found.
+mkdir -p "$out/images/c0" "$out/images/c7"
+cp /usr/share/doc/opencv-doc/examples/data/messi5.jpg "$out/images/c0/c0_000012.jpg"
+check detect_unknown_camera 1 "images/c7: camera 'c7' is not in" -- "$mcpl" hpe detect --calibration "$out/calibration.json" --images "$out/images" --out "$out/dets"
+rmdir "$out/images/c7"
+check detect 0 "1 images of 1 cameras, [1-9] people" -- "$mcpl" hpe detect --calibration "$out/calibration.json" --images "$out/images" --out "$out/dets" --quiet
+if /usr/bin/python3 -c "
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d['camera'] == 'c0' and d['frame'] == 12, d
+p = d['people'][0]
+assert len(p['keypoints']) == 17 and sum(k[2] > 0.3 for k in p['keypoints']) >= 10, p
+" "$out/dets/c0_12.json"; then ok "the detection file names the camera and frame, 17 keypoints, most confident"; else bad "dets/c0_12.json"; fi
 finish

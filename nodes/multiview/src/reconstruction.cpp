@@ -1,6 +1,8 @@
 // One instant's 3D people (mcpl/multiview/reconstruction.hpp).
 #include "mcpl/multiview/reconstruction.hpp"
 
+#include <algorithm>
+
 namespace mcpl::multiview {
 
 Reconstruction reconstruct(const std::vector<Camera>& cameras, const std::vector<CameraView>& views, const ReconstructionOptions& o) {
@@ -36,6 +38,32 @@ Reconstruction reconstruct(const std::vector<Camera>& cameras, const std::vector
     r.confidence.push_back(conf);
   }
   return r;
+}
+
+std::vector<double> leave_one_out_px(const std::vector<Camera>& cameras, const std::vector<CameraView>& views, const Person3d& person,
+                                     const TriangulationOptions& o) {
+  TriangulationOptions plain = o;
+  plain.ransac = false;
+  std::vector<double> errors;
+  for (int j = 0; j < kJoints; ++j) {
+    const auto& used = person.cameras[static_cast<std::size_t>(j)];
+    if (used.size() < 3) continue;
+    // The used cameras' observations of this joint.
+    std::vector<Observation> obs;
+    for (const auto& [v, p] : person.views) {
+      const CameraView& cv = views[static_cast<std::size_t>(v)];
+      if (std::find(used.begin(), used.end(), cv.camera) == used.end()) continue;
+      obs.push_back({cv.camera, cv.people[static_cast<std::size_t>(p)].joints[static_cast<std::size_t>(j)]});
+    }
+    for (std::size_t out = 0; out < obs.size(); ++out) {
+      std::vector<Observation> rest;
+      for (std::size_t k = 0; k < obs.size(); ++k)
+        if (k != out) rest.push_back(obs[k]);
+      const JointResult r = triangulate_joint(cameras, rest, plain);
+      if (r.found) errors.push_back(reprojection_px(cameras[static_cast<std::size_t>(obs[out].camera)], r.point, obs[out].keypoint.pixel));
+    }
+  }
+  return errors;
 }
 
 ReconstructionOptions seed_as_ran() {

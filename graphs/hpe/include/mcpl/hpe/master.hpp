@@ -32,6 +32,7 @@ struct FrameSet {
   double stamp = 0;  // the newest view's
   std::vector<std::string> used, stale, backwards;  // camera names
   multiview::Reconstruction reconstruction;
+  std::vector<multiview::CameraView> views;  // the views used (the people's `views` index them)
   std::vector<int> ids;  // per person
 };
 

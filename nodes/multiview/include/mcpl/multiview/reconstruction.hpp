@@ -26,6 +26,13 @@ struct Reconstruction {
 
 Reconstruction reconstruct(const std::vector<Camera>& cameras, const std::vector<CameraView>& views, const ReconstructionOptions& o = {});
 
+// Leave-one-camera-out reprojection errors (pixels) of a reconstructed person: for every joint
+// that three cameras or more were used for, and each of them, the joint triangulated from the
+// others (linear and weighted, no RANSAC) and projected into the one left out, against what that
+// camera saw. A check of real reconstructions, where no 3D truth exists.
+std::vector<double> leave_one_out_px(const std::vector<Camera>& cameras, const std::vector<CameraView>& views, const Person3d& person,
+                                     const TriangulationOptions& o = {});
+
 // The triangulation as the seed's code ran it (pixels through K only, the linear solution, no
 // RANSAC, the first skeleton per camera) and as it was meant (with its weighted passes).
 ReconstructionOptions seed_as_ran();
