@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # End-to-end checks of mcpl hpe triangulate: a calibration in the seed's format and recorded
 # detections of two people by four cameras (made here by a pinhole projection), the 3D joints
-# found, a stale view and a stamp going back in time counted; and the bad inputs: a camera the calibration lacks, an R that is
-# not a rotation, a detection that is not one, a missing folder.
+# found, a stale view and a stamp going back in time counted; and the bad inputs: a camera the
+# calibration lacks, an R that is not a rotation, a detection that is not one, a missing folder.
 # And hpe detect on a real photograph (opencv-doc's messi5.jpg) as one camera's image.
 # Usage: cli_hpe_test.sh path/to/mcpl source_dir outdir
 source "$(dirname "$0")/../cli_check.sh"
