@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -97,7 +98,7 @@ struct TriangulateCli {
   CalibrationArgs calib;
   std::string detections, out;
   hpe::MasterOptions o;
-  bool quiet = false, leave_one_out = false;
+  bool leave_one_out = false;
 };
 
 double percentile(std::vector<double> v, double q) {
@@ -169,6 +170,12 @@ int run_detect(const DetectCli& c) {
     for (const auto& e : fs::directory_iterator(d))
       if (e.is_regular_file()) images.push_back(e.path());
     std::sort(images.begin(), images.end());
+    std::map<long, fs::path> by_frame;  // two images of one frame would write one file twice
+    for (std::size_t i = 0; i < images.size(); ++i) {
+      const long frame = frame_number(images[i]).value_or(static_cast<long>(i));
+      const auto [it, fresh] = by_frame.emplace(frame, images[i]);
+      if (!fresh) throw std::invalid_argument(images[i].string() + ": frame " + std::to_string(frame) + " again (also " + it->second.string() + ")");
+    }
     for (std::size_t i = 0; i < images.size(); ++i) {
       const cv::Mat img = cv::imread(images[i].string(), cv::IMREAD_COLOR);
       if (img.empty()) throw std::runtime_error(images[i].string() + ": not an image OpenCV reads");
@@ -230,7 +237,6 @@ void add_hpe(CLI::App& app, Command& selected) {
                  "A joint more uncertain than this (mm per pixel of noise) is missing (0: keep every joint two cameras agree on)")
       ->check(CLI::NonNegativeNumber);
   ts->add_flag("--leave-one-out", t->leave_one_out, "Also check every joint seen by 3+ cameras against each camera left out (pixels)");
-  ts->add_flag("--quiet", t->quiet, "No progress lines");
   ts->callback([t, &selected] { selected = [t] { return run_triangulate(*t); }; });
 
   auto d = std::make_shared<DetectCli>();

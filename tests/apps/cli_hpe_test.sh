@@ -75,6 +75,12 @@ mkdir -p "$out/images/c0" "$out/images/c7"
 cp /usr/share/doc/opencv-doc/examples/data/messi5.jpg "$out/images/c0/c0_000012.jpg"
 check detect_unknown_camera 1 "images/c7: camera 'c7' is not in" -- "$mcpl" hpe detect --calibration "$out/calibration.json" --images "$out/images" --out "$out/dets"
 rmdir "$out/images/c7"
+cp /usr/share/doc/opencv-doc/examples/data/messi5.jpg "$out/images/c0/c0-12.jpg"
+check detect_same_frame_twice 1 "c0_000012.jpg: frame 12 again \(also .*c0-12.jpg\)" -- "$mcpl" hpe detect --calibration "$out/calibration.json" --images "$out/images" --out "$out/dets"
+rm "$out/images/c0/c0-12.jpg"
+echo "not an image" > "$out/images/c0/c0_000013.jpg"
+check detect_not_an_image 1 "c0_000013.jpg: not an image OpenCV reads" -- "$mcpl" hpe detect --calibration "$out/calibration.json" --images "$out/images" --out "$out/dets"
+rm "$out/images/c0/c0_000013.jpg"
 check detect 0 "1 images of 1 cameras, [1-9] people" -- "$mcpl" hpe detect --calibration "$out/calibration.json" --images "$out/images" --out "$out/dets" --quiet
 if /usr/bin/python3 -c "
 import json, sys

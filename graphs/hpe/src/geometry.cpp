@@ -33,6 +33,21 @@ std::vector<GeometryRow> evaluate_geometry(const std::vector<multiview::Camera>&
   std::vector<GeometryRow> rows;
   for (int n = o.min_cameras; n <= o.max_cameras; ++n) {
     const std::vector<multiview::Camera> cams = spread(cameras, n);
+    // Of the true joints, those inside two of these cameras' images: the same for every method.
+    int seen = 0, total = 0;
+    for (const auto& people : frames)
+      for (const TruePerson& p : people)
+        for (const auto& x : p.joints) {
+          if (!x) continue;
+          int in = 0;
+          for (const auto& c : cams) {
+            const auto px = c.project(*x);
+            in += px && c.inside(*px);
+          }
+          ++total;
+          seen += in >= 2;
+        }
+    const double seen_by_two = total ? static_cast<double>(seen) / total : 0;
     for (const auto& [name, method] : methods) {
       GeometryRow row;
       row.method = name;
@@ -52,20 +67,7 @@ std::vector<GeometryRow> evaluate_geometry(const std::vector<multiview::Camera>&
           all.push_back(score(frames[f], rec.people, &rec.confidence));
         }
       row.scores = combine(all);
-      int seen = 0, total = 0;
-      for (const auto& people : frames)
-        for (const TruePerson& p : people)
-          for (const auto& x : p.joints) {
-            if (!x) continue;
-            int in = 0;
-            for (const auto& c : cams) {
-              const auto px = c.project(*x);
-              in += px && c.inside(*px);
-            }
-            ++total;
-            seen += in >= 2;
-          }
-      row.seen_by_two = total ? static_cast<double>(seen) / total : 0;
+      row.seen_by_two = seen_by_two;
       row.ms_per_frame = ms / static_cast<double>(all.size());
       rows.push_back(std::move(row));
     }
