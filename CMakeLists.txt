@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(mcpl VERSION 0.1.0 LANGUAGES CXX
+project(mcpl VERSION 0.1.0 LANGUAGES C CXX
         DESCRIPTION "Monte-Carlo Perception Library: a KPN dataflow runtime for robot perception")
 
 set(CMAKE_CXX_STANDARD 20)
@@ -47,6 +47,7 @@ if(NOT MCPL_RUNTIME_ONLY)
   find_package(meshoptimizer REQUIRED)
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d flann calib3d videoio dnn)
   find_package(yaml-cpp REQUIRED)
+  find_package(CycloneDDS REQUIRED)  # the camera nodes and the master talk over it (docs/hpe.md)
   add_subdirectory(hw)
   add_subdirectory(nodes)
   add_subdirectory(data)

@@ -16,6 +16,7 @@ add_executable(mcpl
   mcpl/cmd_gaze_tune.cpp
   mcpl/cmd_gaze_partition.cpp
   mcpl/cmd_hpe.cpp
+  mcpl/cmd_hpe_nodes.cpp
   mcpl/gaze_args.cpp
   mcpl/design_args.cpp
   mcpl/output.cpp)

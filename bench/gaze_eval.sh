@@ -39,7 +39,8 @@ for s in seeds:
                  "ours_median_px": g["kde_with_rejection"]["median_px"], "ours_p95_px": g["kde_with_rejection"]["p95_px"],
                  "paper_median_px": g["kde_paper"]["median_px"], "paper_p95_px": g["kde_paper"]["p95_px"],
                  "last_median_px": g["last_fixation"]["median_px"], "last_p95_px": g["last_fixation"]["p95_px"],
-                 "accuracy": r.get("accuracy"), "mean_iou": r.get("mean_iou"), "iou50": r.get("iou_at_least_0.5")})
+                 "accuracy": r.get("accuracy"), "mean_iou": r.get("mean_iou"), "iou50": r.get("iou_at_least_0.5"),
+                 "best_proposal_iou": r.get("best_proposal_iou")})
 mean = {k: sum(x[k] for x in rows) / len(rows) for k in rows[0] if k not in ("seed",) and rows[0][k] is not None}
 print(json.dumps({"seeds": rows, "mean": mean}, indent=2))
 PY

@@ -12,6 +12,7 @@ MCPL_PACKAGES=(
   libsystemc-dev
   opencv-doc
   python3-onnx python3-numpy
+  cyclonedds-dev cyclonedds-tools
 )
 
 mcpl_missing_packages() {

@@ -4,6 +4,7 @@
 //   mcpl gaze run --video V --gaze G --out F.jsonl: the pipeline on a recording.
 //   mcpl gaze eval --video V --gaze G --truth T: its errors against the truth.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -54,6 +55,8 @@ struct TrainCli {
   std::vector<int> channels = {128};
   std::string backbone;
   int input_side = dnn::BackboneOptions{}.input_side;
+  double input_scale = dnn::BackboneOptions{}.scale;
+  std::vector<double> input_mean = {0, 0, 0};
   gaze::SampleOptions train, test;
   dnn::TrainOptions t;
   bool quiet = false;
@@ -69,6 +72,10 @@ int run_train(TrainCli c) {
   const std::filesystem::path backbone_file = c.backbone.empty() ? dnn::default_backbone() : std::filesystem::path(c.backbone);
   dnn::BackboneOptions bo;
   bo.input_side = c.input_side;
+  if (!(c.input_scale > 0) || !std::isfinite(c.input_scale)) throw std::invalid_argument("gaze train: --input-scale must be a positive number");
+  if (c.input_mean.size() != 3) throw std::invalid_argument("gaze train: --input-mean takes three values, R,G,B");
+  bo.scale = c.input_scale;
+  for (int k = 0; k < 3; ++k) bo.mean[k] = c.input_mean[static_cast<std::size_t>(k)];
   dnn::Backbone net(backbone_file, bo);  // throws naming the file when it does not load or does not give a map
   make_out_dir(c.out);
   const auto t0 = std::chrono::steady_clock::now();
@@ -83,7 +90,9 @@ int run_train(TrainCli c) {
   if (!c.quiet) std::fprintf(stderr, "mcpl: gaze train: %zu training and %zu test samples in %.0f s\n", train.size(), test.size(), sampling_s);
   std::ostringstream command;
   command << "mcpl gaze train --seed " << c.train.seed << " --sequences " << c.train.sequences << " --test-seed " << c.test.seed << " --test-sequences "
-          << c.test.sequences << " --frames " << c.train.frames << " --epochs " << c.t.epochs << " --hidden " << c.t.hidden << " --gamma " << c.t.gamma;
+          << c.test.sequences << " --frames " << c.train.frames << " --epochs " << c.t.epochs << " --hidden " << c.t.hidden << " --gamma " << c.t.gamma << " --box-weight " << c.t.box_weight
+          << " --input-side " << c.input_side << " --input-scale " << c.input_scale;
+  if (c.input_mean != std::vector<double>{0, 0, 0}) command << " --input-mean " << c.input_mean[0] << "," << c.input_mean[1] << "," << c.input_mean[2];
   nlohmann::json report = {{"backbone", backbone_file.filename().string()}, {"backbone_channels", net.channels()}, {"map_side", net.map_side()},
                            {"train_samples", train.size()}, {"test_samples", test.size()}, {"command", command.str()}, {"channels", nlohmann::json::array()}};
   viz::ScatterPlot plot;
@@ -93,7 +102,7 @@ int run_train(TrainCli c) {
   plot.groups = {"training set", "test set"};
   plot.log_x = true;
   plot.join_marked = false;
-  std::printf("%-6s %10s %10s %10s %18s %8s\n", "CH", "train loss", "train acc", "test loss", "test acc (per class)", "seconds");
+  std::printf("%-6s %10s %10s %10s %18s %13s %8s\n", "CH", "train loss", "train acc", "test loss", "test acc (per class)", "test box IoU", "seconds");
   for (int ch : c.channels) {
     dnn::TrainOptions t = c.t;
     t.channels = ch;
@@ -105,19 +114,23 @@ int run_train(TrainCli c) {
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
     w.backbone = backbone_file.filename().string();
     w.input_side = net.options().input_side;
+    w.input_scale = net.options().scale;
+    for (int k = 0; k < 3; ++k) w.input_mean[k] = net.options().mean[k];
     const dnn::Evaluation tr = dnn::evaluate_head(w, train), te = dnn::evaluate_head(w, test);
     std::ostringstream how;
     how << command.str() << " --channels " << ch << "; " << train.size() << " training samples, test accuracy " << te.accuracy;
     w.trained = how.str();
     dnn::save_head(std::filesystem::path(c.out) / weights_name(ch), w);
-    std::printf("%-6d %10.3f %10.3f %10.3f %11.3f +/- %.3f %8.1f\n", ch, tr.loss, tr.accuracy, te.loss, te.accuracy, te.accuracy_std, secs);
+    std::printf("%-6d %10.3f %10.3f %10.3f %11.3f +/- %.3f %6.3f/%.3f %8.1f\n", ch, tr.loss, tr.accuracy, te.loss, te.accuracy, te.accuracy_std, te.box_iou,
+                te.best_box_iou, secs);
     std::fflush(stdout);
     nlohmann::json per = nlohmann::json::object();
     for (std::size_t k = 0; k < te.per_class.size(); ++k)
       per[k < w.classes.size() ? w.classes[k] : std::string(gaze::rejection_name())] = te.per_class[k];
     report["channels"].push_back({{"channels", ch}, {"weights", weights_name(ch)}, {"train_loss", tr.loss}, {"train_accuracy", tr.accuracy},
                                   {"test_loss", te.loss}, {"test_accuracy", te.accuracy}, {"test_accuracy_std", te.accuracy_std},
-                                  {"test_sample_accuracy", te.sample_accuracy}, {"test_per_class", per}, {"train_seconds", secs}});
+                                  {"test_sample_accuracy", te.sample_accuracy}, {"test_box_iou", te.box_iou},
+                                  {"test_best_box_iou", te.best_box_iou}, {"test_per_class", per}, {"train_seconds", secs}});
     plot.points.push_back({static_cast<double>(ch), tr.accuracy, 0, false, ""});
     plot.points.push_back({static_cast<double>(ch), te.accuracy, 1, false, std::to_string(ch)});
   }
@@ -192,7 +205,7 @@ int run_eval(const EvalCli& c) {
   nlohmann::json rec = nullptr;
   if (rs.ran) {
     rec = {{"frames", rs.frames},     {"accuracy", rs.accuracy}, {"correct", rs.correct},   {"rejected", rs.rejected},
-           {"no_estimate", rs.no_estimate}, {"mean_iou", rs.mean_iou}, {"iou_at_least_0.5", rs.iou50}, {"channels", o.weights.filename().string()}};
+           {"no_estimate", rs.no_estimate}, {"mean_iou", rs.mean_iou}, {"iou_at_least_0.5", rs.iou50}, {"best_proposal_iou", rs.best_iou}, {"channels", o.weights.filename().string()}};
     std::vector<std::string> names = rs.classes;
     names.push_back(gaze::rejection_name());
     nlohmann::json conf = nlohmann::json::object();
@@ -227,8 +240,8 @@ int run_eval(const EvalCli& c) {
   line("the last fixation", e.last_fixation);
   if (rs.ran)
     std::printf("recognition over %zu frames: accuracy %.3f (%zu right, %zu rejected, %zu without an estimate); chosen box: mean IoU %.3f, "
-                "IoU >= 0.5 in %.1f%%\n",
-                rs.frames, rs.accuracy, rs.correct, rs.rejected, rs.no_estimate, rs.mean_iou, 100 * rs.iou50);
+                "IoU >= 0.5 in %.1f%% (the best of the 9 proposals: mean IoU %.3f)\n",
+                rs.frames, rs.accuracy, rs.correct, rs.rejected, rs.no_estimate, rs.mean_iou, 100 * rs.iou50, rs.best_iou);
   return kOk;
 }
 
@@ -266,6 +279,8 @@ void add_gaze(CLI::App& app, Command& selected) {
   t->add_option("--channels", tc->channels, "The reduction layer's channel counts, comma separated")->delimiter(',');
   t->add_option("--backbone", tc->backbone, "The backbone CNN as ONNX (default: the converted MobileNetV3)");
   t->add_option("--input-side", tc->input_side, "The side the crop is resized to for the backbone (224: the converted MobileNetV3's)")->check(CLI::Range(32, 2048));
+  t->add_option("--input-scale", tc->input_scale, "The backbone's input = (pixel - mean) x scale, RGB (1: MobileNetV3's 0 to 255; 1/255 for [0, 1])");
+  t->add_option("--input-mean", tc->input_mean, "The backbone's per-channel mean R,G,B, in pixel values (0,0,0)")->delimiter(',')->expected(3);
   t->add_option("--seed", tc->train.seed, "The first training sequence's seed");
   t->add_option("--sequences", tc->train.sequences, "Training sequences")->check(CLI::PositiveNumber);
   t->add_option("--test-seed", tc->test.seed, "The first test sequence's seed (keep the two ranges apart)");
@@ -274,6 +289,9 @@ void add_gaze(CLI::App& app, Command& selected) {
   t->add_option("--epochs", tc->t.epochs, "Epochs (the paper's 30)")->check(CLI::PositiveNumber);
   t->add_option("--hidden", tc->t.hidden, "The ROI heads' hidden units")->check(CLI::PositiveNumber);
   t->add_option("--gamma", tc->t.gamma, "Eq. 3's gamma")->check(CLI::PositiveNumber);
+  t->add_option("--box-weight", tc->t.box_weight,
+                "Weight of the loss that makes the best-scored box the one overlapping the object most (0: the frame's label only)")
+      ->check(CLI::NonNegativeNumber);
   t->add_option("--media", tc->train.media, "The photographs (default: Debian's opencv-doc examples)");
   t->add_flag("--quiet", tc->quiet, "No progress lines");
   t->callback([tc, &selected] {

@@ -18,20 +18,13 @@
 #include "mcpl/hpe/geometry.hpp"
 #include "mcpl/hpe/master.hpp"
 #include "mcpl/multiview/calibration.hpp"
+#include "mcpl/hpe_args.hpp"
 #include "mcpl/output.hpp"
+#include "mcpl/vision/frame_reader.hpp"
 
 namespace mcpl::cli {
 
-namespace {
-
-namespace fs = std::filesystem;
-
-struct CalibrationArgs {
-  std::string file, type = "hd";
-  double mm_per_unit = 0;
-  std::string cameras;  // comma separated names; empty: all
-
-  std::vector<multiview::Camera> read() const {
+std::vector<multiview::Camera> CalibrationArgs::read() const {
     multiview::CalibrationOptions o;
     o.type = type;
     o.mm_per_unit = mm_per_unit;
@@ -47,17 +40,21 @@ struct CalibrationArgs {
         chosen.push_back(*c);
       }
     return chosen;
-  }
-};
+}
 
-void add_calibration_args(CLI::App* a, CalibrationArgs& c) {
+void add_calibration_args(CLI::App* a, CalibrationArgs& c, bool required) {
   a->add_option("--calibration", c.file, "Calibration JSON: CMU Panoptic ({\"cameras\": [...]}) or the seed's ({name: {intrinsic, extrinsic, distortion}})")
-      ->required();
+      ->required(required);
   a->add_option("--camera-type", c.type, "Panoptic cameras of this type only (hd, vga, kinect; '' for all)")->capture_default_str();
   a->add_option("--mm-per-unit", c.mm_per_unit, "Millimetres per unit of the file's translations (default: 10 for Panoptic, 1000 for the seed's)")
       ->check(CLI::PositiveNumber);
   a->add_option("--cameras", c.cameras, "Use these cameras only, comma separated (default: all of the type)");
 }
+
+
+namespace {
+
+namespace fs = std::filesystem;
 
 struct GeometryCli {
   CalibrationArgs calib;
@@ -142,14 +139,7 @@ struct DetectCli {
   bool quiet = false;
 };
 
-// The frame number of an image: the digits after the last '_' or '-' of its name, else none.
-std::optional<long> frame_number(const fs::path& p) {
-  const std::string stem = p.stem().string();
-  const auto cut = stem.find_last_of("_-");
-  const std::string digits = cut == std::string::npos ? stem : stem.substr(cut + 1);
-  if (digits.empty() || !std::all_of(digits.begin(), digits.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) return std::nullopt;
-  return std::stol(digits);
-}
+using vision::frame_number;
 
 int run_detect(const DetectCli& c) {
   const std::vector<multiview::Camera> cams = c.calib.read();
@@ -251,6 +241,8 @@ void add_hpe(CLI::App& app, Command& selected) {
   ds->add_option("--fps", d->fps, "The stamp of frame N is N / fps seconds")->check(CLI::PositiveNumber)->capture_default_str();
   ds->add_flag("--quiet", d->quiet, "No progress lines");
   ds->callback([d, &selected] { selected = [d] { return run_detect(*d); }; });
+
+  add_hpe_nodes(h, selected);
 }
 
 }  // namespace mcpl::cli

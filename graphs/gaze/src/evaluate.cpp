@@ -87,7 +87,7 @@ GazeEvaluation evaluate_gaze(const PipelineOptions& o, const fs::path& truth_fil
   rs.classes = a.classes;
   const std::size_t k = a.classes.size() + 1;
   rs.confusion.assign(k * k, 0);
-  double iou_sum = 0;
+  double iou_sum = 0, best_sum = 0;
   std::size_t boxed = 0, iou_good = 0;
   std::vector<double> ea, eb, el;
   std::size_t na = 0, nb = 0, nl = 0;
@@ -118,11 +118,18 @@ GazeEvaluation evaluate_gaze(const PipelineOptions& o, const fs::path& truth_fil
           ++rs.rejected;
         } else {
           // IoU of the chosen box (half-open pixels) with the truth's box.
-          const double ix = std::max(0.0, std::min<double>(r.box.x1, t->second.x1) - std::max<double>(r.box.x0, t->second.x0));
-          const double iy = std::max(0.0, std::min<double>(r.box.y1, t->second.y1) - std::max<double>(r.box.y0, t->second.y0));
-          const double inter = ix * iy;
-          const double uni = (r.box.x1 - r.box.x0) * (r.box.y1 - r.box.y0) + (t->second.x1 - t->second.x0) * (t->second.y1 - t->second.y0) - inter;
-          const double iou = uni > 0 ? inter / uni : 0;
+          const auto iou_of = [&t](const vision::PixelBox& b) {
+            const double ix = std::max(0.0, std::min<double>(b.x1, t->second.x1) - std::max<double>(b.x0, t->second.x0));
+            const double iy = std::max(0.0, std::min<double>(b.y1, t->second.y1) - std::max<double>(b.y0, t->second.y0));
+            const double inter = ix * iy;
+            const double uni = static_cast<double>(b.x1 - b.x0) * (b.y1 - b.y0) + (t->second.x1 - t->second.x0) * (t->second.y1 - t->second.y0) - inter;
+            return uni > 0 ? inter / uni : 0.0;
+          };
+          const double iou = iou_of(r.box);
+          double best = 0;
+          for (const vision::PixelBox& p : r.boxes)
+            best = std::max(best, iou_of({p.x0 + r.crop.x0, p.y0 + r.crop.y0, p.x1 + r.crop.x0, p.y1 + r.crop.y0}));
+          best_sum += best;
           iou_sum += iou;
           iou_good += iou >= 0.5 ? 1 : 0;
           ++boxed;
@@ -136,6 +143,7 @@ GazeEvaluation evaluate_gaze(const PipelineOptions& o, const fs::path& truth_fil
   if (boxed > 0) {
     rs.mean_iou = iou_sum / static_cast<double>(boxed);
     rs.iou50 = static_cast<double>(iou_good) / static_cast<double>(boxed);
+    rs.best_iou = best_sum / static_cast<double>(boxed);
   }
   ev.ours = summarise(ea, na);
   ev.paper = summarise(eb, nb);

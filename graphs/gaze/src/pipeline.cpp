@@ -15,6 +15,7 @@
 #include <opencv2/videoio/registry.hpp>
 
 #include "mcpl/dnn/recognition_head.hpp"
+#include "mcpl/vision/frame_reader.hpp"
 #include "mcpl/vision/gaze_clusters.hpp"
 #include "mcpl/vision/kde.hpp"
 
@@ -29,54 +30,7 @@ double ms_between(Clock::time_point a, Clock::time_point b) { return std::chrono
 
 constexpr int kMaxPoints = hls_region::kMaxPoints;  // the newest aligned points the kernel takes
 
-// Frames from a folder of images (by name) or from anything cv::VideoCapture opens.
-class FrameReader {
- public:
-  explicit FrameReader(const fs::path& p) : path_(p) {
-    if (fs::is_directory(p)) {
-      for (const auto& e : fs::directory_iterator(p)) {
-        std::string ext = e.path().extension().string();
-        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-        if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" || ext == ".tiff") files_.push_back(e.path());
-      }
-      std::sort(files_.begin(), files_.end());
-      if (files_.empty()) throw std::runtime_error(p.string() + ": a folder with no images (png, jpg, bmp, tif)");
-    } else if (p.string().rfind("/dev/video", 0) == 0) {
-      // A V4L2 camera: it gives frames at its own rate until the run stops (--frames).
-      if (!fs::exists(p)) throw std::runtime_error(p.string() + ": no such camera (no V4L2 device at that path)");
-      cap_ = std::make_unique<cv::VideoCapture>(p.string(), cv::CAP_V4L2);
-      if (!cap_->isOpened()) throw std::runtime_error(p.string() + ": the V4L2 camera cannot be opened (in use, or no permission?)");
-      cap_->set(cv::CAP_PROP_FRAME_WIDTH, 1280);
-      cap_->set(cv::CAP_PROP_FRAME_HEIGHT, 720);
-    } else {
-      if (!fs::exists(p)) throw std::runtime_error(p.string() + ": no such video file or image folder");
-      // FFmpeg reads video files; letting OpenCV try every backend in turn would also start
-      // GStreamer and the camera back-ends, which probe USB devices and leak doing it.
-      const int api = cv::videoio_registry::hasBackend(cv::CAP_FFMPEG) ? cv::CAP_FFMPEG : cv::CAP_ANY;
-      cap_ = std::make_unique<cv::VideoCapture>(p.string(), api);
-      if (!cap_->isOpened()) throw std::runtime_error(p.string() + ": cannot be opened as a video");
-    }
-  }
-  // The next frame, or an empty Mat at the end. Throws naming the file of an unreadable image.
-  cv::Mat next() {
-    cv::Mat m;
-    if (cap_) {
-      cap_->read(m);
-      return m;
-    }
-    if (i_ >= files_.size()) return m;
-    const fs::path& f = files_[i_++];
-    m = cv::imread(f.string(), cv::IMREAD_COLOR);
-    if (m.empty()) throw std::runtime_error(f.string() + ": not a readable image");
-    return m;
-  }
-
- private:
-  fs::path path_;
-  std::vector<fs::path> files_;
-  std::size_t i_ = 0;
-  std::unique_ptr<cv::VideoCapture> cap_;
-};
+using vision::FrameReader;
 
 struct FrameToken {
   long frame = 0;
@@ -419,6 +373,8 @@ Graph build_gaze_graph(const PipelineOptions& o, PipelineResult& out) {
   if (!o.weights.empty()) {
     auto w = std::make_shared<dnn::HeadWeights>(dnn::load_head(o.weights));
     backbone_options.input_side = w->input_side;
+    backbone_options.scale = w->input_scale;
+    for (int k = 0; k < 3; ++k) backbone_options.mean[k] = w->input_mean[k];
     const dnn::Backbone probe(o.backbone, backbone_options);
     if (probe.channels() != w->in_channels)
       throw dnn::BackboneError(o.backbone.string() + ": gives " + std::to_string(probe.channels()) + " channels; the weights " + o.weights.string() +

@@ -12,8 +12,16 @@ namespace mcpl::gaze {
 
 namespace {
 
-// The sample of a crop around (gx, gy): the 9 proposals pooled on the backbone's map.
-dnn::TrainingSample sample_at(dnn::Backbone& net, const cv::Mat& frame, int gx, int gy, int label, int bins, int sampling) {
+// The IoU of a proposal (crop coordinates, half-open pixels) with a box in the frame's.
+float iou_with(const vision::PixelBox& b, const vision::PixelBox& crop, const cv::Rect2d& object) {
+  const cv::Rect2d r(b.x0 + crop.x0, b.y0 + crop.y0, b.x1 - b.x0, b.y1 - b.y0);
+  const double inter = (r & object).area(), uni = r.area() + object.area() - inter;
+  return uni > 0 ? static_cast<float>(inter / uni) : 0.0f;
+}
+
+// The sample of a crop around (gx, gy): the 9 proposals pooled on the backbone's map, and their
+// IoUs with the object's box when the point is on an object.
+dnn::TrainingSample sample_at(dnn::Backbone& net, const cv::Mat& frame, int gx, int gy, int label, const cv::Rect2d* object, int bins, int sampling) {
   const vision::PixelBox crop = vision::crop_around(gx, gy, frame.cols, frame.rows);
   vision::PixelBox boxes[vision::kProposals];
   vision::proposals_around(gx, gy, crop, boxes);
@@ -29,6 +37,7 @@ dnn::TrainingSample sample_at(dnn::Backbone& net, const cv::Mat& frame, int gx, 
     const dnn::Box box{static_cast<float>(boxes[b].x0) * sx, static_cast<float>(boxes[b].y0) * sy, static_cast<float>(boxes[b].x1) * sx,
                        static_cast<float>(boxes[b].y1) * sy};
     dnn::roi_align(map, box, bins, sampling, scale, s.pooled.row(b).data());
+    if (object) s.iou.push_back(iou_with(boxes[b], crop, *object));
   }
   return s;
 }
@@ -59,7 +68,8 @@ std::vector<dnn::TrainingSample> collect_samples(dnn::Backbone& net, const Sampl
         const double x = ob.box.x + ob.box.width * (0.25 + 0.5 * u(rng)) + jitter(rng);
         const double y = ob.box.y + ob.box.height * (0.25 + 0.5 * u(rng)) + jitter(rng);
         if (!frame_rect.contains(cv::Point2d(x, y))) continue;
-        out.push_back(sample_at(net, f.image, static_cast<int>(x), static_cast<int>(y), ob.cls, bins, sampling));
+        const cv::Rect2d visible = ob.box & frame_rect;
+        out.push_back(sample_at(net, f.image, static_cast<int>(x), static_cast<int>(y), ob.cls, &visible, bins, sampling));
       }
       // One point on no object, when one can be found.
       for (int attempt = 0; attempt < 30; ++attempt) {
@@ -70,7 +80,7 @@ std::vector<dnn::TrainingSample> collect_samples(dnn::Backbone& net, const Sampl
           clear = clear && !cv::Rect2d(ob.box.x - m, ob.box.y - m, ob.box.width + 2 * m, ob.box.height + 2 * m).contains(p);
         }
         if (!clear) continue;
-        out.push_back(sample_at(net, f.image, static_cast<int>(p.x), static_cast<int>(p.y), classes, bins, sampling));
+        out.push_back(sample_at(net, f.image, static_cast<int>(p.x), static_cast<int>(p.y), classes, nullptr, bins, sampling));
         break;
       }
     }

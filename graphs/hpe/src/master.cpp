@@ -15,6 +15,16 @@ Master::Master(std::vector<multiview::Camera> cameras, MasterOptions o) : camera
   if (!(o_.smoothing >= 0 && o_.smoothing < 1)) throw std::invalid_argument("hpe master: the smoothing must lie in [0, 1)");
 }
 
+int Master::add_camera(const multiview::Camera& c) {
+  for (std::size_t i = 0; i < cameras_.size(); ++i)
+    if (cameras_[i].name == c.name) {
+      cameras_[i] = c;  // a camera that starts again may bring a new calibration
+      return static_cast<int>(i);
+    }
+  cameras_.push_back(c);
+  return static_cast<int>(cameras_.size()) - 1;
+}
+
 namespace {
 
 double mean_distance(const multiview::Person3d& a, const multiview::Person3d& b) {

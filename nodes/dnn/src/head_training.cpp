@@ -53,21 +53,25 @@ void forward(const HeadWeights& w, const std::vector<const TrainingSample*>& bat
   f.y.rowwise() += w.fc2_b.transpose();
 }
 
-// Per sample: the MIL softmax's probabilities and, into dy, the loss's gradient on y(b, c).
-double mil_loss(const RowMatrix& y, Eigen::Index first, Eigen::Index boxes, int label, float gamma, RowMatrix* dy, double scale, int* predicted) {
+// Per sample: the MIL softmax's probabilities and, into dy, the loss's gradient on y(b, c). With
+// the sample's IoUs and box_weight > 0, the box term: - log softmax_b(gamma y(b, label)) at the
+// proposal that overlaps the object most.
+double mil_loss(const RowMatrix& y, Eigen::Index first, Eigen::Index boxes, const TrainingSample& s, float gamma, float box_weight, RowMatrix* dy,
+                double scale, int* predicted) {
+  const int label = s.label;
   const Eigen::Index classes = y.cols();
   Eigen::VectorXd frame(classes);
-  RowMatrix attn(boxes, classes);  // d frame_c / d y(b, c): the softmax over boxes of gamma y
+  Eigen::MatrixXd attn(boxes, classes);  // d frame_c / d y(b, c): the softmax over boxes of gamma y
   for (Eigen::Index c = 0; c < classes; ++c) {
     const float m = y.block(first, c, boxes, 1).maxCoeff();
-    double s = 0;
+    double sum = 0;
     for (Eigen::Index b = 0; b < boxes; ++b) {
       const double e = std::exp(static_cast<double>(gamma) * (y(first + b, c) - m));
-      attn(b, c) = static_cast<float>(e);
-      s += e;
+      attn(b, c) = e;
+      sum += e;
     }
-    attn.col(c) /= static_cast<float>(s);
-    frame[c] = m + std::log(s) / gamma;
+    attn.col(c) /= sum;
+    frame[c] = m + std::log(sum) / gamma;
   }
   const double top = frame.maxCoeff();
   Eigen::VectorXd p = (frame.array() - top).exp();
@@ -75,13 +79,24 @@ double mil_loss(const RowMatrix& y, Eigen::Index first, Eigen::Index boxes, int 
   Eigen::Index arg = 0;
   p.maxCoeff(&arg);
   *predicted = static_cast<int>(arg);
+  double loss = -std::log(std::max(p[label], 1e-12));
+  const bool boxed = box_weight > 0 && label < classes - 1 && static_cast<Eigen::Index>(s.iou.size()) == boxes;
+  Eigen::Index best = 0;
+  if (boxed) {
+    for (Eigen::Index b = 1; b < boxes; ++b)
+      if (s.iou[static_cast<std::size_t>(b)] > s.iou[static_cast<std::size_t>(best)]) best = b;
+    loss -= box_weight * std::log(std::max(attn(best, label), 1e-12));
+  }
   if (dy) {
     for (Eigen::Index c = 0; c < classes; ++c) {
       const double g = (p[c] - (c == label ? 1.0 : 0.0)) * scale;
       for (Eigen::Index b = 0; b < boxes; ++b) (*dy)(first + b, c) = static_cast<float>(attn(b, c) * g);
     }
+    if (boxed)  // d(-log attn(best)) / d y(b, label) = gamma (attn(b) - [b = best])
+      for (Eigen::Index b = 0; b < boxes; ++b)
+        (*dy)(first + b, label) += static_cast<float>(box_weight * gamma * (attn(b, label) - (b == best ? 1.0 : 0.0)) * scale);
   }
-  return -std::log(std::max(p[label], 1e-12));
+  return loss;
 }
 
 // The gradient of the batch's loss (dy: on the scores) on every weight, into g.
@@ -107,6 +122,7 @@ void check_samples(const std::vector<TrainingSample>& samples, int in_channels, 
     if (s.pooled.rows() != boxes || s.pooled.cols() != static_cast<Eigen::Index>(bins) * bins * in_channels)
       throw std::invalid_argument("training: the samples' pooled features differ in size");
     if (s.label < 0 || s.label >= outputs) throw std::invalid_argument("training: a label outside the classes");
+    if (!s.iou.empty() && static_cast<Eigen::Index>(s.iou.size()) != boxes) throw std::invalid_argument("training: a sample's IoUs are not one per box");
   }
 }
 
@@ -116,6 +132,7 @@ HeadWeights train_head(const std::vector<TrainingSample>& samples, int in_channe
                        const std::function<void(const EpochStats&)>& on_epoch) {
   if (o.channels < 1 || o.hidden < 1 || o.epochs < 1 || o.batch < 1) throw std::invalid_argument("training: channels, hidden, epochs and batch must be positive");
   if (o.bins < 1 || o.sampling < 1 || !(o.gamma > 0)) throw std::invalid_argument("training: bins, sampling and gamma must be positive");
+  if (!(o.box_weight >= 0)) throw std::invalid_argument("training: the box term's weight must be >= 0");
   HeadWeights w = HeadWeights::random(in_channels, o.channels, o.hidden, o.bins, classes, static_cast<unsigned>(o.seed));
   w.sampling = o.sampling;
   w.gamma = o.gamma;
@@ -140,8 +157,9 @@ HeadWeights train_head(const std::vector<TrainingSample>& samples, int in_channe
       RowMatrix dy(n * boxes, w.outputs());
       for (Eigen::Index s = 0; s < n; ++s) {
         int predicted = 0;
-        const int label = batch[static_cast<std::size_t>(s)]->label;
-        loss += mil_loss(f.y, s * boxes, boxes, label, w.gamma, &dy, 1.0 / static_cast<double>(n), &predicted);
+        const TrainingSample& sample = *batch[static_cast<std::size_t>(s)];
+        const int label = sample.label;
+        loss += mil_loss(f.y, s * boxes, boxes, sample, w.gamma, o.box_weight, &dy, 1.0 / static_cast<double>(n), &predicted);
         ++seen[static_cast<std::size_t>(label)];
         right[static_cast<std::size_t>(label)] += predicted == label ? 1 : 0;
       }
@@ -171,7 +189,7 @@ HeadWeights train_head(const std::vector<TrainingSample>& samples, int in_channe
   return w;
 }
 
-double loss_and_gradient(const HeadWeights& w, const std::vector<TrainingSample>& samples, HeadWeights* gradient) {
+double loss_and_gradient(const HeadWeights& w, const std::vector<TrainingSample>& samples, float box_weight, HeadWeights* gradient) {
   check_samples(samples, w.in_channels, w.outputs(), w.bins);
   std::vector<const TrainingSample*> batch;
   for (const TrainingSample& s : samples) batch.push_back(&s);
@@ -183,7 +201,7 @@ double loss_and_gradient(const HeadWeights& w, const std::vector<TrainingSample>
   double loss = 0;
   for (Eigen::Index s = 0; s < n; ++s) {
     int predicted = 0;
-    loss += mil_loss(f.y, s * boxes, boxes, batch[static_cast<std::size_t>(s)]->label, w.gamma, &dy, 1.0 / static_cast<double>(n), &predicted);
+    loss += mil_loss(f.y, s * boxes, boxes, *batch[static_cast<std::size_t>(s)], w.gamma, box_weight, &dy, 1.0 / static_cast<double>(n), &predicted);
   }
   if (gradient) backward(w, f, dy, n * boxes, *gradient);
   return loss / static_cast<double>(n);
@@ -193,16 +211,27 @@ Evaluation evaluate_head(const HeadWeights& w, const std::vector<TrainingSample>
   check_samples(samples, w.in_channels, w.outputs(), w.bins);
   Evaluation e;
   std::vector<int> right(static_cast<std::size_t>(w.outputs()), 0), seen(static_cast<std::size_t>(w.outputs()), 0);
-  int total_right = 0;
+  int total_right = 0, boxed = 0;
   for (const TrainingSample& s : samples) {
     const RowMatrix y = roi_heads_pooled(w, s.pooled);
     int predicted = 0;
-    e.loss += mil_loss(y, 0, y.rows(), s.label, w.gamma, nullptr, 1.0, &predicted);
+    e.loss += mil_loss(y, 0, y.rows(), s, w.gamma, 0.0f, nullptr, 1.0, &predicted);  // the frame's loss, comparable across box weights
+    if (s.label < w.rejection() && static_cast<Eigen::Index>(s.iou.size()) == y.rows()) {
+      Eigen::Index chosen = 0;
+      y.col(s.label).maxCoeff(&chosen);
+      e.box_iou += s.iou[static_cast<std::size_t>(chosen)];
+      e.best_box_iou += *std::max_element(s.iou.begin(), s.iou.end());
+      ++boxed;
+    }
     ++seen[static_cast<std::size_t>(s.label)];
     right[static_cast<std::size_t>(s.label)] += predicted == s.label ? 1 : 0;
     total_right += predicted == s.label ? 1 : 0;
   }
   e.loss /= static_cast<double>(samples.size());
+  if (boxed > 0) {
+    e.box_iou /= boxed;
+    e.best_box_iou /= boxed;
+  }
   e.sample_accuracy = static_cast<double>(total_right) / static_cast<double>(samples.size());
   std::vector<double> present;
   e.per_class.assign(seen.size(), 0.0);

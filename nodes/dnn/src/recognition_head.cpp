@@ -64,7 +64,8 @@ void save_head(const fs::path& file, const HeadWeights& w) {
     if (!f) throw HeadFileError(file.string() + ": cannot be written");
     nlohmann::json h = {{"in_channels", w.in_channels}, {"channels", w.channels}, {"bins", w.bins}, {"sampling", w.sampling},
                         {"hidden", w.hidden}, {"gamma", w.gamma}, {"classes", w.classes}, {"backbone", w.backbone},
-                        {"input_side", w.input_side}, {"trained", w.trained}};
+                        {"input_side", w.input_side}, {"input_scale", w.input_scale},
+                        {"input_mean", {w.input_mean[0], w.input_mean[1], w.input_mean[2]}}, {"trained", w.trained}};
     f << kMagic << "\n" << h.dump() << "\n";
     write_floats(f, w.reduce_w);
     write_floats(f, w.reduce_b);
@@ -96,13 +97,19 @@ HeadWeights load_head(const fs::path& file) {
     w.classes = h.at("classes").get<std::vector<std::string>>();
     w.backbone = h.value("backbone", "");
     w.input_side = h.value("input_side", 224);
+    // The first files were trained before the scale was recorded, on inputs in [0, 1].
+    w.input_scale = h.value("input_scale", 1.0 / 255);
+    const std::vector<double> mean = h.value("input_mean", std::vector<double>{0, 0, 0});
+    if (mean.size() != 3) throw HeadFileError(file.string() + ": its header's input_mean must hold 3 values (R, G, B)");
+    for (int k = 0; k < 3; ++k) w.input_mean[k] = mean[static_cast<std::size_t>(k)];
     w.trained = h.value("trained", "");
   } catch (const nlohmann::json::exception& e) {
     throw HeadFileError(file.string() + ": its header is not valid: " + e.what());
   }
   const auto in = [](int v, int lo, int hi) { return v >= lo && v <= hi; };
   if (!in(w.in_channels, 1, 8192) || !in(w.channels, 1, 8192) || !in(w.bins, 1, 16) || !in(w.sampling, 1, 8) || !in(w.hidden, 1, 8192) ||
-      w.classes.empty() || w.classes.size() > 1000 || !(w.gamma > 0) || !in(w.input_side, 32, 2048))
+      w.classes.empty() || w.classes.size() > 1000 || !(w.gamma > 0) || !in(w.input_side, 32, 2048) ||
+      !(w.input_scale > 0) || !std::isfinite(w.input_scale) || !std::isfinite(w.input_mean[0] + w.input_mean[1] + w.input_mean[2]))
     throw HeadFileError(file.string() + ": its header gives sizes out of range");
   w.reduce_w.resize(w.channels, w.in_channels);
   w.reduce_b.resize(w.channels);

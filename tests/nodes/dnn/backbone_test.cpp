@@ -85,14 +85,14 @@ TEST(Backbone, ConvertedModelMatchesTheOriginalGraph) {
   std::vector<float> ref(static_cast<std::size_t>(b.channels()) * b.map_side() * b.map_side());
   f.read(reinterpret_cast<char*>(ref.data()), static_cast<std::streamsize>(ref.size() * sizeof(float)));
   ASSERT_TRUE(f) << check << ": shorter than its header says";
-  // The reference input is whole pixel values over 255 (the converter makes it so): as an 8-bit
-  // BGR image it is the same input.
+  // The reference input is whole pixel values, RGB 0 to 255 (scripts/models.sh): as an 8-bit
+  // BGR image through the default preprocessing it is the same input.
   cv::Mat bgr(side, side, CV_8UC3);
   for (int y = 0; y < side; ++y)
     for (int x = 0; x < side; ++x)
       for (int c = 0; c < 3; ++c)
         bgr.at<cv::Vec3b>(y, x)[2 - c] =
-            cv::saturate_cast<uchar>(std::lround(input[static_cast<std::size_t>(c) * plane + static_cast<std::size_t>(y) * side + x] * 255.0f));
+            cv::saturate_cast<uchar>(std::lround(input[static_cast<std::size_t>(c) * plane + static_cast<std::size_t>(y) * side + x]));
   const FeatureMap m = b.forward(bgr);
   double worst = 0, scale = 0, dot = 0, n1 = 0, n2 = 0;
   for (int c = 0; c < m.channels; ++c)

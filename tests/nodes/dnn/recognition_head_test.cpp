@@ -4,7 +4,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <random>
+
+#include <nlohmann/json.hpp>
 
 #include "mcpl/dnn/recognition_head.hpp"
 
@@ -105,6 +108,16 @@ fs::path temp(const std::string& name) {
   return d / name;
 }
 
+void expect_bad(const fs::path& f, const std::string& words) {
+  try {
+    (void)load_head(f);
+    FAIL() << "no error for " << f;
+  } catch (const HeadFileError& e) {
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(f.string()), std::string::npos) << e.what();
+  }
+}
+
 TEST(HeadFile, RoundTripsBitForBit) {
   HeadWeights w = HeadWeights::random(30, 8, 5, 3, {"apple", "fish"}, 4);
   w.gamma = 2.5f;
@@ -121,14 +134,49 @@ TEST(HeadFile, RoundTripsBitForBit) {
   EXPECT_FALSE(fs::exists(f.string() + ".part"));
 }
 
-void expect_bad(const fs::path& f, const std::string& words) {
-  try {
-    (void)load_head(f);
-    FAIL() << "no error for " << f;
-  } catch (const HeadFileError& e) {
-    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(f.string()), std::string::npos) << e.what();
-  }
+// The backbone's preprocessing travels with the weights: the pipeline feeds the backbone as the
+// head was trained, and a file from before the scale was recorded reads as the [0, 1] it had.
+TEST(HeadFile, KeepsTheBackbonesInputScale) {
+  HeadWeights w = HeadWeights::random(30, 8, 5, 3, {"apple"}, 4);
+  w.input_scale = 0.0171;
+  w.input_mean[0] = 123.7;
+  w.input_mean[2] = 103.5;
+  const fs::path f = temp("scale.bin");
+  save_head(f, w);
+  const HeadWeights r = load_head(f);
+  EXPECT_EQ(r.input_scale, 0.0171);
+  EXPECT_EQ(r.input_mean[0], 123.7);
+  EXPECT_EQ(r.input_mean[1], 0.0);
+  EXPECT_EQ(r.input_mean[2], 103.5);
+  EXPECT_EQ(HeadWeights{}.input_scale, BackboneOptions{}.scale);  // a new head is for the default input
+
+  // The same file with the two keys taken out of its header line.
+  std::ifstream in(f, std::ios::binary);
+  std::string magic, header;
+  std::getline(in, magic);
+  std::getline(in, header);
+  std::ostringstream arrays;
+  arrays << in.rdbuf();
+  const std::string rest = arrays.str();
+  nlohmann::json h = nlohmann::json::parse(header);
+  h.erase("input_scale");
+  h.erase("input_mean");
+  const fs::path old = temp("old.bin");
+  std::ofstream(old, std::ios::binary) << magic << "\n" << h.dump() << "\n" << rest;
+  const HeadWeights o = load_head(old);
+  EXPECT_DOUBLE_EQ(o.input_scale, 1.0 / 255);
+  EXPECT_EQ(o.input_mean[1], 0.0);
+  EXPECT_TRUE(o.fc2_w == w.fc2_w);
+
+  h["input_mean"] = {1, 2};
+  const fs::path two = temp("two.bin");
+  std::ofstream(two, std::ios::binary) << magic << "\n" << h.dump() << "\n" << rest;
+  expect_bad(two, "input_mean");
+  h["input_mean"] = {0, 0, 0};
+  h["input_scale"] = -1;
+  const fs::path negative = temp("negative.bin");
+  std::ofstream(negative, std::ios::binary) << magic << "\n" << h.dump() << "\n" << rest;
+  expect_bad(negative, "out of range");
 }
 
 TEST(HeadFile, BadFilesAreNamed) {

@@ -37,6 +37,7 @@ struct RecognitionScores {
   double accuracy = 0;          // correct / frames
   double mean_iou = 0;          // of the chosen box with the truth's box, over frames with a class
   double iou50 = 0;             // the share of those with IoU >= 0.5
+  double best_iou = 0;          // the best of the 9 proposals' IoU on those frames: the most a choice could reach
   std::vector<std::size_t> confusion;  // truth-class-major, (classes + 1)^2, the rejection class last
   std::vector<std::string> classes;
 };

@@ -1,7 +1,7 @@
 #pragma once
 // A camera node's work on one image: the people found by the detector (CenterNet), each box made
-// square with a margin, MoveNet on each crop, the keypoints back in the image's pixels. (The
-// camera node as a graph of the runtime, with the pose workers replicated, builds on this.)
+// square with a margin, MoveNet on each crop, the keypoints back in the image's pixels. The
+// camera node as a graph of the runtime (camera_graph.hpp) is made of the same two steps.
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -17,6 +17,11 @@ struct CameraNodeOptions {
   float margin = 0.15f;   // of the box's longer side, around it
   dnn::PersonDetectorOptions detector;
 };
+
+// MoveNet on the square around `box` (its longer side plus `margin` of it on each side; the part
+// outside the image black, as MoveNet saw its training), the keypoints back in the image's
+// pixels; a keypoint that lands outside the image is not an observation (confidence 0).
+multiview::Skeleton2d pose_in_box(dnn::MoveNet& pose, const cv::Mat& bgr, const cv::Rect2f& box, float margin);
 
 class CameraNode {
  public:

@@ -42,6 +42,8 @@ class Master {
   FrameSet step(long frame, const std::vector<Detection>& views);
   const MasterStats& stats() const { return stats_; }
   const std::vector<multiview::Camera>& cameras() const { return cameras_; }
+  // A camera that joins while running (its calibration came over DDS): its index for views.
+  int add_camera(const multiview::Camera& c);
 
  private:
   struct Track {

@@ -32,7 +32,9 @@ struct BackboneOptions {
   // The crop (300 x 300) is resized to S x S: 224 for the converted MobileNetV3, which
   // scripts/models.sh writes for that size (its padding is TensorFlow's for 224).
   int input_side = 224;
-  double scale = 1.0 / 255;  // input = (pixel - mean) * scale, in RGB order
+  // input = (pixel - mean) * scale, in RGB order. CenterNet's MobileNetV3 learnt on RGB 0 to
+  // 255 (its person score on a photograph of a player: 0.72 there, 0.012 at [0, 1]), so 1.
+  double scale = 1.0;
   double mean[3] = {0, 0, 0};
   int threads = 1;           // OpenCV's threads (process-wide, set when the network loads; 0: leave OpenCV's)
 };

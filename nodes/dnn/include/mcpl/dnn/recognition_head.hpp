@@ -37,6 +37,10 @@ struct HeadWeights {
   std::vector<std::string> classes;  // the object classes; the rejection class comes after them
   std::string backbone;  // the backbone's file name it was trained on (informative)
   int input_side = 224;  // the backbone's input side it was trained with
+  // The backbone's preprocessing it was trained with (BackboneOptions::scale and mean): the
+  // features, and so the weights, depend on it. Files without them were made at 1/255, 0.
+  double input_scale = 1.0;
+  double input_mean[3] = {0, 0, 0};
   RowMatrix reduce_w;    // CH x C
   Eigen::VectorXf reduce_b;  // CH
   RowMatrix fc1_w;       // hidden x (P P CH), the input ordered bin-major, channel-minor

@@ -1,0 +1,27 @@
+#pragma once
+// The calibration options every mcpl hpe command shares (the file, the Panoptic camera type,
+// the units, a subset of cameras).
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "mcpl/commands.hpp"
+#include "mcpl/multiview/calibration.hpp"
+
+namespace mcpl::cli {
+
+struct CalibrationArgs {
+  std::string file, type = "hd";
+  double mm_per_unit = 0;
+  std::string cameras;  // comma separated names; empty: all
+  std::vector<multiview::Camera> read() const;
+};
+
+// --calibration (required unless `required` is false), --camera-type, --mm-per-unit, --cameras.
+void add_calibration_args(CLI::App* a, CalibrationArgs& c, bool required = true);
+
+// mcpl hpe camera and mcpl hpe master (cmd_hpe_nodes.cpp).
+void add_hpe_nodes(CLI::App* hpe, Command& selected);
+
+}  // namespace mcpl::cli
