@@ -1,6 +1,7 @@
 // The live master's synchronisation (mcpl/hpe/frame_sets.hpp).
 #include "mcpl/hpe/frame_sets.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
@@ -23,6 +24,9 @@ void FrameSetAssembler::push(Detection d, double now) {
   if (c.lost || c.ended) events_.push_back({now, d.camera, "back"});
   c.lost = c.ended = false;
   c.last_heard = now;
+  if (c.stamped && d.stamp > c.last_stamp) c.period = c.period > 0 ? std::min(c.period, d.stamp - c.last_stamp) : d.stamp - c.last_stamp;
+  c.stamped = true;
+  c.last_stamp = d.stamp;
   c.queue.push_back(std::move(d));
 }
 
@@ -43,11 +47,13 @@ std::vector<Detection> FrameSetAssembler::take_set(bool force) {
     for (const auto& [name, c] : cams_)
       if (c.queue.empty() && !c.lost && !c.ended) return {};
   std::vector<Detection> set;
-  for (auto& [name, c] : cams_)
-    if (!c.queue.empty() && c.queue.front().stamp <= oldest + o_.window_s) {
+  for (auto& [name, c] : cams_) {
+    const double tolerance = c.period > 0 ? std::min(o_.window_s, 0.5 * c.period) : o_.window_s;
+    if (!c.queue.empty() && c.queue.front().stamp - oldest < tolerance) {
       set.push_back(std::move(c.queue.front()));
       c.queue.pop_front();
     }
+  }
   return set;
 }
 

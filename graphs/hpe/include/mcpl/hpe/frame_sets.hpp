@@ -16,7 +16,10 @@
 namespace mcpl::hpe {
 
 struct FrameSetOptions {
-  double window_s = 0.1;      // views within this of the set's oldest belong to it
+  // A camera's view belongs to the set of the oldest pending view when it is within this of it
+  // and nearer than half the camera's own frame period (so a camera one frame ahead, its view
+  // of that moment lost, does not lend its next frame to the set).
+  double window_s = 0.1;
   double lost_after_s = 1.0;  // a camera silent this long (with nothing pending) is lost
 };
 
@@ -47,6 +50,8 @@ class FrameSetAssembler {
   struct Cam {
     std::deque<Detection> queue;
     double last_heard = 0;
+    double last_stamp = 0, period = 0;  // the stamps' step, smallest seen (0: not known yet)
+    bool stamped = false;
     bool lost = false, ended = false;
   };
   std::vector<Detection> take_set(bool force);
