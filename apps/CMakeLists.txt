@@ -17,6 +17,7 @@ add_executable(mcpl
   mcpl/cmd_gaze_partition.cpp
   mcpl/cmd_hpe.cpp
   mcpl/cmd_hpe_nodes.cpp
+  mcpl/cmd_hpe_show.cpp
   mcpl/gaze_args.cpp
   mcpl/design_args.cpp
   mcpl/output.cpp)

@@ -60,7 +60,7 @@ endif()
 #   ./bench/hpe_bench [--json] [--panoptic DIR] [--cameras N] [--repeats K]
 if(NOT MCPL_RUNTIME_ONLY)
   add_executable(hpe_bench hpe_bench.cpp)
-  target_link_libraries(hpe_bench PRIVATE mcpl::hpe nlohmann_json::nlohmann_json)
+  target_link_libraries(hpe_bench PRIVATE mcpl::hpe nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
   target_compile_definitions(hpe_bench PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   mcpl_warnings(hpe_bench)
 endif()

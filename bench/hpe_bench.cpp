@@ -1,20 +1,29 @@
-// hpe_bench: the multi-camera human pose pipeline's figures (docs/hpe.md). So far the master's:
-// the geometry case of the issue (the CMU Panoptic truth of 160906_band1 and _band2 through 5 of
-// the session's real HD cameras, 1 px of noise; MPJPE, PCK) and the master's time per frame set
-// (association and triangulation, one thread), with and without an outlier camera. The camera
-// nodes' frame rates come with the camera graph.
-//   ./bench/hpe_bench [--json] [--panoptic DIR] [--cameras N] [--repeats K]
-// DIR holds 160906_band1/ and 160906_band2/ (default: ../shared/data/panoptic beside the sources).
+// hpe_bench: the multi-camera human pose pipeline's figures (docs/hpe.md).
+//   the master: the geometry case of the issue (the CMU Panoptic truth of 160906_band1 and
+//   _band2 through 5 of the session's real HD cameras, 1 px of noise; MPJPE, PCK) and its time
+//   per frame set (association and triangulation, one thread), with and without an outlier camera;
+//   the camera node: frames per second of the camera graph (detector every 5th frame, people
+//   followed between, two pose copies) with MoveNet lightning and thunder, on 1 and 2 threads,
+//   and what following costs: the share of keypoints within 10 px of the detector-on-every-frame
+//   run's. The recording: --images DIR (consecutive frames of one camera), or by default a pan
+//   made from a real demo frame (demo/00_06, shifted 3 px a frame; the people move as a whole).
+//   ./bench/hpe_bench [--json] [--panoptic DIR] [--cameras N] [--repeats K] [--images DIR] [--frames N] [--no-camera]
+// DIR holds 160906_band1/, 160906_band2/ and demo/ (default: ../shared/data/panoptic beside the sources).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "mcpl/hpe/camera_graph.hpp"
 #include "mcpl/hpe/geometry.hpp"
 #include "mcpl/multiview/calibration.hpp"
 
@@ -55,19 +64,99 @@ std::pair<double, double> master_ms(const std::vector<multiview::Camera>& cams, 
   return {pct(ms, 0.5), pct(ms, 0.95)};
 }
 
+// A pan over a real frame: frame f is the image shifted by `step` px a frame (borders replicated).
+fs::path make_pan(const fs::path& image, int frames, double step, const fs::path& dir) {
+  const cv::Mat src = cv::imread(image.string(), cv::IMREAD_COLOR);
+  if (src.empty()) throw std::runtime_error(image.string() + ": not readable (the Panoptic demo frames)");
+  fs::create_directories(dir);
+  for (int f = 0; f < frames; ++f) {
+    const double dx = step * (f - frames / 2);
+    const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, dx, 0, 1, 0);
+    cv::Mat out;
+    cv::warpAffine(src, out, m, src.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    char name[32];
+    std::snprintf(name, sizeof name, "pan_%04d.jpg", f);
+    cv::imwrite((dir / name).string(), out);
+  }
+  return dir;
+}
+
+struct CameraFigures {
+  double fps = 0, ms_detect = 0, ms_pose = 0;
+  long detector_frames = 0, skeletons = 0;
+  std::vector<hpe::CameraFrame> frames;
+};
+
+CameraFigures camera_run(const fs::path& images, bool thunder, int threads, int detect_every, int frames) {
+  hpe::CameraGraphOptions o;
+  o.images = images;
+  o.node.thunder = thunder;
+  o.detect_every = detect_every;
+  o.pose_copies = 2;
+  o.max_frames = frames;
+  CameraFigures c;
+  hpe::CameraRunStats st;
+  Graph g = hpe::build_camera_graph(o, [&c](const hpe::CameraFrame& f) { c.frames.push_back(f); }, st);
+  RunOptions ro;
+  ro.executor = ExecutorKind::tbb;
+  ro.threads = threads;
+  const auto t0 = std::chrono::steady_clock::now();
+  (void)run(g, ro);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  c.fps = static_cast<double>(c.frames.size()) / s;
+  std::vector<double> det, pose;
+  for (const auto& f : c.frames) {
+    if (f.detected) det.push_back(f.ms_detect);
+    pose.push_back(f.ms_pose);
+  }
+  c.ms_detect = pct(det, 0.5);
+  c.ms_pose = pct(pose, 0.5);
+  c.detector_frames = st.detector_frames;
+  c.skeletons = st.people;
+  return c;
+}
+
+// The share of the reference's sure keypoints (0.3) that `run` has within `px`, each reference
+// person matched to the run's person of nearest box centre.
+double agreement(const std::vector<hpe::CameraFrame>& ref, const std::vector<hpe::CameraFrame>& run, double px) {
+  long total = 0, close = 0;
+  for (std::size_t f = 0; f < ref.size() && f < run.size(); ++f)
+    for (const auto& p : ref[f].people) {
+      const Eigen::Vector2d c = 0.5 * (p.box.head<2>() + p.box.tail<2>());
+      const multiview::Skeleton2d* best = nullptr;
+      double bd = 1e30;
+      for (const auto& q : run[f].people) {
+        const double d = (0.5 * (q.box.head<2>() + q.box.tail<2>()) - c).norm();
+        if (d < bd) bd = d, best = &q;
+      }
+      for (int j = 0; j < multiview::kJoints; ++j) {
+        const auto& k = p.joints[static_cast<std::size_t>(j)];
+        if (k.confidence < 0.3) continue;
+        ++total;
+        if (best && best->joints[static_cast<std::size_t>(j)].confidence > 0 && (best->joints[static_cast<std::size_t>(j)].pixel - k.pixel).norm() <= px) ++close;
+      }
+    }
+  return total ? static_cast<double>(close) / static_cast<double>(total) : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   bool json = false;
   fs::path panoptic = fs::path(MCPL_SOURCE_DIR) / ".." / "shared" / "data" / "panoptic";
-  int cameras = 5, repeats = 20;
+  int cameras = 5, repeats = 20, camera_frames = 60;
+  bool camera = true;
+  fs::path images;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--json")) json = true;
     else if (!std::strcmp(argv[i], "--panoptic") && i + 1 < argc) panoptic = argv[++i];
     else if (!std::strcmp(argv[i], "--cameras") && i + 1 < argc) cameras = std::max(2, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--images") && i + 1 < argc) images = argv[++i];
+    else if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) camera_frames = std::max(10, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--no-camera")) camera = false;
     else {
-      std::fprintf(stderr, "hpe_bench: unknown option '%s' (--json, --panoptic DIR, --cameras N, --repeats K)\n", argv[i]);
+      std::fprintf(stderr, "hpe_bench: unknown option '%s' (--json, --panoptic DIR, --cameras N, --repeats K, --images DIR, --frames N, --no-camera)\n", argv[i]);
       return 1;
     }
   }
@@ -87,7 +176,7 @@ int main(int argc, char** argv) {
     hpe::SyntheticOptions so;
     so.noise_px = 1;
     const auto [p50, p95] = master_ms(cams, frames, so, repeats);
-    const nlohmann::json out = {{"cameras", clean.camera_names},
+    nlohmann::json out = {{"cameras", clean.camera_names},
                                 {"frames", frames.size()},
                                 {"repeats", repeats},
                                 {"mpjpe_mm", clean.scores.mpjpe_mm},
@@ -100,6 +189,30 @@ int main(int argc, char** argv) {
                                 {"outlier_worst_3_cameras_mm", outlier.scores.worst_3_mm},
                                 {"master_ms_p50", p50},
                                 {"master_ms_p95", p95}};
+    if (camera) {
+      std::error_code ec;
+      const fs::path tmp = fs::temp_directory_path() / ("mcpl_hpe_bench_" + std::to_string(::getpid()));
+      if (images.empty()) images = make_pan(panoptic / "demo" / "00_06" / "00_06_00005514.jpg", camera_frames, 3.0, tmp);
+      std::fprintf(stderr, "hpe_bench: camera graph on %s, %d frames\n", images.c_str(), camera_frames);
+      const CameraFigures every = camera_run(images, false, 2, 1, camera_frames);
+      const CameraFigures l2 = camera_run(images, false, 2, 5, camera_frames);
+      const CameraFigures l1 = camera_run(images, false, 1, 5, camera_frames);
+      const CameraFigures t2 = camera_run(images, true, 2, 5, camera_frames);
+      const CameraFigures t1 = camera_run(images, true, 1, 5, camera_frames);
+      fs::remove_all(tmp, ec);
+      out["camera_frames"] = camera_frames;
+      out["camera_fps_lightning"] = l2.fps;
+      out["camera_fps_lightning_1t"] = l1.fps;
+      out["camera_fps_thunder"] = t2.fps;
+      out["camera_fps_thunder_1t"] = t1.fps;
+      out["camera_fps_lightning_detect_every_frame"] = every.fps;
+      out["camera_detector_ms_p50"] = every.ms_detect;
+      out["camera_pose_ms_p50_lightning"] = l2.ms_pose;
+      out["camera_pose_ms_p50_thunder"] = t2.ms_pose;
+      out["camera_skeletons_per_frame"] = static_cast<double>(every.skeletons) / std::max<std::size_t>(1, every.frames.size());
+      out["following_keypoints_within_10px"] = agreement(every.frames, l2.frames, 10);
+      out["following_keypoints_within_5px"] = agreement(every.frames, l2.frames, 5);
+    }
     if (json) {
       std::printf("%s\n", out.dump(2).c_str());
       return 0;
@@ -109,6 +222,12 @@ int main(int argc, char** argv) {
                 clean.scores.pck_150, clean.scores.worst_mm, clean.scores.people_matched, clean.scores.people_true);
     std::printf("  one outlier camera: MPJPE %.2f mm, worst joint seen by 3+ cameras %.1f mm\n", outlier.scores.mpjpe_mm, outlier.scores.worst_3_mm);
     std::printf("  master per frame set: p50 %.3f ms, p95 %.3f ms (one thread)\n", p50, p95);
+    if (camera)
+      std::printf("  camera node (detector every 5th frame, 2 pose copies): lightning %.1f fps on 2 threads (%.1f on 1), thunder %.1f (%.1f); "
+                  "following keeps %.1f %% of the keypoints within 10 px of the detector-on-every-frame run (%.1f fps)\n",
+                  out["camera_fps_lightning"].get<double>(), out["camera_fps_lightning_1t"].get<double>(), out["camera_fps_thunder"].get<double>(),
+                  out["camera_fps_thunder_1t"].get<double>(), 100 * out["following_keypoints_within_10px"].get<double>(),
+                  out["camera_fps_lightning_detect_every_frame"].get<double>());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hpe_bench: error: %s\n", e.what());

@@ -126,7 +126,7 @@ int run_triangulate(const TriangulateCli& c) {
   const hpe::MasterStats& s = master.stats();
   std::cout << "mcpl hpe triangulate: " << set.files << " detection files, " << s.frame_sets << " frame sets, " << s.people << " people triangulated; "
             << s.stale << " views stale (older than " << c.o.window_s << " s), " << s.backwards << " going back in time, " << s.unmatched
-            << " skeletons no other camera agreed with, " << set.keypoints_dropped << " keypoints dropped (not finite or outside the image); wrote " << c.out
+            << " skeletons no other camera agreed with, " << s.duplicates << " people dropped as another's double, " << set.keypoints_dropped << " keypoints dropped (not finite or outside the image); wrote " << c.out
             << "\n";
   return kOk;
 }
@@ -243,6 +243,7 @@ void add_hpe(CLI::App& app, Command& selected) {
   ds->callback([d, &selected] { selected = [d] { return run_detect(*d); }; });
 
   add_hpe_nodes(h, selected);
+  add_hpe_show(h, selected);
 }
 
 }  // namespace mcpl::cli

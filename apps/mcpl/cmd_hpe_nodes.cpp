@@ -137,6 +137,7 @@ int run_master(MasterCli c) {
                               {"views", r.views},
                               {"stale", r.master.stale},
                               {"backwards", r.master.backwards},
+                              {"duplicates", r.master.duplicates},
                               {"unknown_cameras", r.unknown},
                               {"foreign_messages", r.foreign_messages},
                               {"bad_calibrations", r.bad_calibrations},

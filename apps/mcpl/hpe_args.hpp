@@ -23,5 +23,7 @@ void add_calibration_args(CLI::App* a, CalibrationArgs& c, bool required = true)
 
 // mcpl hpe camera and mcpl hpe master (cmd_hpe_nodes.cpp).
 void add_hpe_nodes(CLI::App* hpe, Command& selected);
+// mcpl hpe show (cmd_hpe_show.cpp).
+void add_hpe_show(CLI::App* hpe, Command& selected);
 
 }  // namespace mcpl::cli

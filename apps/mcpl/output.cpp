@@ -1,5 +1,7 @@
 #include "mcpl/output.hpp"
 
+#include <opencv2/imgcodecs.hpp>
+
 #include <sys/resource.h>
 
 #include <cstdio>
@@ -28,6 +30,18 @@ pose::Progress iteration_progress(const pose::Problem& p, bool quiet) {
   return [algo, iterations](int it, double ms, const std::vector<pose::Particle>&) {
     std::fprintf(stderr, "mcpl: %s iteration %d/%d  %.1f ms\n", algo.c_str(), it, iterations, ms);
   };
+}
+
+void write_image(const std::string& path, const cv::Mat& image) {
+  const fs::path p(path);
+  std::error_code ec;
+  if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
+  const std::string tmp = p.parent_path().empty() ? ".part_" + p.filename().string() : (p.parent_path() / (".part_" + p.filename().string())).string();
+  if (image.empty() || !cv::imwrite(tmp, image)) {
+    fs::remove(tmp, ec);
+    throw std::runtime_error("cannot write the picture '" + path + "'");
+  }
+  fs::rename(tmp, p);
 }
 
 void write_file(const std::string& path, const std::string& text) {

@@ -2,6 +2,8 @@
 // Writing run artefacts: the profile (JSON), the Chrome trace, the Graphviz file and its SVG.
 #include <string>
 
+#include <opencv2/core.hpp>
+
 #include "mcpl/pose/estimator.hpp"
 #include "mcpl/runtime.hpp"
 
@@ -16,6 +18,8 @@ pose::Progress iteration_progress(const pose::Problem& p, bool quiet);
 // Writes text to a file (through a temporary name, renamed when whole), creating parent
 // folders; throws with the path on failure.
 void write_file(const std::string& path, const std::string& text);
+// Writes a picture (PNG, JPEG: by the extension) the same way.
+void write_image(const std::string& path, const cv::Mat& image);
 // Renders a .dot file to SVG with Graphviz's dot; returns false (and says why on stderr) if
 // Graphviz is not installed.
 bool render_svg(const std::string& dot_path, const std::string& svg_path);

@@ -69,6 +69,7 @@ FrameSet Master::step(long frame, const std::vector<Detection>& views) {
   f.reconstruction = multiview::reconstruct(cameras_, cv, o_.reconstruction);
   f.views = std::move(cv);
   stats_.unmatched += static_cast<std::size_t>(f.reconstruction.unmatched);
+  stats_.duplicates += static_cast<std::size_t>(f.reconstruction.duplicates);
   stats_.people += f.reconstruction.people.size();
   // Follow the people: each takes the id of the nearest person of the last set (closest pairs
   // first), or a new one.

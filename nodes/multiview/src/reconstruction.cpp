@@ -37,7 +37,42 @@ Reconstruction reconstruct(const std::vector<Camera>& cameras, const std::vector
     r.people.push_back(std::move(person));
     r.confidence.push_back(conf);
   }
+  if (o.duplicate_mm > 0) drop_duplicate_people(r, o.duplicate_mm);
   return r;
+}
+
+void drop_duplicate_people(Reconstruction& r, double mm) {
+  const std::size_t n = r.people.size();
+  std::vector<bool> drop(n, false);
+  const auto weight = [&r](std::size_t i) { return std::make_pair(r.people[i].views.size(), r.people[i].found()); };
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a + 1; b < n; ++b) {
+      if (drop[a] || drop[b]) continue;
+      double sum = 0;
+      int shared = 0;
+      for (int j = 0; j < kJoints; ++j) {
+        const auto& x = r.people[a].joints[static_cast<std::size_t>(j)];
+        const auto& y = r.people[b].joints[static_cast<std::size_t>(j)];
+        if (x && y) {
+          sum += (*x - *y).norm();
+          ++shared;
+        }
+      }
+      if (shared < 3 || sum / shared >= mm) continue;
+      drop[weight(a) >= weight(b) ? b : a] = true;
+    }
+  Reconstruction kept;
+  kept.unmatched = r.unmatched;
+  kept.duplicates = r.duplicates;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (drop[i]) {
+      ++kept.duplicates;
+      continue;
+    }
+    kept.people.push_back(std::move(r.people[i]));
+    kept.confidence.push_back(r.confidence[i]);
+  }
+  r = std::move(kept);
 }
 
 std::vector<double> leave_one_out_px(const std::vector<Camera>& cameras, const std::vector<CameraView>& views, const Person3d& person,

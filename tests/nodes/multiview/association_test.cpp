@@ -68,3 +68,35 @@ TEST(MultiviewAssociation, TheEpipolarDistanceIsZeroForThePersonAndLargeForAnoth
 
 }  // namespace
 }  // namespace mcpl::multiview
+
+namespace mcpl::multiview {
+namespace {
+
+Person3d column(double x, int joints, std::size_t views) {
+  Person3d p;
+  for (int j = 0; j < joints; ++j) p.joints[static_cast<std::size_t>(j)] = Eigen::Vector3d(x + 5 * j % 3, 100, 90 + 97 * j);
+  p.views.assign(views, {0, 0});
+  return p;
+}
+
+// A person split in two by the association (four views in one group, two in another, their
+// joints in one place) is one person: the group with fewer views goes; two people 400 mm apart
+// both stay, and so does a pair that shares fewer than 3 joints.
+TEST(MultiviewReconstruction, APersonSplitInTwoIsKeptOnce) {
+  Reconstruction r;
+  r.people = {column(0, 17, 4), column(400, 17, 4), column(30, 6, 2)};
+  r.confidence.resize(3);
+  drop_duplicate_people(r, 150);
+  ASSERT_EQ(r.people.size(), 2u);
+  EXPECT_EQ(r.duplicates, 1);
+  EXPECT_EQ(r.people[0].views.size(), 4u);
+  EXPECT_NEAR((*r.people[1].joints[0]).x(), 400, 1e-9);
+  Reconstruction two;
+  two.people = {column(0, 17, 4), column(10, 2, 2)};
+  two.confidence.resize(2);
+  drop_duplicate_people(two, 150);
+  EXPECT_EQ(two.people.size(), 2u);
+}
+
+}  // namespace
+}  // namespace mcpl::multiview

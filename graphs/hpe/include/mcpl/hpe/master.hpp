@@ -23,7 +23,7 @@ struct MasterOptions {
 };
 
 struct MasterStats {
-  std::size_t frame_sets = 0, views = 0, stale = 0, backwards = 0, unmatched = 0, people = 0;
+  std::size_t frame_sets = 0, views = 0, stale = 0, backwards = 0, unmatched = 0, people = 0, duplicates = 0;
   std::map<std::string, std::size_t> views_per_camera;  // used views
 };
 

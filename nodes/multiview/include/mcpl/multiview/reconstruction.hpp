@@ -15,6 +15,11 @@ struct ReconstructionOptions {
   TriangulationOptions triangulation;
   bool associate = true;  // false: the first skeleton per camera is the one person (the seed)
   int min_joints = 3;     // a person with fewer joints triangulated is dropped
+  // Two people of one instant cannot stand in one place: when the joints two reconstructed people
+  // share are this close on average (at least 3 of them), they are one person split by the
+  // association (a camera whose skeleton agreed with neither group well enough, say), and the
+  // one seen by fewer views is dropped. 0: keep both.
+  double duplicate_mm = 150;
 };
 
 struct Reconstruction {
@@ -22,7 +27,11 @@ struct Reconstruction {
   // Per person and joint: the mean confidence of the views used (0 for a missing joint).
   std::vector<std::array<double, kJoints>> confidence;
   int unmatched = 0;  // skeletons no other camera agreed with
+  int duplicates = 0; // people dropped as another's double
 };
+
+// The rule of ReconstructionOptions::duplicate_mm on a reconstruction (reconstruct applies it).
+void drop_duplicate_people(Reconstruction& r, double mm);
 
 Reconstruction reconstruct(const std::vector<Camera>& cameras, const std::vector<CameraView>& views, const ReconstructionOptions& o = {});
 
