@@ -34,8 +34,12 @@ build/apps/mcpl lower --graph gaze --video "$out/gaze/frames" --gaze "$out/gaze/
 scripts/csim.sh "$out/gaze/hls" | tail -1
 build/apps/mcpl gaze partition --video "$out/gaze/frames" --gaze "$out/gaze/gaze.csv" --quiet --picture "$out/gaze/partition.png" | tail -3
 echo
+echo "== mcpl hpe: the third paper's multi-camera 3D pose on the CMU Panoptic demo frames, camera processes and the master over DDS =="
+scripts/hpe_demo.sh "$out/hpe"
+echo
 echo "demo: artefacts in $out/ (overlay.png: the estimate over the image; profile.json; trace.json for Perfetto;"
 echo "      graph.svg: the NBP graph coloured by stall; synth.yaml and runtime.yaml: the design;"
 echo "      gaze/frame.png: a frame with the aligned gaze points, the estimate, the 9 boxes and the recognised object;"
 echo "      gaze/run.jsonl: a JSON line per frame; gaze/hls: the lowered HLS project;"
-echo "      gaze/partition.png: one frame's timeline on the processors and the FPGA logic)"
+echo "      gaze/partition.png: one frame's timeline on the processors and the FPGA logic;"
+echo "      hpe/people.jsonl: the 3D skeletons per frame set; hpe/pictures/: them reprojected into two cameras)"
