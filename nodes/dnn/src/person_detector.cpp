@@ -2,10 +2,12 @@
 #include "mcpl/dnn/person_detector.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/objdetect.hpp>
 
 #include "mcpl/dnn/backbone.hpp"
 #include "onnx_net.hpp"
@@ -20,9 +22,14 @@ constexpr int kSide = 512, kStride = 4, kMap = kSide / kStride;
 
 struct PersonDetector::Net {
   cv::dnn::Net net;
+  cv::HOGDescriptor hog;
 };
 
 PersonDetector::PersonDetector(const fs::path& onnx, PersonDetectorOptions o) : net_(std::make_unique<Net>()), o_(o) {
+  if (o_.kind == PersonDetectorKind::hog) {
+    net_->hog.setSVMDetector(cv::HOGDescriptor::getDefaultPeopleDetector());
+    return;
+  }
   net_->net = detail::load_onnx_net(onnx, "person detector");
   try {
     (void)detect(cv::Mat(64, 64, CV_8UC3, cv::Scalar(128, 128, 128)));
@@ -35,8 +42,46 @@ PersonDetector::~PersonDetector() = default;
 PersonDetector::PersonDetector(PersonDetector&&) noexcept = default;
 PersonDetector& PersonDetector::operator=(PersonDetector&&) noexcept = default;
 
+std::vector<PersonBox> PersonDetector::detect_hog(const cv::Mat& bgr) {
+  // HOG's window is 64 x 128 px and finds nobody smaller: the image is brought to 1280 px wide
+  // (a 768 px frame's 100 px pedestrians become 167 px; an HD frame's 300 px people 200 px, and
+  // a third less work), at most doubled or halved.
+  const float scale = std::clamp(1280.0f / static_cast<float>(bgr.cols), 0.5f, 2.0f);
+  cv::Mat small;
+  cv::resize(bgr, small, cv::Size(), scale, scale, scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  std::vector<cv::Rect> rects;
+  std::vector<double> weights;
+  // Windows are grouped (two neighbours at least), as OpenCV's people detector is meant to run.
+  net_->hog.detectMultiScale(small, rects, weights, 0, cv::Size(8, 8), cv::Size(16, 16), 1.05, 2, false);
+  std::vector<PersonBox> found;
+  for (std::size_t i = 0; i < rects.size(); ++i) {
+    const float score = 1.0f / (1.0f + std::exp(-static_cast<float>(i < weights.size() ? weights[i] : 0.0)));
+    if (score < o_.min_score) continue;
+    const cv::Rect2f r(static_cast<float>(rects[i].x) / scale, static_cast<float>(rects[i].y) / scale, static_cast<float>(rects[i].width) / scale,
+                       static_cast<float>(rects[i].height) / scale);
+    found.push_back({r & cv::Rect2f(0, 0, static_cast<float>(bgr.cols), static_cast<float>(bgr.rows)), score});
+  }
+  return suppress(std::move(found));
+}
+
+std::vector<PersonBox> PersonDetector::suppress(std::vector<PersonBox> found) const {
+  std::sort(found.begin(), found.end(), [](const PersonBox& a, const PersonBox& b) { return a.score > b.score; });
+  std::vector<PersonBox> kept;
+  for (const PersonBox& f : found) {
+    bool overlaps = false;
+    for (const PersonBox& k : kept) {
+      const float inter = (f.box & k.box).area();
+      if (inter / (f.box.area() + k.box.area() - inter) > o_.nms_iou) overlaps = true;
+    }
+    if (!overlaps) kept.push_back(f);
+    if (static_cast<int>(kept.size()) >= o_.max_people) break;
+  }
+  return kept;
+}
+
 std::vector<PersonBox> PersonDetector::detect(const cv::Mat& bgr) {
   if (bgr.empty() || bgr.type() != CV_8UC3) throw std::invalid_argument("person detector: the image must be 8-bit BGR");
+  if (o_.kind == PersonDetectorKind::hog) return detect_hog(bgr);
   // Letterbox: the longer side to 512, the image at the top left.
   const float scale = static_cast<float>(kSide) / static_cast<float>(std::max(bgr.cols, bgr.rows));
   cv::Mat canvas(kSide, kSide, CV_8UC3, cv::Scalar(0, 0, 0));
@@ -73,18 +118,7 @@ std::vector<PersonBox> PersonDetector::detect(const cv::Mat& bgr) {
       cv::Rect2f b(cv::Point2f(std::max(0.0f, x0), std::max(0.0f, y0)), cv::Point2f(std::min(static_cast<float>(bgr.cols), x1), std::min(static_cast<float>(bgr.rows), y1)));
       if (b.width > 1 && b.height > 1) found.push_back({b, v});
     }
-  std::sort(found.begin(), found.end(), [](const PersonBox& a, const PersonBox& b) { return a.score > b.score; });
-  std::vector<PersonBox> kept;
-  for (const PersonBox& f : found) {
-    bool overlaps = false;
-    for (const PersonBox& k : kept) {
-      const float inter = (f.box & k.box).area();
-      if (inter / (f.box.area() + k.box.area() - inter) > o_.nms_iou) overlaps = true;
-    }
-    if (!overlaps) kept.push_back(f);
-    if (static_cast<int>(kept.size()) >= o_.max_people) break;
-  }
-  return kept;
+  return suppress(std::move(found));
 }
 
 fs::path centernet_path() { return models_dir() / "centernet-512.onnx"; }

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "mcpl/dnn/movenet.hpp"
@@ -154,6 +155,38 @@ TEST(PersonDetector, FindsThePersonOfARealPhotograph) {
   EXPECT_LT(b.width * b.height, 0.9f * static_cast<float>(img.cols * img.rows));  // a box, not the frame
   EXPECT_TRUE(det.detect(cv::Mat(300, 300, CV_8UC3, cv::Scalar(200, 200, 200))).empty());  // nobody on a blank wall
   EXPECT_THROW(PersonDetector("/nonexistent/centernet-512.onnx"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace mcpl::dnn
+
+namespace mcpl::dnn {
+namespace {
+
+// OpenCV's HOG as the detector that needs no file: on a frame of opencv-doc's vtest.avi (people
+// walking, what HOG was made for), a box on one of the people CenterNet finds, nobody on a blank
+// wall, and no file is read.
+TEST(PersonDetector, TheHogFallbackNeedsNoFileAndFindsPedestrians) {
+  cv::VideoCapture video("/usr/share/doc/opencv-doc/examples/data/vtest.avi");
+  ASSERT_TRUE(video.isOpened()) << "opencv-doc's vtest.avi";
+  cv::Mat img;
+  for (int f = 0; f <= 100; ++f) ASSERT_TRUE(video.read(img));
+  PersonDetectorOptions o;
+  o.kind = PersonDetectorKind::hog;
+  o.min_score = 0.5f;
+  PersonDetector hog("/nonexistent/centernet-512.onnx", o);
+  const std::vector<PersonBox> found = hog.detect(img);
+  ASSERT_GE(found.size(), 1u);
+  const std::vector<PersonBox> net = PersonDetector(centernet_path()).detect(img);
+  ASSERT_GE(net.size(), 2u);
+  int matched = 0;
+  for (const PersonBox& p : found) {
+    float best = 0;
+    for (const PersonBox& n : net) best = std::max(best, (p.box & n.box).area() / (p.box | n.box).area());
+    matched += best > 0.3f ? 1 : 0;
+  }
+  EXPECT_GE(matched, 1) << found.size() << " HOG boxes, none on a person CenterNet finds";
+  EXPECT_TRUE(hog.detect(cv::Mat(300, 300, CV_8UC3, cv::Scalar(200, 200, 200))).empty());
 }
 
 }  // namespace

@@ -18,8 +18,14 @@ struct PersonBox {
   float score = 0;
 };
 
+enum class PersonDetectorKind {
+  centernet,  // the network (a file from scripts/models.sh)
+  hog,        // OpenCV's HOG + linear SVM people detector: needs no file, finds less
+};
+
 struct PersonDetectorOptions {
-  float min_score = 0.3f;
+  PersonDetectorKind kind = PersonDetectorKind::centernet;
+  float min_score = 0.3f;   // CenterNet's heat; for HOG, the SVM margin is mapped to (0, 1) by a logistic
   float nms_iou = 0.5f;
   int max_people = 20;
 };
@@ -27,6 +33,7 @@ struct PersonDetectorOptions {
 class PersonDetector {
  public:
   // Throws std::runtime_error naming the file if it does not load or does not give the heads.
+  // With the HOG kind the file is not read.
   explicit PersonDetector(const std::filesystem::path& onnx, PersonDetectorOptions o = {});
   ~PersonDetector();
   PersonDetector(PersonDetector&&) noexcept;
@@ -35,6 +42,8 @@ class PersonDetector {
   std::vector<PersonBox> detect(const cv::Mat& bgr);
 
  private:
+  std::vector<PersonBox> detect_hog(const cv::Mat& bgr);
+  std::vector<PersonBox> suppress(std::vector<PersonBox> found) const;
   struct Net;
   std::unique_ptr<Net> net_;
   PersonDetectorOptions o_;
