@@ -5,8 +5,8 @@
 //   the camera node: frames per second of the camera graph (detector every 5th frame, people
 //   followed between, two pose copies) with MoveNet lightning and thunder, on 1 and 2 threads,
 //   and what following costs: the share of keypoints within 10 px of the detector-on-every-frame
-//   run's. The recording: --images DIR (consecutive frames of one camera), or by default a pan
-//   made from a real demo frame (demo/00_06, shifted 3 px a frame; the people move as a whole).
+//   run's. The recording: --images (a video or a folder of one camera's consecutive frames), by
+//   default opencv-doc's vtest.avi (people walking, 768 x 576), its first --frames frames.
 //   ./bench/hpe_bench [--json] [--panoptic DIR] [--cameras N] [--repeats K] [--images DIR] [--frames N] [--no-camera]
 // DIR holds 160906_band1/, 160906_band2/ and demo/ (default: ../shared/data/panoptic beside the sources).
 #include <algorithm>
@@ -15,13 +15,9 @@
 #include <cstring>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include <nlohmann/json.hpp>
-
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "mcpl/hpe/camera_graph.hpp"
 #include "mcpl/hpe/geometry.hpp"
@@ -62,23 +58,6 @@ std::pair<double, double> master_ms(const std::vector<multiview::Camera>& cams, 
       if (rec.people.empty()) throw std::runtime_error("hpe_bench: nobody reconstructed");
     }
   return {pct(ms, 0.5), pct(ms, 0.95)};
-}
-
-// A pan over a real frame: frame f is the image shifted by `step` px a frame (borders replicated).
-fs::path make_pan(const fs::path& image, int frames, double step, const fs::path& dir) {
-  const cv::Mat src = cv::imread(image.string(), cv::IMREAD_COLOR);
-  if (src.empty()) throw std::runtime_error(image.string() + ": not readable (the Panoptic demo frames)");
-  fs::create_directories(dir);
-  for (int f = 0; f < frames; ++f) {
-    const double dx = step * (f - frames / 2);
-    const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, dx, 0, 1, 0);
-    cv::Mat out;
-    cv::warpAffine(src, out, m, src.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-    char name[32];
-    std::snprintf(name, sizeof name, "pan_%04d.jpg", f);
-    cv::imwrite((dir / name).string(), out);
-  }
-  return dir;
 }
 
 struct CameraFigures {
@@ -144,7 +123,7 @@ double agreement(const std::vector<hpe::CameraFrame>& ref, const std::vector<hpe
 int main(int argc, char** argv) {
   bool json = false;
   fs::path panoptic = fs::path(MCPL_SOURCE_DIR) / ".." / "shared" / "data" / "panoptic";
-  int cameras = 5, repeats = 20, camera_frames = 60;
+  int cameras = 5, repeats = 20, camera_frames = 120;
   bool camera = true;
   fs::path images;
   for (int i = 1; i < argc; ++i) {
@@ -190,16 +169,13 @@ int main(int argc, char** argv) {
                                 {"master_ms_p50", p50},
                                 {"master_ms_p95", p95}};
     if (camera) {
-      std::error_code ec;
-      const fs::path tmp = fs::temp_directory_path() / ("mcpl_hpe_bench_" + std::to_string(::getpid()));
-      if (images.empty()) images = make_pan(panoptic / "demo" / "00_06" / "00_06_00005514.jpg", camera_frames, 3.0, tmp);
+      if (images.empty()) images = "/usr/share/doc/opencv-doc/examples/data/vtest.avi";
       std::fprintf(stderr, "hpe_bench: camera graph on %s, %d frames\n", images.c_str(), camera_frames);
       const CameraFigures every = camera_run(images, false, 2, 1, camera_frames);
       const CameraFigures l2 = camera_run(images, false, 2, 5, camera_frames);
       const CameraFigures l1 = camera_run(images, false, 1, 5, camera_frames);
       const CameraFigures t2 = camera_run(images, true, 2, 5, camera_frames);
       const CameraFigures t1 = camera_run(images, true, 1, 5, camera_frames);
-      fs::remove_all(tmp, ec);
       out["camera_frames"] = camera_frames;
       out["camera_fps_lightning"] = l2.fps;
       out["camera_fps_lightning_1t"] = l1.fps;

@@ -4,7 +4,7 @@
 # later; the master must carry on with the others, say which camera it lost, take it in again,
 # and triangulate both people in every frame set. And the bad cases: a camera the master's
 # calibration lacks, a camera with no master, a master with no camera, a camera not in its
-# calibration. Each case its own DDS domain, so that tests running at once do not meet.
+# calibration, a camera whose network file is missing or not a network. Each case its own DDS domain, so that tests running at once do not meet.
 # Usage: cli_hpe_dds_test.sh path/to/mcpl source_dir outdir
 source "$(dirname "$0")/../cli_check.sh"
 cli_args "$@"
@@ -70,4 +70,9 @@ check unknown_camera_named 0 "camera c3: not in the master's calibration" -- cat
 check camera_without_master 1 "no master listened on DDS domain $((base + 2)) within 1 s" -- "$mcpl" hpe camera --name c0 --calibration "$out/calibration.json" --detections "$out/detections" --domain $((base + 2)) --wait 1 --quiet
 check master_without_camera 1 "no camera on DDS domain $((base + 3)) within 1 s" -- "$mcpl" hpe master --out "$out/none.jsonl" --domain $((base + 3)) --wait 1
 check camera_not_calibrated 1 "camera 'c9' is not in" -- "$mcpl" hpe camera --name c9 --calibration "$out/calibration.json" --detections "$out/detections" --domain $((base + 4)) --wait 1
+# A camera whose networks do not load stops before it joins, naming the file.
+mkdir -p "$out/bad_models"
+echo "not a network" > "$out/bad_models/centernet-512.onnx"
+check camera_model_missing 1 "centernet-512.onnx" -- env MCPL_MODELS_DIR="$out/no_models" "$mcpl" hpe camera --name c0 --calibration "$out/calibration.json" --images /usr/share/doc/opencv-doc/examples/data --no-dds --frames 1
+check camera_model_corrupt 1 "bad_models/centernet-512.onnx" -- env MCPL_MODELS_DIR="$out/bad_models" "$mcpl" hpe camera --name c0 --calibration "$out/calibration.json" --images /usr/share/doc/opencv-doc/examples/data --no-dds --frames 1
 finish
