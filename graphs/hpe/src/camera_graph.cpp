@@ -68,7 +68,7 @@ struct Source : Process {
         t.image = reader->next();
         if (t.image.empty()) break;
         t.index = f;
-        t.frame = numbers ? (*numbers)[i] : f;
+        t.frame = numbers && i < numbers->size() ? (*numbers)[i] : f;
         t.stamp = reader->live() ? wall_seconds() : o.stamp_offset + static_cast<double>(t.frame) / o.fps;
         ++f;
         co_await out.write(std::move(t));

@@ -69,6 +69,7 @@ std::optional<long> frame_number(const fs::path& image) {
 }
 
 std::optional<std::vector<long>> frame_numbers(const std::vector<fs::path>& images) {
+  if (images.empty()) return std::nullopt;  // a video or a camera: numbered in order
   std::vector<long> out;
   std::set<long> seen;
   for (const fs::path& p : images) {

@@ -44,7 +44,7 @@ class FrameReader {
 std::optional<long> frame_number(const std::filesystem::path& image);
 
 // The frame numbers of a folder's images when every name has one and no two share one; none
-// otherwise (the frames are then numbered in order from 0).
+// otherwise, and for no images (the frames are then numbered in order from 0).
 std::optional<std::vector<long>> frame_numbers(const std::vector<std::filesystem::path>& images);
 
 }  // namespace mcpl::vision
