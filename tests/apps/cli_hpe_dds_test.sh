@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The camera nodes and the master as separate processes over DDS (Cyclone, loopback only): four
-# recorded cameras replayed at 20 fps; one killed in the middle of the run and started again
+# recorded cameras replayed at 10 fps; one killed in the middle of the run and started again
 # later; the master must carry on with the others, say which camera it lost, take it in again,
 # and triangulate both people in every frame set. And the bad cases: a camera the master's
 # calibration lacks, a camera with no master, a master with no camera, a camera not in its
@@ -16,20 +16,26 @@ pids=()
 cleanup() { for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done; }
 trap cleanup EXIT
 
-# 1. A camera killed at about 1 s and started again at 2 s, with its frames from 40 on.
+# 1. A camera killed once it has sent 10 frames, and started again (with its frames from 40 on)
+# once the master says it lost it: at 10 fps the others are then still before frame 40, however
+# slow the build (the sanitizer trees) makes the start.
 d=$base
 "$mcpl" hpe master --out "$out/people.jsonl" --report "$out/report.json" --domain $d --expect 4 --lost-after 0.5 --fps 20 >"$out/master.log" 2>&1 &
 master=$!
-for c in c0 c1 c2 c3; do
-  "$mcpl" hpe camera --name $c --calibration "$out/calibration.json" --detections "$out/detections" --domain $d --pace 20 --quiet >"$out/cam_$c.log" 2>&1 &
-  pids+=($!)
-  [ $c = c2 ] && victim=$!
-done
 pids+=($master)
-sleep 1
+for c in c0 c1 c3; do
+  "$mcpl" hpe camera --name $c --calibration "$out/calibration.json" --detections "$out/detections" --domain $d --pace 10 --quiet >"$out/cam_$c.log" 2>&1 &
+  pids+=($!)
+done
+"$mcpl" hpe camera --name c2 --calibration "$out/calibration.json" --detections "$out/detections" --domain $d --pace 10 >"$out/cam_c2.log" 2>&1 &
+victim=$!
+pids+=($victim)
+# waits up to 30 s for a line in a file
+wait_for() { for _ in $(seq 300); do grep -q "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done; return 1; }
+wait_for "$out/cam_c2.log" "c2: 10 frames" || bad "camera c2 never reached 10 frames"
 kill -9 "$victim"
-sleep 1
-"$mcpl" hpe camera --name c2 --calibration "$out/calibration.json" --detections "$out/late" --domain $d --pace 20 --quiet >"$out/cam_c2_again.log" 2>&1 &
+wait_for "$out/master.log" "camera c2 lost" || bad "the master never said it lost c2"
+"$mcpl" hpe camera --name c2 --calibration "$out/calibration.json" --detections "$out/late" --domain $d --pace 10 --quiet >"$out/cam_c2_again.log" 2>&1 &
 pids+=($!)
 if wait $master; then ok "master ended"; else bad "master exit $?"; sed 's/^/    /' "$out/master.log" | head -20; fi
 if grep -q "camera c2 lost" "$out/master.log" && grep -q "camera c2 is back" "$out/master.log"; then ok "master says c2 was lost and is back"; else bad "master log"; sed 's/^/    /' "$out/master.log"; fi
@@ -44,6 +50,7 @@ for s in sets:
     assert all(j is not None for p in s["people"] for j in p["joints"]), s["frame"]
 without = [s["frame"] for s in sets if "c2" not in s["cameras_used"]]
 assert without, "every set had c2"
+assert [s["frame"] for s in sets] == list(range(60)), [s["frame"] for s in sets]
 assert all("c2" in s["cameras_used"] for s in sets if s["frame"] >= 45), [s["cameras_used"] for s in sets[45:]]
 assert all(len(s["cameras_used"]) >= 3 for s in sets)
 what = [(e["camera"], e["what"]) for e in rep["events"]]
