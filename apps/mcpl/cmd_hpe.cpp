@@ -123,7 +123,7 @@ int run_triangulate(const TriangulateCli& c) {
   if (c.leave_one_out)
     std::cout << "leave-one-camera-out reprojection error over " << loo.size() << " joint views (joints seen by 3+ cameras): median " << percentile(loo, 0.5)
               << " px, 90th percentile " << percentile(loo, 0.9) << " px\n";
-  const hpe::MasterStats& s = master.stats();
+  const hpe::MasterStats s = master.stats();
   std::cout << "mcpl hpe triangulate: " << set.files << " detection files, " << s.frame_sets << " frame sets, " << s.people << " people triangulated; "
             << s.stale << " views stale (older than " << c.o.window_s << " s), " << s.backwards << " going back in time, " << s.unmatched
             << " skeletons no other camera agreed with, " << s.duplicates << " people dropped as another's double, " << set.keypoints_dropped << " keypoints dropped (not finite or outside the image); wrote " << c.out

@@ -18,6 +18,7 @@
 
 #include "mcpl/hpe/camera_graph.hpp"
 #include "mcpl/hpe/dds_nodes.hpp"
+#include "mcpl/hpe/master_graph.hpp"
 #include "mcpl/hpe_args.hpp"
 #include "mcpl/multiview/calibration.hpp"
 #include "mcpl/output.hpp"
@@ -207,6 +208,8 @@ void add_hpe_nodes(CLI::App* h, Command& selected) {
   ms->add_option("--wait", m->o.wait_first_s, "Seconds to wait for the first camera")->check(CLI::PositiveNumber)->capture_default_str();
   ms->add_option("--fps", m->o.fps, "Number a set's frame as round(stamp x fps) (0: by order)")->check(CLI::NonNegativeNumber);
   ms->add_option("--max-sets", m->o.max_sets, "Stop after this many sets")->check(CLI::NonNegativeNumber);
+  ms->add_option("--triangulate-copies", m->o.triangulate_copies, "Copies of the master graph's triangulation stage")->check(CLI::Range(1, 16))->capture_default_str();
+  ms->add_option("--threads", m->o.threads, "The runtime's threads")->check(CLI::Range(1, 64))->capture_default_str();
   ms->add_option("--smoothing", m->o.master.smoothing, "Temporal smoothing of a followed person's joints, in [0, 1)")->check(CLI::Range(0.0, 0.999));
   ms->add_flag("--quiet", m->quiet, "No progress lines");
   ms->callback([m, &selected] {

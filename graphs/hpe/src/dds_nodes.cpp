@@ -44,7 +44,7 @@ DdsCamera::~DdsCamera() = default;
 
 void DdsCamera::publish(double stamp, const std::vector<multiview::Skeleton2d>& people) { impl_->skeletons.write(stamp, people); }
 
-namespace {
+namespace detail {
 
 // The cameras that publish skeletons, from DDS's own discovery data (the built-in publication
 // topic): how the master sees a camera that never sent a calibration.
@@ -76,46 +76,39 @@ class PublicationWatch {
   dds_entity_t reader_;
 };
 
-}  // namespace
+}  // namespace detail
 
-DdsMasterReport run_dds_master(const DdsMasterOptions& o, const std::function<void(const FrameSet&, const std::vector<multiview::Camera>&)>& on_set,
-                               const std::function<void(const std::string&)>& say) {
-  const auto tell = [&say](const std::string& s) {
-    if (say) say(s);
-  };
-  dds::Participant participant(o.dds);
-  dds::CalibrationReader calibrations(participant);
-  dds::PeopleWriter people_out(participant);
-  PublicationWatch publications(participant);
-  Master master({}, o.master);
-  FrameSetAssembler sets(o.sets);
+struct DdsIntake::Impl {
+  const DdsMasterOptions o;
+  Master& master;
+  std::function<void(const std::string&)> say;
+  dds::Participant participant;
+  dds::CalibrationReader calibrations;
+  detail::PublicationWatch publications;
+  FrameSetAssembler sets;
   std::map<std::string, std::unique_ptr<dds::SkeletonReader>> readers;
   std::map<std::string, int> index;
   std::set<std::string> unknown;
+  std::map<std::string, double> writers_seen;  // skeleton writers without a reader yet: since when
   DdsMasterReport r;
-  const auto t0 = Clock::now();
-  const auto note_unknown = [&](const std::string& name, const std::string& why) {
+  Clock::time_point t0 = Clock::now();
+  std::size_t told = 0;
+  long sets_out = 0;
+
+  Impl(const DdsMasterOptions& opt, Master& m, std::function<void(const std::string&)> s)
+      : o(opt), master(m), say(std::move(s)), participant(opt.dds), calibrations(participant), publications(participant), sets(opt.sets) {}
+
+  void tell(const std::string& s) const {
+    if (say) say(s);
+  }
+  void note_unknown(const std::string& name, const std::string& why) {
     if (!unknown.insert(name).second) return;
     ++r.unknown_cameras;
     r.unknown.push_back(name);
     tell("camera " + name + ": " + why + "; its messages are ignored");
-  };
-  const auto emit = [&](std::vector<Detection>& views, double now) {
-    const auto s0 = Clock::now();
-    long frame = r.sets;
-    double newest = 0;
-    for (const Detection& d : views) newest = std::max(newest, d.stamp);
-    if (o.fps > 0) frame = std::lround(newest * o.fps);
-    FrameSet f = master.step(frame, views);
-    r.set_ms.push_back(seconds_since(s0) * 1000);
-    people_out.write(f.stamp, f.reconstruction.people);
-    ++r.sets;
-    r.people += static_cast<long>(f.reconstruction.people.size());
-    (void)now;
-    if (on_set) on_set(f, master.cameras());
-  };
+  }
   // A camera joins with its first calibration.
-  const auto absorb_calibrations = [&](double now) {
+  void absorb_calibrations(double now) {
     for (dds::CalibrationMessage& c : calibrations.take()) {
       if (!c.camera) {
         ++r.bad_calibrations;
@@ -138,62 +131,79 @@ DdsMasterReport run_dds_master(const DdsMasterOptions& o, const std::function<vo
         tell("camera " + c.name + " joined");
       }
     }
-  };
-  std::map<std::string, double> writers_seen;  // skeleton writers without a reader yet: since when
-  for (;;) {
-    const double now = seconds_since(t0);
-    absorb_calibrations(now);
-    for (const std::string& name : publications.take())
-      if (!readers.count(name) && !unknown.count(name)) writers_seen.emplace(name, now);
-    // A skeleton writer whose calibration has not come within a second is not a camera we know.
-    for (auto it = writers_seen.begin(); it != writers_seen.end();) {
-      if (readers.count(it->first)) {
-        it = writers_seen.erase(it);
-      } else if (now - it->second > 1.0) {
-        note_unknown(it->first, "publishes skeletons but sent no calibration the master can use");
-        it = writers_seen.erase(it);
-      } else {
-        ++it;
-      }
-    }
-    // The cameras' skeletons.
-    for (auto& [name, reader] : readers) {
-      dds::WriterEnd end = dds::WriterEnd::none;
-      for (dds::SkeletonMessage& m : reader->take(end, r.foreign_messages)) {
-        Detection d;
-        d.camera = name;
-        d.camera_index = index[name];
-        d.stamp = m.stamp;
-        d.people = std::move(m.people);
-        ++r.views[name];
-        sets.push(std::move(d), now);
-      }
-      if (end == dds::WriterEnd::ended) sets.end(name, now);
-    }
-    const bool enough = o.expect_cameras <= 0 || static_cast<int>(readers.size()) >= o.expect_cameras || now > o.wait_first_s;
-    if (enough)
-      for (std::vector<Detection>& views : sets.ready(now)) {
-        emit(views, now);
-        if (o.max_sets > 0 && r.sets >= o.max_sets) break;
-      }
-    for (std::size_t k = r.events.size(); k < sets.events().size(); ++k) {
-      const CameraEvent& e = sets.events()[k];
+  }
+  bool enough(double now) const { return o.expect_cameras <= 0 || static_cast<int>(readers.size()) >= o.expect_cameras || now > o.wait_first_s; }
+  void say_events() {
+    for (; told < sets.events().size(); ++told) {
+      const CameraEvent& e = sets.events()[told];
       if (e.what == "lost") tell("camera " + e.camera + " lost: silent for " + std::to_string(o.sets.lost_after_s) + " s; going on without it");
       if (e.what == "back") tell("camera " + e.camera + " is back");
       if (e.what == "ended") tell("camera " + e.camera + " ended");
     }
     r.events = sets.events();
-    if (o.max_sets > 0 && r.sets >= o.max_sets) break;
-    if (readers.empty() && now > o.wait_first_s)
-      throw dds::DdsError("hpe master: no camera on DDS domain " + std::to_string(o.dds.domain) + " within " + std::to_string(static_cast<int>(o.wait_first_s)) +
-                          " s");
-    if (enough && sets.done()) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  for (std::vector<Detection>& views : sets.flush()) emit(views, seconds_since(t0));
-  r.events = sets.events();
-  r.master = master.stats();
-  return r;
+};
+
+DdsIntake::DdsIntake(const DdsMasterOptions& o, Master& master, std::function<void(const std::string&)> say)
+    : impl_(std::make_unique<Impl>(o, master, std::move(say))) {}
+DdsIntake::~DdsIntake() = default;
+
+std::vector<std::vector<Detection>> DdsIntake::poll() {
+  Impl& m = *impl_;
+  const double now = seconds_since(m.t0);
+  m.absorb_calibrations(now);
+  for (const std::string& name : m.publications.take())
+    if (!m.readers.count(name) && !m.unknown.count(name)) m.writers_seen.emplace(name, now);
+  // A skeleton writer whose calibration has not come within a second is not a camera we know.
+  for (auto it = m.writers_seen.begin(); it != m.writers_seen.end();) {
+    if (m.readers.count(it->first)) {
+      it = m.writers_seen.erase(it);
+    } else if (now - it->second > 1.0) {
+      m.note_unknown(it->first, "publishes skeletons but sent no calibration the master can use");
+      it = m.writers_seen.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  for (auto& [name, reader] : m.readers) {
+    dds::WriterEnd end = dds::WriterEnd::none;
+    for (dds::SkeletonMessage& msg : reader->take(end, m.r.foreign_messages)) {
+      Detection d;
+      d.camera = name;
+      d.camera_index = m.index[name];
+      d.stamp = msg.stamp;
+      d.people = std::move(msg.people);
+      ++m.r.views[name];
+      m.sets.push(std::move(d), now);
+    }
+    if (end == dds::WriterEnd::ended) m.sets.end(name, now);
+  }
+  std::vector<std::vector<Detection>> out;
+  if (m.enough(now)) out = m.sets.ready(now);
+  if (m.o.max_sets > 0 && m.sets_out + static_cast<long>(out.size()) > m.o.max_sets) out.resize(static_cast<std::size_t>(std::max(0L, m.o.max_sets - m.sets_out)));
+  m.sets_out += static_cast<long>(out.size());
+  m.say_events();
+  if (m.readers.empty() && now > m.o.wait_first_s)
+    throw dds::DdsError("hpe master: no camera on DDS domain " + std::to_string(m.o.dds.domain) + " within " + std::to_string(static_cast<int>(m.o.wait_first_s)) +
+                        " s");
+  return out;
 }
+
+std::vector<std::vector<Detection>> DdsIntake::flush() {
+  if (impl_->o.max_sets > 0 && impl_->sets_out >= impl_->o.max_sets) return {};
+  auto out = impl_->sets.flush();
+  impl_->sets_out += static_cast<long>(out.size());
+  impl_->say_events();
+  return out;
+}
+
+bool DdsIntake::finished() const {
+  const Impl& m = *impl_;
+  if (m.o.max_sets > 0 && m.sets_out >= m.o.max_sets) return true;
+  return m.enough(seconds_since(m.t0)) && m.sets.done();
+}
+
+DdsMasterReport& DdsIntake::report() { return impl_->r; }
+dds::Participant& DdsIntake::participant() { return impl_->participant; }
 
 }  // namespace mcpl::hpe

@@ -10,19 +10,46 @@ namespace mcpl::hpe {
 
 using multiview::kJoints;
 
-Master::Master(std::vector<multiview::Camera> cameras, MasterOptions o) : cameras_(std::move(cameras)), o_(o) {
+Master::Master(std::vector<multiview::Camera> cameras, MasterOptions o)
+    : cameras_(std::make_shared<const std::vector<multiview::Camera>>(std::move(cameras))), o_(o) {
   if (!(o_.window_s > 0)) throw std::invalid_argument("hpe master: the synchronisation window must be positive");
   if (!(o_.smoothing >= 0 && o_.smoothing < 1)) throw std::invalid_argument("hpe master: the smoothing must lie in [0, 1)");
 }
 
 int Master::add_camera(const multiview::Camera& c) {
-  for (std::size_t i = 0; i < cameras_.size(); ++i)
-    if (cameras_[i].name == c.name) {
-      cameras_[i] = c;  // a camera that starts again may bring a new calibration
-      return static_cast<int>(i);
+  // A new list: the sets already on their way keep the one they were made with.
+  auto next = std::make_shared<std::vector<multiview::Camera>>(*cameras_);
+  int at = -1;
+  for (std::size_t i = 0; i < next->size(); ++i)
+    if ((*next)[i].name == c.name) {
+      (*next)[i] = c;  // a camera that starts again may bring a new calibration
+      at = static_cast<int>(i);
     }
-  cameras_.push_back(c);
-  return static_cast<int>(cameras_.size()) - 1;
+  if (at < 0) {
+    next->push_back(c);
+    at = static_cast<int>(next->size()) - 1;
+  }
+  cameras_ = std::move(next);
+  return at;
+}
+
+MasterStats Master::stats() const {
+  MasterStats s = selected_;
+  s.people = followed_.people;
+  s.unmatched = followed_.unmatched;
+  s.duplicates = followed_.duplicates;
+  return s;
+}
+
+FrameSet Master::step(long frame, const std::vector<Detection>& views) {
+  FrameSet f = select(frame, views);
+  triangulate(f, *cameras_, o_);
+  follow(f);
+  return f;
+}
+
+void Master::triangulate(FrameSet& f, const std::vector<multiview::Camera>& cameras, const MasterOptions& o) {
+  f.reconstruction = multiview::reconstruct(cameras, f.views, o.reconstruction);
 }
 
 namespace {
@@ -40,37 +67,40 @@ double mean_distance(const multiview::Person3d& a, const multiview::Person3d& b)
 
 }  // namespace
 
-FrameSet Master::step(long frame, const std::vector<Detection>& views) {
+FrameSet Master::select(long frame, const std::vector<Detection>& views) {
   FrameSet f;
   f.frame = frame;
-  ++stats_.frame_sets;
+  ++selected_.frame_sets;
   double newest = -std::numeric_limits<double>::infinity();
   for (const Detection& d : views) newest = std::max(newest, d.stamp);
   f.stamp = views.empty() ? 0 : newest;
   std::vector<multiview::CameraView> cv;
   for (const Detection& d : views) {
-    ++stats_.views;
+    ++selected_.views;
     const auto last = last_stamp_.find(d.camera);
     if (last != last_stamp_.end() && d.stamp < last->second) {
-      ++stats_.backwards;
+      ++selected_.backwards;
       f.backwards.push_back(d.camera);
       continue;
     }
     last_stamp_[d.camera] = d.stamp;
     if (d.stamp < newest - o_.window_s) {
-      ++stats_.stale;
+      ++selected_.stale;
       f.stale.push_back(d.camera);
       continue;
     }
     f.used.push_back(d.camera);
-    ++stats_.views_per_camera[d.camera];
+    ++selected_.views_per_camera[d.camera];
     cv.push_back({d.camera_index, d.people});
   }
-  f.reconstruction = multiview::reconstruct(cameras_, cv, o_.reconstruction);
   f.views = std::move(cv);
-  stats_.unmatched += static_cast<std::size_t>(f.reconstruction.unmatched);
-  stats_.duplicates += static_cast<std::size_t>(f.reconstruction.duplicates);
-  stats_.people += f.reconstruction.people.size();
+  return f;
+}
+
+void Master::follow(FrameSet& f) {
+  followed_.unmatched += static_cast<std::size_t>(f.reconstruction.unmatched);
+  followed_.duplicates += static_cast<std::size_t>(f.reconstruction.duplicates);
+  followed_.people += f.reconstruction.people.size();
   // Follow the people: each takes the id of the nearest person of the last set (closest pairs
   // first), or a new one.
   struct Pair {
@@ -106,7 +136,6 @@ FrameSet Master::step(long frame, const std::vector<Detection>& views) {
     next.push_back({f.ids[p], f.reconstruction.people[p]});
   }
   tracks_ = std::move(next);
-  return f;
 }
 
 std::string frame_set_json(const FrameSet& f, const std::vector<multiview::Camera>& cameras) {

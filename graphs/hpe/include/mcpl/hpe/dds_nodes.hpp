@@ -12,6 +12,7 @@
 // another camera than their topic's are rejected and counted.
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,6 +56,8 @@ struct DdsMasterOptions {
   int expect_cameras = 0;    // > 0: no set before this many cameras joined (or wait_first_s passed)
   double fps = 0;            // > 0: a set's frame number is round(stamp * fps); else its index
   long max_sets = 0;         // > 0: stop after this many sets
+  int triangulate_copies = 1;  // copies of the master graph's triangulation stage
+  int threads = 2;           // the runtime's threads
 };
 
 struct DdsMasterReport {
@@ -69,9 +72,27 @@ struct DdsMasterReport {
   MasterStats master;
 };
 
-// Runs until every camera that joined has ended or is lost, or max_sets; `on_set` sees each set
-// with the cameras as the master knows them. Throws dds::DdsError when no camera comes.
-DdsMasterReport run_dds_master(const DdsMasterOptions& o, const std::function<void(const FrameSet&, const std::vector<multiview::Camera>&)>& on_set,
-                               const std::function<void(const std::string&)>& say = {});
+// The master's intake from DDS: calibrations (cameras join), skeleton writers without one
+// (unknown cameras), each camera's skeletons into the frame sets (frame_sets.hpp). The master
+// graph's source (master_graph.hpp) calls it; cameras join `master` as they come.
+class DdsIntake {
+ public:
+  DdsIntake(const DdsMasterOptions& o, Master& master, std::function<void(const std::string&)> say);
+  ~DdsIntake();
+  DdsIntake(const DdsIntake&) = delete;
+  DdsIntake& operator=(const DdsIntake&) = delete;
+  // One look at DDS; the sets complete now. Throws dds::DdsError when no camera came in time.
+  std::vector<std::vector<Detection>> poll();
+  // Every set still pending (at the end).
+  std::vector<std::vector<Detection>> flush();
+  // Every camera that joined has ended or is lost (or max_sets are out).
+  bool finished() const;
+  DdsMasterReport& report();
+  dds::Participant& participant();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace mcpl::hpe

@@ -6,6 +6,7 @@
 // triangulated; each person given an id that follows it from set to set, and optionally its
 // joints smoothed over time.
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,12 +37,27 @@ struct FrameSet {
   std::vector<int> ids;  // per person
 };
 
+using CameraList = std::shared_ptr<const std::vector<multiview::Camera>>;
+
 class Master {
  public:
   Master(std::vector<multiview::Camera> cameras, MasterOptions o);
+  // The three steps of a set, each its own process in the master's graph (master_graph.hpp):
+  // select   the views used: stale and backwards ones rejected and counted (per-camera state);
+  // triangulate  association and triangulation (no state: replicable; the cameras given);
+  // follow   the people's ids from set to set and the smoothing (state of its own).
+  // select and follow touch disjoint state, so two threads may run them at once.
+  FrameSet select(long frame, const std::vector<Detection>& views);
+  static void triangulate(FrameSet& f, const std::vector<multiview::Camera>& cameras, const MasterOptions& o);
+  void follow(FrameSet& f);
+  // The three in a row.
   FrameSet step(long frame, const std::vector<Detection>& views);
-  const MasterStats& stats() const { return stats_; }
-  const std::vector<multiview::Camera>& cameras() const { return cameras_; }
+
+  MasterStats stats() const;
+  const std::vector<multiview::Camera>& cameras() const { return *cameras_; }
+  // The cameras as they are now, shared (a camera joining later makes a new list).
+  CameraList camera_list() const { return cameras_; }
+  const MasterOptions& options() const { return o_; }
   // A camera that joins while running (its calibration came over DDS): its index for views.
   int add_camera(const multiview::Camera& c);
 
@@ -50,9 +66,9 @@ class Master {
     int id;
     multiview::Person3d person;
   };
-  std::vector<multiview::Camera> cameras_;
+  CameraList cameras_;
   MasterOptions o_;
-  MasterStats stats_;
+  MasterStats selected_, followed_;  // select's counts, follow's
   std::map<std::string, double> last_stamp_;
   std::vector<Track> tracks_;
   int next_id_ = 0;
