@@ -136,6 +136,7 @@ int run_master(MasterCli c) {
   const nlohmann::json rep = {{"sets", r.sets},
                               {"people", r.people},
                               {"views", r.views},
+                              {"late", r.late},
                               {"stale", r.master.stale},
                               {"backwards", r.master.backwards},
                               {"duplicates", r.master.duplicates},
@@ -151,7 +152,9 @@ int run_master(MasterCli c) {
   std::cout << "mcpl hpe master: " << r.sets << " frame sets from " << r.views.size() << " cameras, " << r.people << " people triangulated; "
             << r.master.stale << " views stale, " << lost.size() << " cameras lost";
   for (const std::string& l : lost) std::cout << " " << l;
-  std::cout << ", " << r.unknown.size() << " unknown cameras rejected, " << r.foreign_messages << " foreign messages; set time p50 " << p50 << " ms; wrote "
+  std::size_t late = 0;
+  for (const auto& [cam, n] : r.late) late += n;
+  std::cout << ", " << late << " views too late for their set, " << r.unknown.size() << " unknown cameras rejected, " << r.foreign_messages << " foreign messages; set time p50 " << p50 << " ms; wrote "
             << c.out << "\n";
   return kOk;
 }

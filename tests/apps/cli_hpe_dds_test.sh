@@ -4,14 +4,15 @@
 # later; the master must carry on with the others, say which camera it lost, take it in again,
 # and triangulate both people in every frame set. And the bad cases: a camera the master's
 # calibration lacks, a camera with no master, a master with no camera, a camera not in its
-# calibration, a camera whose network file is missing or not a network. Each case its own DDS domain, so that tests running at once do not meet.
+# calibration, a camera whose network file is missing or not a network. And a camera that stalls
+# and wakes: lost, back, its backlog dropped as too late. Each case its own DDS domain, so that tests running at once do not meet.
 # Usage: cli_hpe_dds_test.sh path/to/mcpl source_dir outdir
 source "$(dirname "$0")/../cli_check.sh"
 cli_args "$@"
 /usr/bin/python3 "$src/tests/apps/hpe_synthetic_rig.py" "$out" 60
 mkdir -p "$out/late"
 for f in $(seq 40 59); do cp "$out/detections/c2_$f.json" "$out/late/"; done
-base=$(( ($$ % 40) * 5 + 20 ))   # five domains per run, 20..219
+base=$(( ($$ % 35) * 6 + 20 ))   # six domains per run, 20..229
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done; }
 trap cleanup EXIT
@@ -60,7 +61,39 @@ print("sets without c2:", len(without))
 PY
 then ok "60 sets, both people in each, c2 missing in the gap and back after it"; else bad "master output"; fi
 
-# 2. A camera the master's calibration does not have: rejected and counted, the others used.
+# 2. A camera that stalls (stopped, then continued): lost, then back; the backlog it sends on
+# waking is too late for its sets and is dropped and counted; the sets stay in order.
+d=$((base + 5))
+"$mcpl" hpe master --out "$out/people_stall.jsonl" --report "$out/report_stall.json" --domain $d --expect 2 --lost-after 0.5 --fps 20 >"$out/master_stall.log" 2>&1 &
+master=$!
+pids+=($master)
+"$mcpl" hpe camera --name c0 --calibration "$out/calibration.json" --detections "$out/detections" --domain $d --pace 10 --quiet >"$out/stall_c0.log" 2>&1 &
+pids+=($!)
+"$mcpl" hpe camera --name c1 --calibration "$out/calibration.json" --detections "$out/detections" --domain $d --pace 10 >"$out/stall_c1.log" 2>&1 &
+sleeper=$!
+pids+=($sleeper)
+wait_for "$out/stall_c1.log" "c1: 10 frames" || bad "camera c1 never reached 10 frames"
+kill -STOP "$sleeper"
+wait_for "$out/master_stall.log" "camera c1 lost" || bad "the master never said it lost the stalled c1"
+kill -CONT "$sleeper"
+if wait $master; then ok "master ended after the stall"; else bad "master exit $?"; fi
+if /usr/bin/python3 - "$out" <<'PY'
+import json, sys
+out = sys.argv[1]
+sets = [json.loads(l) for l in open(out + "/people_stall.jsonl")]
+rep = json.load(open(out + "/report_stall.json"))
+frames = [s["frame"] for s in sets]
+assert frames == sorted(frames) and len(set(frames)) == len(frames), frames
+assert len(sets) == 60, len(sets)
+what = [(e["camera"], e["what"]) for e in rep["events"]]
+assert ("c1", "lost") in what and ("c1", "back") in what, what
+assert rep["late"].get("c1", 0) > 0, rep["late"]
+assert "c1" in sets[-1]["cameras_used"], sets[-1]
+print("late views of c1:", rep["late"]["c1"])
+PY
+then ok "the stalled camera's backlog dropped, the sets in order, the camera back"; else bad "stall output"; fi
+
+# 3. A camera the master's calibration does not have: rejected and counted, the others used.
 d=$((base + 1))
 "$mcpl" hpe master --calibration "$out/calibration.json" --cameras c0,c1 --out "$out/people2.jsonl" --domain $d --expect 2 --lost-after 0.5 >"$out/master2.log" 2>&1 &
 master=$!
@@ -73,7 +106,7 @@ wait $master
 check unknown_camera_counted 0 "1 unknown cameras rejected" -- cat "$out/master2.log"
 check unknown_camera_named 0 "camera c3: not in the master's calibration" -- cat "$out/master2.log"
 
-# 3. The bad cases.
+# 4. The bad cases.
 check camera_without_master 1 "no master listened on DDS domain $((base + 2)) within 1 s" -- "$mcpl" hpe camera --name c0 --calibration "$out/calibration.json" --detections "$out/detections" --domain $((base + 2)) --wait 1 --quiet
 check master_without_camera 1 "no camera on DDS domain $((base + 3)) within 1 s" -- "$mcpl" hpe master --out "$out/none.jsonl" --domain $((base + 3)) --wait 1
 check camera_not_calibrated 1 "camera 'c9' is not in" -- "$mcpl" hpe camera --name c9 --calibration "$out/calibration.json" --detections "$out/detections" --domain $((base + 4)) --wait 1

@@ -141,6 +141,7 @@ struct DdsIntake::Impl {
       if (e.what == "ended") tell("camera " + e.camera + " ended");
     }
     r.events = sets.events();
+    r.late = sets.late();
   }
 };
 

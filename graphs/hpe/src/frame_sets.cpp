@@ -25,6 +25,15 @@ void FrameSetAssembler::push(Detection d, double now) {
   c.lost = c.ended = false;
   c.last_heard = now;
   if (c.stamped && d.stamp > c.last_stamp) c.period = c.period > 0 ? std::min(c.period, d.stamp - c.last_stamp) : d.stamp - c.last_stamp;
+  // Its moment's set has gone without it: a camera catching up after a stall. Counted, dropped
+  // (a set of late views alone would come out of order). Within half the camera's period of the
+  // last set's oldest view it would have belonged to that set; with no period known yet, only
+  // a view no newer than it is late.
+  const bool late = c.period > 0 ? d.stamp - last_set_ < std::min(o_.window_s, 0.5 * c.period) : d.stamp <= last_set_;
+  if (late) {
+    ++late_[d.camera];
+    return;
+  }
   c.stamped = true;
   c.last_stamp = d.stamp;
   c.queue.push_back(std::move(d));
@@ -54,6 +63,7 @@ std::vector<Detection> FrameSetAssembler::take_set(bool force) {
       c.queue.pop_front();
     }
   }
+  last_set_ = oldest;
   return set;
 }
 

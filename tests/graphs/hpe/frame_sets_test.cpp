@@ -78,6 +78,30 @@ TEST(FrameSets, ACameraAheadByAFrameDoesNotLendItsNextFrame) {
   EXPECT_EQ(cameras_of(sets[1]), (std::vector<std::string>{"a", "b"}));
 }
 
+// A camera that stalled (its process stopped) and then sends its backlog: the views whose sets
+// went without it are dropped and counted; the sets stay in order and the camera is back.
+TEST(FrameSets, AStalledCamerasBacklogIsDroppedAndTheSetsStayInOrder) {
+  FrameSetAssembler a({0.1, 0.5});
+  a.join("a", 0);
+  a.join("b", 0);
+  for (int f = 0; f < 2; ++f) {
+    a.push(view("a", f * 0.05), f * 0.05);
+    a.push(view("b", f * 0.05), f * 0.05);
+  }
+  EXPECT_EQ(a.ready(0.05).size(), 2u);
+  for (int f = 2; f < 20; ++f) a.push(view("a", f * 0.05), f * 0.05);  // b stopped
+  EXPECT_EQ(a.ready(1.0).size(), 18u);
+  EXPECT_TRUE(a.lost().at("b"));
+  for (int f = 2; f < 21; ++f) a.push(view("b", f * 0.05), 1.01);  // its backlog, all at once
+  a.push(view("a", 1.0), 1.01);
+  const auto sets = a.ready(1.01);
+  ASSERT_EQ(sets.size(), 1u);
+  EXPECT_EQ(cameras_of(sets[0]), (std::vector<std::string>{"a", "b"}));
+  EXPECT_DOUBLE_EQ(sets[0][0].stamp, 1.0);
+  EXPECT_EQ(a.late().at("b"), 18u);
+  EXPECT_FALSE(a.lost().at("b"));
+}
+
 TEST(FrameSets, EndedCamerasFinishTheRun) {
   FrameSetAssembler a;
   a.join("a", 0);

@@ -68,6 +68,7 @@ struct DdsMasterReport {
   std::vector<std::string> unknown;     // their names
   std::vector<CameraEvent> events;      // joined, lost, back, ended
   std::map<std::string, long> views;    // per camera, views received
+  std::map<std::string, std::size_t> late;  // per camera, views that came after their set had gone (dropped)
   std::vector<double> set_ms;           // the master's time per set (association + triangulation)
   MasterStats master;
 };

@@ -45,6 +45,9 @@ class FrameSetAssembler {
   const std::vector<CameraEvent>& events() const { return events_; }
   // Per camera: lost now?
   std::map<std::string, bool> lost() const;
+  // Views that came after their moment's set had gone (a camera catching up after a stall):
+  // dropped, per camera.
+  const std::map<std::string, std::size_t>& late() const { return late_; }
 
  private:
   struct Cam {
@@ -58,6 +61,8 @@ class FrameSetAssembler {
   FrameSetOptions o_;
   std::map<std::string, Cam> cams_;
   std::vector<CameraEvent> events_;
+  std::map<std::string, std::size_t> late_;
+  double last_set_ = -1e300;  // the oldest stamp of the last set out
 };
 
 }  // namespace mcpl::hpe
