@@ -89,8 +89,7 @@ struct Boxes : Process {
   Out<BoxedToken> out{this, "out"};
   CameraGraphOptions o;
   dnn::PersonDetector detector;
-  CameraRunStats* stats;
-  Boxes(const CameraGraphOptions& opt, CameraRunStats* s) : o(opt), detector(dnn::centernet_path(), opt.node.detector), stats(s) {}
+  explicit Boxes(const CameraGraphOptions& opt) : o(opt), detector(dnn::centernet_path(), opt.node.detector) {}
   std::string kind() const override { return "person_boxes"; }
   Task run() override {
     std::vector<cv::Rect2f> last_detection;
@@ -231,7 +230,7 @@ Graph build_camera_graph(const CameraGraphOptions& o, PublishFn publish, CameraR
   cv::setNumThreads(1);
   GraphBuilder b("hpe_camera");
   auto& source = b.add<Source>("source", o);
-  auto& boxes = b.add<Boxes>("person_boxes", o, &stats);
+  auto& boxes = b.add<Boxes>("person_boxes", o);
   auto pose = replicate<Pose>(b, "pose", static_cast<std::size_t>(o.pose_copies), o.depth, o);
   auto& sink = b.add<Publish>("publish", o, std::move(publish), &stats);
   b.connect(source.out, boxes.in, o.depth);
