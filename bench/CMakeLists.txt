@@ -57,7 +57,7 @@ endif()
 
 # hpe_bench: the multi-camera pose master's accuracy on the Panoptic truth and its time per
 # frame set, and the camera graph's frame rates on a recording (docs/hpe.md).
-#   ./bench/hpe_bench [--json] [--panoptic DIR] [--cameras N] [--repeats K] [--images VIDEO|DIR] [--frames N] [--no-camera]
+#   ./bench/hpe_bench [--json] [--panoptic DIR] [--cameras N] [--repeats K] [--images VIDEO|DIR] [--frames N] [--detect-every N] [--no-camera]
 if(NOT MCPL_RUNTIME_ONLY)
   add_executable(hpe_bench hpe_bench.cpp)
   target_link_libraries(hpe_bench PRIVATE mcpl::hpe nlohmann_json::nlohmann_json)

@@ -7,7 +7,7 @@
 //   and what following costs: the share of keypoints within 10 px of the detector-on-every-frame
 //   run's. The recording: --images (a video or a folder of one camera's consecutive frames), by
 //   default opencv-doc's vtest.avi (people walking, 768 x 576), its first --frames frames.
-//   ./bench/hpe_bench [--json] [--panoptic DIR] [--cameras N] [--repeats K] [--images DIR] [--frames N] [--no-camera]
+//   ./bench/hpe_bench [--json] [--panoptic DIR] [--cameras N] [--repeats K] [--images DIR] [--frames N] [--detect-every N] [--no-camera]
 // DIR holds 160906_band1/, 160906_band2/ and demo/ (default: ../shared/data/panoptic beside the sources).
 #include <algorithm>
 #include <chrono>
@@ -123,7 +123,7 @@ double agreement(const std::vector<hpe::CameraFrame>& ref, const std::vector<hpe
 int main(int argc, char** argv) {
   bool json = false;
   fs::path panoptic = fs::path(MCPL_SOURCE_DIR) / ".." / "shared" / "data" / "panoptic";
-  int cameras = 5, repeats = 20, camera_frames = 120;
+  int cameras = 5, repeats = 20, camera_frames = 120, detect_every = 5;
   bool camera = true;
   fs::path images;
   for (int i = 1; i < argc; ++i) {
@@ -134,8 +134,9 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--images") && i + 1 < argc) images = argv[++i];
     else if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) camera_frames = std::max(10, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--no-camera")) camera = false;
+    else if (!std::strcmp(argv[i], "--detect-every") && i + 1 < argc) detect_every = std::max(1, std::atoi(argv[++i]));
     else {
-      std::fprintf(stderr, "hpe_bench: unknown option '%s' (--json, --panoptic DIR, --cameras N, --repeats K, --images DIR, --frames N, --no-camera)\n", argv[i]);
+      std::fprintf(stderr, "hpe_bench: unknown option '%s' (--json, --panoptic DIR, --cameras N, --repeats K, --images DIR, --frames N, --detect-every N, --no-camera)\n", argv[i]);
       return 1;
     }
   }
@@ -172,11 +173,12 @@ int main(int argc, char** argv) {
       if (images.empty()) images = "/usr/share/doc/opencv-doc/examples/data/vtest.avi";
       std::fprintf(stderr, "hpe_bench: camera graph on %s, %d frames\n", images.c_str(), camera_frames);
       const CameraFigures every = camera_run(images, false, 2, 1, camera_frames);
-      const CameraFigures l2 = camera_run(images, false, 2, 5, camera_frames);
-      const CameraFigures l1 = camera_run(images, false, 1, 5, camera_frames);
-      const CameraFigures t2 = camera_run(images, true, 2, 5, camera_frames);
-      const CameraFigures t1 = camera_run(images, true, 1, 5, camera_frames);
+      const CameraFigures l2 = camera_run(images, false, 2, detect_every, camera_frames);
+      const CameraFigures l1 = camera_run(images, false, 1, detect_every, camera_frames);
+      const CameraFigures t2 = camera_run(images, true, 2, detect_every, camera_frames);
+      const CameraFigures t1 = camera_run(images, true, 1, detect_every, camera_frames);
       out["camera_frames"] = camera_frames;
+      out["camera_detect_every"] = detect_every;
       out["camera_fps_lightning"] = l2.fps;
       out["camera_fps_lightning_1t"] = l1.fps;
       out["camera_fps_thunder"] = t2.fps;
@@ -199,9 +201,9 @@ int main(int argc, char** argv) {
     std::printf("  one outlier camera: MPJPE %.2f mm, worst joint seen by 3+ cameras %.1f mm\n", outlier.scores.mpjpe_mm, outlier.scores.worst_3_mm);
     std::printf("  master per frame set: p50 %.3f ms, p95 %.3f ms (one thread)\n", p50, p95);
     if (camera)
-      std::printf("  camera node (detector every 5th frame, 2 pose copies): lightning %.1f fps on 2 threads (%.1f on 1), thunder %.1f (%.1f); "
+      std::printf("  camera node (detector every %d frames, 2 pose copies): lightning %.1f fps on 2 threads (%.1f on 1), thunder %.1f (%.1f); "
                   "following keeps %.1f %% of the keypoints within 10 px of the detector-on-every-frame run (%.1f fps)\n",
-                  out["camera_fps_lightning"].get<double>(), out["camera_fps_lightning_1t"].get<double>(), out["camera_fps_thunder"].get<double>(),
+                  detect_every, out["camera_fps_lightning"].get<double>(), out["camera_fps_lightning_1t"].get<double>(), out["camera_fps_thunder"].get<double>(),
                   out["camera_fps_thunder_1t"].get<double>(), 100 * out["following_keypoints_within_10px"].get<double>(),
                   out["camera_fps_lightning_detect_every_frame"].get<double>());
     return 0;
