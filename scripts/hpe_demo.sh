@@ -30,7 +30,14 @@ for c in "${cams[@]}"; do
     --pose-copies 1 --threads 1 --fps 29.97 --out "$out/detections" --quiet >"$out/camera_$c.log" 2>&1 &
   pids+=("$!")
 done
-for p in "${pids[@]:1}"; do wait "$p"; done
+# A camera that fails says why (its log) and stops the demo; the master is then stopped too.
+for i in "${!cams[@]}"; do
+  if ! wait "${pids[$((i + 1))]}"; then
+    echo "hpe demo: camera ${cams[$i]} failed:" >&2
+    cat "$out/camera_${cams[$i]}.log" >&2
+    exit 1
+  fi
+done
 wait "$master"
 pids=()
 cat "$out"/camera_*.log

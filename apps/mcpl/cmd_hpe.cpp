@@ -52,6 +52,14 @@ void add_calibration_args(CLI::App* a, CalibrationArgs& c, bool required) {
 }
 
 
+void add_camera_node_args(CLI::App* a, hpe::CameraNodeOptions& o) {
+  a->add_flag("--thunder", o.thunder, "MoveNet thunder (256 x 256) instead of lightning");
+  a->add_option("--detector", o.detector.kind, "The person detector: centernet (the network), or hog (OpenCV's, needs no file)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, dnn::PersonDetectorKind>{{"centernet", dnn::PersonDetectorKind::centernet},
+                                                                                          {"hog", dnn::PersonDetectorKind::hog}}));
+  a->add_option("--min-score", o.detector.min_score, "The detector's least person score")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+}
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -236,11 +244,7 @@ void add_hpe(CLI::App& app, Command& selected) {
   add_calibration_args(ds, d->calib);
   ds->add_option("--images", d->images, "A folder with one subfolder of images per camera, named as in the calibration")->required();
   ds->add_option("--out", d->out, "The folder of detection files to write")->required();
-  ds->add_flag("--thunder", d->o.thunder, "MoveNet thunder (256 x 256) instead of lightning");
-  ds->add_option("--detector", d->o.detector.kind, "The person detector: centernet (the network), or hog (OpenCV's, needs no file)")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, dnn::PersonDetectorKind>{{"centernet", dnn::PersonDetectorKind::centernet},
-                                                                                          {"hog", dnn::PersonDetectorKind::hog}}));
-  ds->add_option("--min-score", d->o.detector.min_score, "The detector's least person score")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  add_camera_node_args(ds, d->o);
   ds->add_option("--fps", d->fps, "The stamp of frame N is N / fps seconds")->check(CLI::PositiveNumber)->capture_default_str();
   ds->add_flag("--quiet", d->quiet, "No progress lines");
   ds->callback([d, &selected] { selected = [d] { return run_detect(*d); }; });

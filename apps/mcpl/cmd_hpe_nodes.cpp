@@ -143,6 +143,7 @@ int run_master(MasterCli c) {
                               {"unknown_cameras", r.unknown},
                               {"foreign_messages", r.foreign_messages},
                               {"bad_calibrations", r.bad_calibrations},
+                              {"keypoints_dropped", r.keypoints_dropped},
                               {"events", events},
                               {"master_ms_p50", p50}};
   if (!c.report.empty()) write_file(c.report, rep.dump(2) + "\n");
@@ -180,10 +181,7 @@ void add_hpe_nodes(CLI::App* h, Command& selected) {
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   cs->add_option("--pose-copies", c->g.pose_copies, "Copies of the pose stage (the seed's worker nodes)")->check(CLI::Range(1, 16))->capture_default_str();
-  cs->add_flag("--thunder", c->g.node.thunder, "MoveNet thunder (256 x 256) instead of lightning");
-  cs->add_option("--detector", c->g.node.detector.kind, "The person detector: centernet (the network), or hog (OpenCV's, needs no file)")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, dnn::PersonDetectorKind>{{"centernet", dnn::PersonDetectorKind::centernet},
-                                                                                          {"hog", dnn::PersonDetectorKind::hog}}));
+  add_camera_node_args(cs, c->g.node);
   cs->add_option("--threads", c->threads, "The runtime's threads")->check(CLI::Range(1, 64))->capture_default_str();
   cs->add_option("--frames", c->g.max_frames, "Stop after this many frames (0: all)")->check(CLI::NonNegativeNumber);
   cs->add_option("--loops", c->g.loops, "Read the folder this many times over (benchmarks)")->check(CLI::Range(1, 1000));

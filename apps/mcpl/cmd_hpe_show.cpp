@@ -36,8 +36,11 @@ int run_show(ShowCli c) {
     while (std::getline(ss, n, ','))
       if (!n.empty()) names.push_back(n);
   }
+  // By default the first two cameras of the calibration that have a folder of images.
   if (names.empty())
-    for (std::size_t i = 0; i < all.size() && i < 2; ++i) names.push_back(all[i].name);
+    for (const multiview::Camera& cam : all)
+      if (names.size() < 2 && fs::is_directory(fs::path(c.images) / cam.name)) names.push_back(cam.name);
+  if (names.empty()) throw std::invalid_argument(c.images + ": no folder named after a camera of " + c.calib.file);
   std::vector<const multiview::Camera*> cams;
   // Per camera: its images by frame number.
   std::vector<std::map<long, fs::path>> frames_of;
@@ -58,26 +61,27 @@ int run_show(ShowCli c) {
   if (!in) throw std::runtime_error(c.people + ": cannot be read");
   fs::create_directories(c.out);
   std::string line;
-  int line_no = 0, written = 0;
+  int line_no = 0, written = 0, joints_drawn = 0;
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty()) continue;
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::exception& e) {
-      throw std::runtime_error(c.people + ":" + std::to_string(line_no) + ": not a JSON line: " + e.what());
-    }
-    const long frame = j.value("frame", -1L);
+    long frame = -1;
     std::vector<multiview::Person3d> people;
     std::vector<int> ids;
-    for (const auto& p : j.value("people", nlohmann::json::array())) {
-      multiview::Person3d person;
-      const auto& joints = p.at("joints");
-      for (std::size_t k = 0; k < joints.size() && k < static_cast<std::size_t>(multiview::kJoints); ++k)
-        if (joints[k].is_array() && joints[k].size() == 3) person.joints[k] = Eigen::Vector3d(joints[k][0], joints[k][1], joints[k][2]);
-      people.push_back(person);
-      ids.push_back(p.value("id", static_cast<int>(ids.size())));
+    try {
+      const nlohmann::json j = nlohmann::json::parse(line);
+      frame = j.at("frame").get<long>();
+      for (const auto& p : j.at("people")) {
+        multiview::Person3d person;
+        const auto& joints = p.at("joints");
+        for (std::size_t k = 0; k < joints.size() && k < static_cast<std::size_t>(multiview::kJoints); ++k)
+          if (joints[k].is_array() && joints[k].size() == 3)
+            person.joints[k] = Eigen::Vector3d(joints[k][0].get<double>(), joints[k][1].get<double>(), joints[k][2].get<double>());
+        people.push_back(person);
+        ids.push_back(p.value("id", static_cast<int>(ids.size())));
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw std::runtime_error(c.people + ":" + std::to_string(line_no) + ": not a frame set of the master's ({\"frame\", \"people\": [{\"joints\"}]}): " + e.what());
     }
     std::vector<hpe::PicturePanel> panels;
     for (std::size_t i = 0; i < cams.size(); ++i) {
@@ -87,6 +91,10 @@ int run_show(ShowCli c) {
       p.camera = cams[i];
       p.image = cv::imread(it->second.string(), cv::IMREAD_COLOR);
       if (p.image.empty()) throw std::runtime_error(it->second.string() + ": not readable");
+      // The calibration's pixels are the image's: another size would draw everything elsewhere.
+      if (cams[i]->width > 0 && (p.image.cols != cams[i]->width || p.image.rows != cams[i]->height))
+        throw std::runtime_error(it->second.string() + ": " + std::to_string(p.image.cols) + " x " + std::to_string(p.image.rows) + ", but camera " +
+                                 cams[i]->name + " is " + std::to_string(cams[i]->width) + " x " + std::to_string(cams[i]->height) + " in " + c.calib.file);
       if (const auto f = det.frames.find(frame); f != det.frames.end())
         for (const hpe::Detection& d : f->second)
           if (d.camera == cams[i]->name) p.detected = d.people;
@@ -96,13 +104,16 @@ int run_show(ShowCli c) {
       std::cerr << "mcpl: hpe show: frame " << frame << ": no image of the cameras shown; skipped\n";
       continue;
     }
+    int drawn = 0;
     const cv::Mat pic = hpe::skeleton_picture(panels, people, ids,
-                                              "frame " + std::to_string(frame) + ": " + std::to_string(people.size()) + " people triangulated, reprojected", c.height);
+                                              "frame " + std::to_string(frame) + ": " + std::to_string(people.size()) + " people triangulated, reprojected", c.height,
+                                              &drawn);
+    joints_drawn += drawn;
     const fs::path file = fs::path(c.out) / ("frame_" + std::to_string(frame) + ".png");
     write_image(file.string(), pic);
     ++written;
   }
-  std::cout << "mcpl hpe show: " << written << " pictures in " << c.out << "\n";
+  std::cout << "mcpl hpe show: " << written << " pictures in " << c.out << ", " << joints_drawn << " joints drawn inside the images\n";
   return kOk;
 }
 
@@ -114,7 +125,7 @@ void add_hpe_show(CLI::App* h, Command& selected) {
   add_calibration_args(s, c->calib);
   s->add_option("--people", c->people, "The master's JSON lines (hpe master or hpe triangulate --out)")->required();
   s->add_option("--images", c->images, "A folder with one subfolder of images per camera, frame numbers in the file names")->required();
-  s->add_option("--show", c->show, "The cameras to show, comma separated (default: the calibration's first two)");
+  s->add_option("--show", c->show, "The cameras to show, comma separated (default: the calibration's first two with a folder of images)");
   s->add_option("--detections", c->detections, "The cameras' detection files, drawn beneath");
   s->add_option("--height", c->height, "Each panel's height in pixels")->check(CLI::Range(100, 4000))->capture_default_str();
   s->add_option("--out", c->out, "The folder of pictures to write")->required();

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mcpl/commands.hpp"
+#include "mcpl/hpe/camera_node.hpp"
 #include "mcpl/multiview/calibration.hpp"
 
 namespace mcpl::cli {
@@ -20,6 +21,10 @@ struct CalibrationArgs {
 
 // --calibration (required unless `required` is false), --camera-type, --mm-per-unit, --cameras.
 void add_calibration_args(CLI::App* a, CalibrationArgs& c, bool required = true);
+
+// The camera node's networks: --thunder, --detector centernet|hog, --min-score (hpe detect and
+// hpe camera).
+void add_camera_node_args(CLI::App* a, hpe::CameraNodeOptions& o);
 
 // mcpl hpe camera and mcpl hpe master (cmd_hpe_nodes.cpp).
 void add_hpe_nodes(CLI::App* hpe, Command& selected);

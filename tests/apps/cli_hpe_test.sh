@@ -3,44 +3,28 @@
 # detections of two people by four cameras (made here by a pinhole projection), the 3D joints
 # found, a stale view and a stamp going back in time counted; and the bad inputs: a camera the
 # calibration lacks, an R that is not a rotation, a detection that is not one, a missing folder.
-# And hpe detect on a real photograph (opencv-doc's messi5.jpg) as one camera's image.
+# And hpe detect on a real photograph (opencv-doc's messi5.jpg) as one camera's image, and hpe
+# show drawing the people over two cameras' frames.
 # Usage: cli_hpe_test.sh path/to/mcpl source_dir outdir
 source "$(dirname "$0")/../cli_check.sh"
 cli_args "$@"
 d="$out/detections"
 mkdir -p "$d"
-/usr/bin/python3 - "$out" <<'PY'
-import json, math, sys
+/usr/bin/python3 - "$out" "$src/tests/apps" <<'PY'
+import json, sys
 out = sys.argv[1]
-cams = {}
-for i in range(4):
-    a = 2 * math.pi * i / 4 + 0.3
-    c = [3.0 * math.cos(a), 3.0 * math.sin(a), 1.5]                 # metres
-    z = [-c[0], -c[1], 1.0 - c[2]]; n = math.sqrt(sum(v * v for v in z)); z = [v / n for v in z]
-    x = [z[1], -z[0], 0.0]; n = math.sqrt(sum(v * v for v in x)); x = [v / n for v in x]
-    y = [z[1] * x[2] - z[2] * x[1], z[2] * x[0] - z[0] * x[2], z[0] * x[1] - z[1] * x[0]]
-    R = [x, y, z]
-    t = [-sum(R[r][k] * c[k] for k in range(3)) for r in range(3)]
-    cams["c%d" % i] = {"intrinsic": [[1500, 0, 960], [0, 1500, 540], [0, 0, 1]],
-                       "extrinsic": [R[0] + [t[0]], R[1] + [t[1]], R[2] + [t[2]], [0, 0, 0, 1]],
-                       "distortion": [0, 0, 0, 0, 0], "resolution": [1920, 1080]}
+sys.dont_write_bytecode = True  # nothing written into the source tree
+sys.path.insert(0, sys.argv[2])
+from hpe_synthetic_rig import keypoints, person, ring_calibration
+cams = ring_calibration()
 json.dump(cams, open(out + "/calibration.json", "w"))
 bad = json.loads(json.dumps(cams)); bad["c2"]["extrinsic"][0][0] = 2.0
 json.dump(bad, open(out + "/bad_calibration.json", "w"))
-def person(px, py):   # 17 joints in mm: a column of points from the ankles (z 90) to the nose (z 1640)
-    return [[px + 30 * math.sin(k), py + 30 * math.cos(k), 90 + k * 97] for k in range(17)]
 people = [person(-400, 100), person(500, -200)]
 json.dump(people, open(out + "/truth.json", "w"))
 for f in range(3):
     for name, cam in cams.items():
-        R = [row[:3] for row in cam["extrinsic"][:3]]; t = [row[3] * 1000 for row in cam["extrinsic"][:3]]
-        ps = []
-        for p in (people if name != "c1" else people[::-1]):   # another order in one camera
-            kp = []
-            for X in p:
-                Xc = [sum(R[r][k] * X[k] for k in range(3)) + t[r] for r in range(3)]
-                kp.append([1500 * Xc[0] / Xc[2] + 960, 1500 * Xc[1] / Xc[2] + 540, 0.9])
-            ps.append({"keypoints": kp, "box": [0, 0, 10, 10]})
+        ps = [{"keypoints": keypoints(cam, p), "box": [0, 0, 10, 10]} for p in (people if name != "c1" else people[::-1])]  # another order in one camera
         stamp = f * 0.04 - (0.5 if (f == 0 and name == "c3") else 0) - (0.06 if (f == 2 and name == "c2") else 0)
         json.dump({"camera": name, "frame": f, "stamp": stamp, "people": ps}, open("%s/detections/%s_%d.json" % (out, name, f), "w"))
 PY
@@ -89,4 +73,23 @@ assert d['camera'] == 'c0' and d['frame'] == 12, d
 p = d['people'][0]
 assert len(p['keypoints']) == 17 and sum(k[2] > 0.3 for k in p['keypoints']) >= 10, p
 " "$out/dets/c0_12.json"; then ok "the detection file names the camera and frame, 17 keypoints, most confident"; else bad "dets/c0_12.json"; fi
+# hpe show: the triangulated people over two cameras' frames (grey 1920 x 1080 images, the
+# cameras' size): every joint of the two people lands inside both (3 frames x 2 people x 17
+# joints x 2 cameras); an image of another size than its camera's is refused.
+mkdir -p "$out/frames/c1" "$out/frames/c3"
+/usr/bin/python3 - "$out/frames/c1/c1_0.png" <<'PY'
+import struct, sys, zlib
+w, h = 1920, 1080
+raw = b"".join(b"\x00" + b"\x80" * w for _ in range(h))
+chunk = lambda t, d: struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xffffffff)
+open(sys.argv[1], "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0)) + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+PY
+for f in 0 1 2; do for c in c1 c3; do [ -f "$out/frames/$c/${c}_$f.png" ] || cp "$out/frames/c1/c1_0.png" "$out/frames/$c/${c}_$f.png"; done; done
+check show 0 "3 pictures in .*, 204 joints drawn inside the images" -- "$mcpl" hpe show --calibration "$out/calibration.json" --people "$out/people.jsonl" --images "$out/frames" --detections "$d" --out "$out/pictures"
+exists "$out/pictures/frame_1.png"
+cp /usr/share/doc/opencv-doc/examples/data/box_in_scene.png "$out/frames/c3/c3_2.png"
+check show_wrong_size 1 "c3_2.png: 512 x 384, but camera c3 is 1920 x 1080" -- "$mcpl" hpe show --calibration "$out/calibration.json" --people "$out/people.jsonl" --images "$out/frames" --out "$out/pictures2"
+echo '{"frame": 1, "people": [{"id": 0}]}' > "$out/bad_people.jsonl"
+check show_bad_line 1 "bad_people.jsonl:1: not a frame set" -- "$mcpl" hpe show --calibration "$out/calibration.json" --people "$out/bad_people.jsonl" --images "$out/frames" --out "$out/pictures2"
+check show_no_camera_folder 1 "no folder named after a camera" -- "$mcpl" hpe show --calibration "$out/calibration.json" --people "$out/people.jsonl" --images "$out/images/c0" --out "$out/pictures2"
 finish

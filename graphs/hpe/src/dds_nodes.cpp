@@ -44,39 +44,6 @@ DdsCamera::~DdsCamera() = default;
 
 void DdsCamera::publish(double stamp, const std::vector<multiview::Skeleton2d>& people) { impl_->skeletons.write(stamp, people); }
 
-namespace detail {
-
-// The cameras that publish skeletons, from DDS's own discovery data (the built-in publication
-// topic): how the master sees a camera that never sent a calibration.
-class PublicationWatch {
- public:
-  explicit PublicationWatch(dds::Participant& p)
-      : reader_(dds::check(dds_create_reader(p.handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr), "reading DDS's publications")) {}
-  ~PublicationWatch() { dds_delete(reader_); }
-  PublicationWatch(const PublicationWatch&) = delete;
-  PublicationWatch& operator=(const PublicationWatch&) = delete;
-  // Camera names of new skeleton writers.
-  std::vector<std::string> take() {
-    std::vector<std::string> out;
-    void* samples[16] = {};
-    dds_sample_info_t info[16];
-    const dds_return_t n = dds_take(reader_, samples, info, 16, 16);
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (!info[i].valid_data) continue;
-      const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
-      const std::string topic = e->topic_name ? e->topic_name : "";
-      const std::string prefix = dds::slave_topic("");
-      if (topic.rfind(prefix, 0) == 0) out.push_back(topic.substr(prefix.size()));
-    }
-    if (n > 0) dds_return_loan(reader_, samples, n);
-    return out;
-  }
-
- private:
-  dds_entity_t reader_;
-};
-
-}  // namespace detail
 
 struct DdsIntake::Impl {
   const DdsMasterOptions o;
@@ -84,7 +51,7 @@ struct DdsIntake::Impl {
   std::function<void(const std::string&)> say;
   dds::Participant participant;
   dds::CalibrationReader calibrations;
-  detail::PublicationWatch publications;
+  dds::SkeletonWriterWatch publications;
   FrameSetAssembler sets;
   std::map<std::string, std::unique_ptr<dds::SkeletonReader>> readers;
   std::map<std::string, int> index;
@@ -168,12 +135,20 @@ std::vector<std::vector<Detection>> DdsIntake::poll() {
   }
   for (auto& [name, reader] : m.readers) {
     dds::WriterEnd end = dds::WriterEnd::none;
-    for (dds::SkeletonMessage& msg : reader->take(end, m.r.foreign_messages)) {
+    for (dds::SkeletonMessage& msg : reader->take(end, m.r.foreign_messages, m.r.keypoints_dropped)) {
       Detection d;
       d.camera = name;
       d.camera_index = m.index[name];
       d.stamp = msg.stamp;
       d.people = std::move(msg.people);
+      // As the detection files: a keypoint outside its camera's image is not an observation.
+      const multiview::Camera& cam = m.master.cameras()[static_cast<std::size_t>(d.camera_index)];
+      for (multiview::Skeleton2d& sk : d.people)
+        for (multiview::Keypoint& k : sk.joints)
+          if (k.confidence > 0 && !cam.inside(k.pixel)) {
+            k = {};
+            ++m.r.keypoints_dropped;
+          }
       ++m.r.views[name];
       m.sets.push(std::move(d), now);
     }

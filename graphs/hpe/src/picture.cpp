@@ -24,8 +24,9 @@ const std::vector<std::pair<int, int>>& coco_bones() {
 }
 
 cv::Mat skeleton_picture(const std::vector<PicturePanel>& panels, const std::vector<multiview::Person3d>& people, const std::vector<int>& ids,
-                         const std::string& title, int height) {
+                         const std::string& title, int height, int* drawn_joints) {
   std::vector<cv::Mat> drawn;
+  if (drawn_joints) *drawn_joints = 0;
   for (const PicturePanel& p : panels) {
     if (p.image.empty() || !p.camera) continue;
     const double s = static_cast<double>(height) / p.image.rows;
@@ -53,6 +54,7 @@ cv::Mat skeleton_picture(const std::vector<PicturePanel>& panels, const std::vec
       std::optional<cv::Point> label;
       for (const auto& q : px)
         if (q) {
+          if (drawn_joints && q->x() >= 0 && q->y() >= 0 && q->x() < p.image.cols && q->y() < p.image.rows) ++*drawn_joints;
           cv::circle(img, at(*q), 4, col, cv::FILLED, cv::LINE_AA);
           if (!label || at(*q).y < label->y) label = at(*q);
         }

@@ -69,8 +69,31 @@ Seq view_of(std::vector<T>& v) {
   return s;
 }
 
-dds_entity_t topic(Participant& p, const dds_topic_descriptor_t* d, const std::string& name) {
-  return check(dds_create_topic(p.handle(), d, name.c_str(), nullptr, nullptr), "creating topic " + name);
+Entity topic(Participant& p, const dds_topic_descriptor_t* d, const std::string& name) {
+  return Entity(check(dds_create_topic(p.handle(), d, name.c_str(), nullptr, nullptr), "creating topic " + name));
+}
+
+// A writer or reader on `topic` with the QoS `set` makes.
+template <class SetQos>
+Entity endpoint(Participant& p, const Entity& topic, bool writer, SetQos set, const std::string& name) {
+  Qos q;
+  set(q.q);
+  const dds_entity_t e = writer ? dds_create_writer(p.handle(), topic.get(), q.q, nullptr) : dds_create_reader(p.handle(), topic.get(), q.q, nullptr);
+  return Entity(check(e, std::string(writer ? "creating the writer of " : "creating the reader of ") + name));
+}
+
+// Takes every sample waiting (loaned, returned after `each` has seen them): each(sample or
+// nullptr for a change of state, its info).
+template <class T, class Each>
+void take_all(const Entity& reader, const std::string& name, Each each) {
+  for (;;) {
+    void* samples[kMaxTake] = {};
+    dds_sample_info_t info[kMaxTake];
+    const dds_return_t n = check(dds_take(reader.get(), samples, info, kMaxTake, kMaxTake), "taking from " + name);
+    for (dds_return_t i = 0; i < n; ++i) each(info[i].valid_data ? static_cast<const T*>(samples[i]) : nullptr, info[i]);
+    if (n > 0) dds_return_loan(reader.get(), samples, n);
+    if (n < kMaxTake) break;
+  }
 }
 
 int matched_publications(dds_entity_t reader) {
@@ -87,19 +110,12 @@ SkeletonWriter::SkeletonWriter(Participant& p, const std::string& camera, int qu
   check_camera_name(camera);
   if (queue < 1) throw DdsError("dds: a skeleton queue holds at least 1 sample");
   topic_ = topic(p, &hpe_msgs_msg_dds__Slave__desc, slave_topic(camera));
-  Qos q;
-  skeleton_qos(q.q, queue);
-  writer_ = check(dds_create_writer(p.handle(), topic_, q.q, nullptr), "creating the writer of " + slave_topic(camera));
-}
-
-SkeletonWriter::~SkeletonWriter() {
-  if (writer_ > 0) dds_delete(writer_);
-  if (topic_ > 0) dds_delete(topic_);
+  writer_ = endpoint(p, topic_, true, [queue](dds_qos_t* q) { skeleton_qos(q, queue); }, slave_topic(camera));
 }
 
 int SkeletonWriter::readers() const {
   dds_publication_matched_status_t st;
-  check(dds_get_publication_matched_status(writer_, &st), "reading a writer's matches");
+  check(dds_get_publication_matched_status(writer_.get(), &st), "reading a writer's matches");
   return static_cast<int>(st.current_count);
 }
 
@@ -124,73 +140,73 @@ void SkeletonWriter::write(double stamp, const std::vector<multiview::Skeleton2d
   m.header.frame_id = frame_id.data();
   m.all_joints = view_of<dds_sequence_hpe_msgs_msg_dds__Joints2d_>(joints);
   m.skeletons_n = static_cast<int32_t>(people.size());
-  check(dds_write(writer_, &m), "writing to " + slave_topic(camera_) + " (the master's queue stayed full)");
+  check(dds_write(writer_.get(), &m), "writing to " + slave_topic(camera_) + " (the master's queue stayed full)");
 }
 
 SkeletonReader::SkeletonReader(Participant& p, const std::string& camera, int queue) : camera_(camera) {
   check_camera_name(camera);
   topic_ = topic(p, &hpe_msgs_msg_dds__Slave__desc, slave_topic(camera));
-  Qos q;
-  skeleton_qos(q.q, queue);
-  reader_ = check(dds_create_reader(p.handle(), topic_, q.q, nullptr), "creating the reader of " + slave_topic(camera));
+  reader_ = endpoint(p, topic_, false, [queue](dds_qos_t* q) { skeleton_qos(q, queue); }, slave_topic(camera));
 }
 
-SkeletonReader::~SkeletonReader() {
-  if (reader_ > 0) dds_delete(reader_);
-  if (topic_ > 0) dds_delete(topic_);
-}
+int SkeletonReader::writers() const { return matched_publications(reader_.get()); }
 
-int SkeletonReader::writers() const { return matched_publications(reader_); }
-
-std::vector<SkeletonMessage> SkeletonReader::take(WriterEnd& end, std::size_t& foreign) {
+std::vector<SkeletonMessage> SkeletonReader::take(WriterEnd& end, std::size_t& foreign, std::size_t& dropped) {
   std::vector<SkeletonMessage> out;
   end = WriterEnd::none;
-  for (;;) {
-    void* samples[kMaxTake] = {};
-    dds_sample_info_t info[kMaxTake];
-    const dds_return_t n = check(dds_take(reader_, samples, info, kMaxTake, kMaxTake), "taking from " + slave_topic(camera_));
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (!info[i].valid_data) {
-        // No data, a change of the instance's state: its writer disposed it (a clean end) or
-        // no writer is left (the process died, its lease ran out).
-        if (info[i].instance_state == DDS_NOT_ALIVE_DISPOSED_INSTANCE_STATE) end = WriterEnd::ended;
-        else if (info[i].instance_state == DDS_NOT_ALIVE_NO_WRITERS_INSTANCE_STATE && end == WriterEnd::none) end = WriterEnd::gone;
-        continue;
-      }
-      const auto* m = static_cast<const hpe_msgs_msg_dds__Slave_*>(samples[i]);
-      if (!m->header.frame_id || camera_ != m->header.frame_id) {
-        ++foreign;
-        continue;
-      }
-      SkeletonMessage s;
-      s.camera = camera_;
-      s.stamp = seconds_of(m->header.stamp);
-      for (uint32_t k = 0; k < m->all_joints._length; ++k) {
-        const hpe_msgs_msg_dds__Joints2d_& j = m->all_joints._buffer[k];
-        multiview::Skeleton2d sk;
-        const uint32_t dim = std::min({j.x._length, j.y._length, j.confidence._length, static_cast<uint32_t>(kJoints)});
-        double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
-        for (uint32_t q = 0; q < dim; ++q) {
-          multiview::Keypoint& kp = sk.joints[q];
-          kp.pixel = Eigen::Vector2d(j.x._buffer[q], j.y._buffer[q]);
-          kp.confidence = j.confidence._buffer[q];
-          // What cannot be an observation is not one (the master counts what it drops).
-          if (!std::isfinite(kp.pixel.x()) || !std::isfinite(kp.pixel.y()) || !std::isfinite(kp.confidence)) kp = {};
-          if (kp.confidence > 0) {
-            x0 = std::min(x0, kp.pixel.x());
-            y0 = std::min(y0, kp.pixel.y());
-            x1 = std::max(x1, kp.pixel.x());
-            y1 = std::max(y1, kp.pixel.y());
-          }
-        }
-        if (x1 >= x0) sk.box = Eigen::Vector4d(x0, y0, x1, y1);
-        s.people.push_back(sk);
-      }
-      out.push_back(std::move(s));
+  take_all<hpe_msgs_msg_dds__Slave_>(reader_, slave_topic(camera_), [&](const hpe_msgs_msg_dds__Slave_* m, const dds_sample_info_t& info) {
+    if (!m) {
+      // No data, a change of the instance's state: its writer disposed it (a clean end) or no
+      // writer is left (the process died, its lease ran out).
+      if (info.instance_state == DDS_NOT_ALIVE_DISPOSED_INSTANCE_STATE) end = WriterEnd::ended;
+      else if (info.instance_state == DDS_NOT_ALIVE_NO_WRITERS_INSTANCE_STATE && end == WriterEnd::none) end = WriterEnd::gone;
+      return;
     }
-    if (n > 0) dds_return_loan(reader_, samples, n);
-    if (n < kMaxTake) break;
-  }
+    if (!m->header.frame_id || camera_ != m->header.frame_id) {
+      ++foreign;
+      return;
+    }
+    SkeletonMessage s;
+    s.camera = camera_;
+    s.stamp = seconds_of(m->header.stamp);
+    for (uint32_t k = 0; k < m->all_joints._length; ++k) {
+      const hpe_msgs_msg_dds__Joints2d_& j = m->all_joints._buffer[k];
+      multiview::Skeleton2d sk;
+      const uint32_t dim = std::min({j.x._length, j.y._length, j.confidence._length, static_cast<uint32_t>(kJoints)});
+      double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+      for (uint32_t q = 0; q < dim; ++q) {
+        multiview::Keypoint& kp = sk.joints[q];
+        kp.pixel = Eigen::Vector2d(j.x._buffer[q], j.y._buffer[q]);
+        kp.confidence = j.confidence._buffer[q];
+        if (!std::isfinite(kp.pixel.x()) || !std::isfinite(kp.pixel.y()) || !std::isfinite(kp.confidence)) {
+          kp = {};
+          ++dropped;
+        }
+        if (kp.confidence > 0) {
+          x0 = std::min(x0, kp.pixel.x());
+          y0 = std::min(y0, kp.pixel.y());
+          x1 = std::max(x1, kp.pixel.x());
+          y1 = std::max(y1, kp.pixel.y());
+        }
+      }
+      if (x1 >= x0) sk.box = Eigen::Vector4d(x0, y0, x1, y1);
+      s.people.push_back(sk);
+    }
+    out.push_back(std::move(s));
+  });
+  return out;
+}
+
+SkeletonWriterWatch::SkeletonWriterWatch(Participant& p)
+    : reader_(check(dds_create_reader(p.handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr), "reading DDS's publications")) {}
+
+std::vector<std::string> SkeletonWriterWatch::take() {
+  std::vector<std::string> out;
+  const std::string prefix = slave_topic("");
+  take_all<dds_builtintopic_endpoint_t>(reader_, "DDS's publications", [&](const dds_builtintopic_endpoint_t* e, const dds_sample_info_t&) {
+    const std::string topic_name = e && e->topic_name ? e->topic_name : "";
+    if (topic_name.rfind(prefix, 0) == 0) out.push_back(topic_name.substr(prefix.size()));
+  });
   return out;
 }
 
@@ -198,14 +214,7 @@ std::vector<SkeletonMessage> SkeletonReader::take(WriterEnd& end, std::size_t& f
 
 CalibrationWriter::CalibrationWriter(Participant& p) {
   topic_ = topic(p, &hpe_msgs_msg_dds__Calibration__desc, kCalibrationTopic);
-  Qos q;
-  calibration_qos(q.q);
-  writer_ = check(dds_create_writer(p.handle(), topic_, q.q, nullptr), std::string("creating the writer of ") + kCalibrationTopic);
-}
-
-CalibrationWriter::~CalibrationWriter() {
-  if (writer_ > 0) dds_delete(writer_);
-  if (topic_ > 0) dds_delete(topic_);
+  writer_ = endpoint(p, topic_, true, calibration_qos, kCalibrationTopic);
 }
 
 void CalibrationWriter::write(const multiview::Camera& c) {
@@ -225,7 +234,7 @@ void CalibrationWriter::write(const multiview::Camera& c) {
   m.frame.transform.rotation = {q.x(), q.y(), q.z(), q.w()};
   m.intrinsic_params.camera_matrix = view_of<dds_sequence_double>(K);
   m.intrinsic_params.distortion_coefficients = view_of<dds_sequence_double>(d);
-  check(dds_write(writer_, &m), std::string("writing to ") + kCalibrationTopic);
+  check(dds_write(writer_.get(), &m), std::string("writing to ") + kCalibrationTopic);
 }
 
 multiview::Camera camera_of_pose(const std::string& name, const double translation_m[3], const double rotation_xyzw[4], const std::vector<double>& K,
@@ -251,24 +260,13 @@ multiview::Camera camera_of_pose(const std::string& name, const double translati
 
 CalibrationReader::CalibrationReader(Participant& p) {
   topic_ = topic(p, &hpe_msgs_msg_dds__Calibration__desc, kCalibrationTopic);
-  Qos q;
-  calibration_reader_qos(q.q);
-  reader_ = check(dds_create_reader(p.handle(), topic_, q.q, nullptr), std::string("creating the reader of ") + kCalibrationTopic);
-}
-
-CalibrationReader::~CalibrationReader() {
-  if (reader_ > 0) dds_delete(reader_);
-  if (topic_ > 0) dds_delete(topic_);
+  reader_ = endpoint(p, topic_, false, calibration_reader_qos, kCalibrationTopic);
 }
 
 std::vector<CalibrationMessage> CalibrationReader::take() {
   std::vector<CalibrationMessage> out;
-  void* samples[kMaxTake] = {};
-  dds_sample_info_t info[kMaxTake];
-  const dds_return_t n = check(dds_take(reader_, samples, info, kMaxTake, kMaxTake), std::string("taking from ") + kCalibrationTopic);
-  for (dds_return_t i = 0; i < n; ++i) {
-    if (!info[i].valid_data) continue;
-    const auto* m = static_cast<const hpe_msgs_msg_dds__Calibration_*>(samples[i]);
+  take_all<hpe_msgs_msg_dds__Calibration_>(reader_, kCalibrationTopic, [&out](const hpe_msgs_msg_dds__Calibration_* m, const dds_sample_info_t&) {
+    if (!m) return;
     CalibrationMessage c;
     c.name = m->frame.child_frame_id ? m->frame.child_frame_id : "";
     try {
@@ -282,8 +280,7 @@ std::vector<CalibrationMessage> CalibrationReader::take() {
       c.problem = e.what();
     }
     out.push_back(std::move(c));
-  }
-  if (n > 0) dds_return_loan(reader_, samples, n);
+  });
   return out;
 }
 
@@ -291,14 +288,7 @@ std::vector<CalibrationMessage> CalibrationReader::take() {
 
 PeopleWriter::PeopleWriter(Participant& p) {
   topic_ = topic(p, &geometry_msgs_msg_dds__PoseArray__desc, kPeopleTopic);
-  Qos q;
-  people_qos(q.q);
-  writer_ = check(dds_create_writer(p.handle(), topic_, q.q, nullptr), std::string("creating the writer of ") + kPeopleTopic);
-}
-
-PeopleWriter::~PeopleWriter() {
-  if (writer_ > 0) dds_delete(writer_);
-  if (topic_ > 0) dds_delete(topic_);
+  writer_ = endpoint(p, topic_, true, people_qos, kPeopleTopic);
 }
 
 void PeopleWriter::write(double stamp, const std::vector<multiview::Person3d>& people) {
@@ -316,37 +306,25 @@ void PeopleWriter::write(double stamp, const std::vector<multiview::Person3d>& p
   m.header.stamp = time_of(stamp);
   m.header.frame_id = world.data();
   m.poses = view_of<dds_sequence_geometry_msgs_msg_dds__Pose_>(poses);
-  check(dds_write(writer_, &m), std::string("writing to ") + kPeopleTopic);
+  check(dds_write(writer_.get(), &m), std::string("writing to ") + kPeopleTopic);
 }
 
 PeopleReader::PeopleReader(Participant& p) {
   topic_ = topic(p, &geometry_msgs_msg_dds__PoseArray__desc, kPeopleTopic);
-  Qos q;
-  people_qos(q.q);
-  reader_ = check(dds_create_reader(p.handle(), topic_, q.q, nullptr), std::string("creating the reader of ") + kPeopleTopic);
-}
-
-PeopleReader::~PeopleReader() {
-  if (reader_ > 0) dds_delete(reader_);
-  if (topic_ > 0) dds_delete(topic_);
+  reader_ = endpoint(p, topic_, false, people_qos, kPeopleTopic);
 }
 
 std::vector<std::pair<double, std::vector<multiview::Person3d>>> PeopleReader::take() {
   std::vector<std::pair<double, std::vector<multiview::Person3d>>> out;
-  void* samples[kMaxTake] = {};
-  dds_sample_info_t info[kMaxTake];
-  const dds_return_t n = check(dds_take(reader_, samples, info, kMaxTake, kMaxTake), std::string("taking from ") + kPeopleTopic);
-  for (dds_return_t i = 0; i < n; ++i) {
-    if (!info[i].valid_data) continue;
-    const auto* m = static_cast<const geometry_msgs_msg_dds__PoseArray_*>(samples[i]);
+  take_all<geometry_msgs_msg_dds__PoseArray_>(reader_, kPeopleTopic, [&out](const geometry_msgs_msg_dds__PoseArray_* m, const dds_sample_info_t&) {
+    if (!m) return;
     std::vector<multiview::Person3d> people(m->poses._length / kJoints);
-    for (uint32_t k = 0; k + 0 < people.size() * kJoints; ++k) {
+    for (std::size_t k = 0; k < people.size() * kJoints; ++k) {
       const auto& pos = m->poses._buffer[k].position;
       if (std::isfinite(pos.x)) people[k / kJoints].joints[k % kJoints] = Eigen::Vector3d(pos.x * 1000, pos.y * 1000, pos.z * 1000);
     }
     out.emplace_back(seconds_of(m->header.stamp), std::move(people));
-  }
-  if (n > 0) dds_return_loan(reader_, samples, n);
+  });
   return out;
 }
 

@@ -23,15 +23,13 @@ dds_return_t check(dds_return_t rc, const std::string& what) {
 Participant::Participant(const ParticipantOptions& o) : domain_(o.domain) {
   if (o.domain < 0 || o.domain > 232) throw DdsError("dds: domain " + std::to_string(o.domain) + " is not a DDS domain id (0 to 232)");
   const auto id = static_cast<dds_domainid_t>(o.domain);
-  if (o.loopback) domain_handle_ = check(dds_create_domain(id, loopback_config().c_str()), "creating domain " + std::to_string(o.domain) + " on loopback");
-  participant_ = check(dds_create_participant(id, nullptr, nullptr), "creating a participant on domain " + std::to_string(o.domain));
-}
-
-Participant::~Participant() {
-  // Deleting the participant deletes its readers and writers: a writer's end disposes its
-  // instance, which is how the other side tells a camera that ended from one that died.
-  if (participant_ > 0) dds_delete(participant_);
-  if (domain_handle_ > 0) dds_delete(domain_handle_);
+  if (o.loopback) {
+    // A second participant of this process on the domain shares the domain the first made
+    // (Cyclone has one per id and process): not an error, but the first must outlive it.
+    const dds_entity_t d = dds_create_domain(id, loopback_config().c_str());
+    if (d != DDS_RETCODE_PRECONDITION_NOT_MET) domain_handle_ = Entity(check(d, "creating domain " + std::to_string(o.domain) + " on loopback"));
+  }
+  participant_ = Entity(check(dds_create_participant(id, nullptr, nullptr), "creating a participant on domain " + std::to_string(o.domain)));
 }
 
 std::string slave_topic(const std::string& camera) { return "rt/slave_" + camera; }

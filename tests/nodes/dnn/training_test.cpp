@@ -67,25 +67,34 @@ TEST_P(HeadGradient, MatchesFiniteDifferences) {
 
 INSTANTIATE_TEST_SUITE_P(HeadTraining, HeadGradient, ::testing::Values(0.0f, 1.5f));
 
-// A task with a known answer: the object is in one box of nine (which one varies), its class
-// the channel that lights up there; a rejection sample lights nothing. MIL must find the box.
-std::vector<TrainingSample> box_task(int n, unsigned seed) {
-  const int channels = 8, classes = 3, boxes = 9;
+// The two known-answer tasks' samples: 9 boxes of 3 x 3 bins of 8 channels of noise, a label of
+// 3 classes or the rejection class; `mark` lights the object's evidence into it.
+constexpr int kTaskChannels = 8, kTaskClasses = 3, kTaskBoxes = 9;
+
+template <class Mark>
+std::vector<TrainingSample> task(int n, unsigned seed, Mark mark) {
   std::mt19937 rng(seed);
   std::normal_distribution<float> noise(0, 0.3f);
   std::vector<TrainingSample> out;
   for (int i = 0; i < n; ++i) {
     TrainingSample s;
-    s.pooled.resize(boxes, 9 * channels);
+    s.pooled.resize(kTaskBoxes, 9 * kTaskChannels);
     for (Eigen::Index k = 0; k < s.pooled.size(); ++k) s.pooled.data()[k] = noise(rng);
-    s.label = static_cast<int>(rng() % (classes + 1));
-    if (s.label < classes) {
-      const auto b = static_cast<Eigen::Index>(rng() % boxes);
-      for (int bin = 0; bin < 9; ++bin) s.pooled(b, bin * channels + s.label) += 2.0f;
-    }
+    s.label = static_cast<int>(rng() % (kTaskClasses + 1));
+    if (s.label < kTaskClasses) mark(s, rng);
     out.push_back(std::move(s));
   }
   return out;
+}
+
+// A task with a known answer: the object is in one box of nine (which one varies), its class
+// the channel that lights up there; a rejection sample lights nothing. MIL must find the box.
+std::vector<TrainingSample> box_task(int n, unsigned seed) {
+  const int channels = kTaskChannels, boxes = kTaskBoxes;
+  return task(n, seed, [&](TrainingSample& s, std::mt19937& rng) {
+    const auto b = static_cast<Eigen::Index>(rng() % boxes);
+    for (int bin = 0; bin < 9; ++bin) s.pooled(b, bin * channels + s.label) += 2.0f;
+  });
 }
 
 TEST(HeadTraining, LearnsWhichBoxHoldsTheObject) {
@@ -108,31 +117,20 @@ TEST(HeadTraining, LearnsWhichBoxHoldsTheObject) {
 // (channel 7, the same for every class). The frame's label alone picks the strongest box; with
 // the box term the head learns to score the marked box highest.
 std::vector<TrainingSample> fit_task(int n, unsigned seed) {
-  const int channels = 8, classes = 3, boxes = 9;
-  std::mt19937 rng(seed);
-  std::normal_distribution<float> noise(0, 0.3f);
-  std::vector<TrainingSample> out;
-  for (int i = 0; i < n; ++i) {
-    TrainingSample s;
-    s.pooled.resize(boxes, 9 * channels);
-    for (Eigen::Index k = 0; k < s.pooled.size(); ++k) s.pooled.data()[k] = noise(rng);
-    s.label = static_cast<int>(rng() % (classes + 1));
-    if (s.label < classes) {
-      const auto fit = static_cast<Eigen::Index>(rng() % boxes);
-      const auto strong = (fit + 1 + static_cast<Eigen::Index>(rng() % (boxes - 1))) % boxes;
-      const auto other = (fit + 1 + static_cast<Eigen::Index>(rng() % (boxes - 1))) % boxes;
-      s.iou.assign(boxes, 0.2f);
-      s.iou[static_cast<std::size_t>(fit)] = 0.9f;
-      for (int bin = 0; bin < 9; ++bin) {
-        s.pooled(fit, bin * channels + s.label) += 1.5f;
-        s.pooled(other, bin * channels + s.label) += 1.5f;
-        s.pooled(strong, bin * channels + s.label) += 3.0f;
-        s.pooled(fit, bin * channels + 7) += 2.0f;
-      }
+  const int channels = kTaskChannels, boxes = kTaskBoxes;
+  return task(n, seed, [&](TrainingSample& s, std::mt19937& rng) {
+    const auto fit = static_cast<Eigen::Index>(rng() % boxes);
+    const auto strong = (fit + 1 + static_cast<Eigen::Index>(rng() % (boxes - 1))) % boxes;
+    const auto other = (fit + 1 + static_cast<Eigen::Index>(rng() % (boxes - 1))) % boxes;
+    s.iou.assign(boxes, 0.2f);
+    s.iou[static_cast<std::size_t>(fit)] = 0.9f;
+    for (int bin = 0; bin < 9; ++bin) {
+      s.pooled(fit, bin * channels + s.label) += 1.5f;
+      s.pooled(other, bin * channels + s.label) += 1.5f;
+      s.pooled(strong, bin * channels + s.label) += 3.0f;
+      s.pooled(fit, bin * channels + 7) += 2.0f;
     }
-    out.push_back(std::move(s));
-  }
-  return out;
+  });
 }
 
 TEST(HeadTraining, TheBoxTermMakesTheBestScoredBoxTheBestFitting) {

@@ -65,6 +65,7 @@ struct DdsMasterReport {
   std::size_t unknown_cameras = 0;      // skeletons or calibrations of cameras not taken in
   std::size_t foreign_messages = 0;     // a message naming another camera than its topic's
   std::size_t bad_calibrations = 0;     // calibrations that cannot be a camera
+  std::size_t keypoints_dropped = 0;    // not finite, or outside the camera's image (when its size is known)
   std::vector<std::string> unknown;     // their names
   std::vector<CameraEvent> events;      // joined, lost, back, ended
   std::map<std::string, long> views;    // per camera, views received

@@ -20,8 +20,9 @@ struct PicturePanel {
 };
 
 // People: their joints in mm (none: missing) and ids. Panels are scaled to `height` px each.
+// `drawn`, when given, counts the joints that landed inside a panel's image.
 cv::Mat skeleton_picture(const std::vector<PicturePanel>& panels, const std::vector<multiview::Person3d>& people, const std::vector<int>& ids,
-                         const std::string& title, int height = 540);
+                         const std::string& title, int height = 540, int* drawn = nullptr);
 
 // The COCO-17 bones (pairs of joint indices).
 const std::vector<std::pair<int, int>>& coco_bones();

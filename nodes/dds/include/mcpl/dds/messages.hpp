@@ -30,7 +30,6 @@ class SkeletonWriter {
  public:
   // `queue`: the samples writer and reader may hold (the channel's depth).
   SkeletonWriter(Participant& p, const std::string& camera, int queue);
-  ~SkeletonWriter();
   // Blocks while the reader's queue is full (backpressure); throws DdsError when it stays full
   // for `max_blocking_s` or the write fails.
   void write(double stamp, const std::vector<multiview::Skeleton2d>& people);
@@ -40,7 +39,7 @@ class SkeletonWriter {
 
  private:
   std::string camera_;
-  dds_entity_t topic_ = 0, writer_ = 0;
+  Entity topic_, writer_;
 };
 
 // What a reader learnt of the writers on its topic since it last looked.
@@ -49,28 +48,38 @@ enum class WriterEnd { none, ended, gone };  // ended: disposed at a clean exit;
 class SkeletonReader {
  public:
   SkeletonReader(Participant& p, const std::string& camera, int queue);
-  ~SkeletonReader();
-  SkeletonReader(const SkeletonReader&) = delete;
-  SkeletonReader& operator=(const SkeletonReader&) = delete;
   // The messages that arrived, in order. `end` tells whether the writer ended or went away
-  // after them. Messages whose frame_id is not this reader's camera are counted in `foreign`.
-  std::vector<SkeletonMessage> take(WriterEnd& end, std::size_t& foreign);
+  // after them. Messages whose frame_id is not this reader's camera are counted in `foreign`
+  // and dropped; keypoints that are not finite are counted in `dropped` and left out
+  // (confidence 0).
+  std::vector<SkeletonMessage> take(WriterEnd& end, std::size_t& foreign, std::size_t& dropped);
   int writers() const;
-  dds_entity_t handle() const { return reader_; }
+  dds_entity_t handle() const { return reader_.get(); }
 
  private:
   std::string camera_;
-  dds_entity_t topic_ = 0, reader_ = 0;
+  Entity topic_, reader_;
+};
+
+// The cameras that publish skeletons, from DDS's own discovery data (the built-in publication
+// topic): how a master sees a camera that never sent a calibration.
+class SkeletonWriterWatch {
+ public:
+  explicit SkeletonWriterWatch(Participant& p);
+  // The cameras of the skeleton writers discovered since the last call.
+  std::vector<std::string> take();
+
+ private:
+  Entity reader_;
 };
 
 class CalibrationWriter {
  public:
   explicit CalibrationWriter(Participant& p);
-  ~CalibrationWriter();
   void write(const multiview::Camera& c);
 
  private:
-  dds_entity_t topic_ = 0, writer_ = 0;
+  Entity topic_, writer_;
 };
 
 // A calibration as read: the camera, or why it cannot be used.
@@ -82,38 +91,31 @@ struct CalibrationMessage {
 class CalibrationReader {
  public:
   explicit CalibrationReader(Participant& p);
-  ~CalibrationReader();
-  CalibrationReader(const CalibrationReader&) = delete;
-  CalibrationReader& operator=(const CalibrationReader&) = delete;
   std::vector<CalibrationMessage> take();
-  dds_entity_t handle() const { return reader_; }
+  dds_entity_t handle() const { return reader_.get(); }
 
  private:
-  dds_entity_t topic_ = 0, reader_ = 0;
+  Entity topic_, reader_;
 };
 
 class PeopleWriter {
  public:
   explicit PeopleWriter(Participant& p);
-  ~PeopleWriter();
   void write(double stamp, const std::vector<multiview::Person3d>& people);
 
  private:
-  dds_entity_t topic_ = 0, writer_ = 0;
+  Entity topic_, writer_;
 };
 
 // A reader of the master's output (tests, viewers): per sample, the people's joints in mm.
 class PeopleReader {
  public:
   explicit PeopleReader(Participant& p);
-  ~PeopleReader();
-  PeopleReader(const PeopleReader&) = delete;
-  PeopleReader& operator=(const PeopleReader&) = delete;
   // Each message: its stamp and 17 joints per person (none: missing).
   std::vector<std::pair<double, std::vector<multiview::Person3d>>> take();
 
  private:
-  dds_entity_t topic_ = 0, reader_ = 0;
+  Entity topic_, reader_;
 };
 
 // The camera from a calibration message's fields (what CalibrationReader uses; tested alone).

@@ -35,20 +35,47 @@ struct ParticipantOptions {
   bool loopback = true;
 };
 
+// A DDS entity owned: deleted with its owner (and with it what DDS made from it), moved, never
+// copied. Declare an endpoint after its topic, so that it goes first.
+class Entity {
+ public:
+  Entity() = default;
+  explicit Entity(dds_entity_t h) : h_(h) {}
+  ~Entity() { reset(); }
+  Entity(Entity&& o) noexcept : h_(o.h_) { o.h_ = 0; }
+  Entity& operator=(Entity&& o) noexcept {
+    if (this != &o) {
+      reset();
+      h_ = o.h_;
+      o.h_ = 0;
+    }
+    return *this;
+  }
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+  dds_entity_t get() const { return h_; }
+
+ private:
+  void reset() {
+    if (h_ > 0) dds_delete(h_);
+    h_ = 0;
+  }
+  dds_entity_t h_ = 0;
+};
+
 // The configuration XML of a loopback-only domain.
 std::string loopback_config();
 
 class Participant {
  public:
   explicit Participant(const ParticipantOptions& o);
-  ~Participant();
-  Participant(const Participant&) = delete;
-  Participant& operator=(const Participant&) = delete;
-  dds_entity_t handle() const { return participant_; }
+  dds_entity_t handle() const { return participant_.get(); }
   int domain() const { return domain_; }
 
  private:
-  dds_entity_t domain_handle_ = 0, participant_ = 0;
+  // Deleting the participant deletes its readers and writers: a writer's end disposes its
+  // instance, which is how the other side tells a camera that ended from one that died.
+  Entity domain_handle_, participant_;
   int domain_ = 0;
 };
 
