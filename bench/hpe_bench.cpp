@@ -7,7 +7,7 @@
 //   and what following costs: the share of keypoints within 10 px of the detector-on-every-frame
 //   run's. The recording: --images (a video or a folder of one camera's consecutive frames), by
 //   default opencv-doc's vtest.avi (people walking, 768 x 576), its first --frames frames.
-//   ./bench/hpe_bench [--json] [--panoptic DIR] [--cameras N] [--repeats K] [--images DIR] [--frames N] [--detect-every N] [--no-camera]
+//   ./bench/hpe_bench [--json] [--panoptic DIR] [--cameras N] [--repeats K] [--images DIR] [--frames N] [--detect-every N] [--pose-every N] [--no-camera]
 // DIR holds 160906_band1/, 160906_band2/ and demo/ (default: ../shared/data/panoptic beside the sources).
 #include <algorithm>
 #include <chrono>
@@ -62,15 +62,16 @@ std::pair<double, double> master_ms(const std::vector<multiview::Camera>& cams, 
 
 struct CameraFigures {
   double fps = 0, ms_detect = 0, ms_pose = 0;
-  long detector_frames = 0, skeletons = 0;
+  long detector_frames = 0, skeletons = 0, pose_passes = 0;
   std::vector<hpe::CameraFrame> frames;
 };
 
-CameraFigures camera_run(const fs::path& images, bool thunder, int threads, int detect_every, int frames) {
+CameraFigures camera_run(const fs::path& images, bool thunder, int threads, int detect_every, int pose_every, int frames) {
   hpe::CameraGraphOptions o;
   o.images = images;
   o.node.thunder = thunder;
   o.detect_every = detect_every;
+  o.pose_every = pose_every;
   o.pose_copies = 2;
   o.max_frames = frames;
   CameraFigures c;
@@ -92,30 +93,8 @@ CameraFigures camera_run(const fs::path& images, bool thunder, int threads, int 
   c.ms_pose = pct(pose, 0.5);
   c.detector_frames = st.detector_frames;
   c.skeletons = st.people;
+  c.pose_passes = st.pose_passes;
   return c;
-}
-
-// The share of the reference's sure keypoints (0.3) that `run` has within `px`, each reference
-// person matched to the run's person of nearest box centre.
-double agreement(const std::vector<hpe::CameraFrame>& ref, const std::vector<hpe::CameraFrame>& run, double px) {
-  long total = 0, close = 0;
-  for (std::size_t f = 0; f < ref.size() && f < run.size(); ++f)
-    for (const auto& p : ref[f].people) {
-      const Eigen::Vector2d c = 0.5 * (p.box.head<2>() + p.box.tail<2>());
-      const multiview::Skeleton2d* best = nullptr;
-      double bd = 1e30;
-      for (const auto& q : run[f].people) {
-        const double d = (0.5 * (q.box.head<2>() + q.box.tail<2>()) - c).norm();
-        if (d < bd) bd = d, best = &q;
-      }
-      for (int j = 0; j < multiview::kJoints; ++j) {
-        const auto& k = p.joints[static_cast<std::size_t>(j)];
-        if (k.confidence < 0.3) continue;
-        ++total;
-        if (best && best->joints[static_cast<std::size_t>(j)].confidence > 0 && (best->joints[static_cast<std::size_t>(j)].pixel - k.pixel).norm() <= px) ++close;
-      }
-    }
-  return total ? static_cast<double>(close) / static_cast<double>(total) : 0;
 }
 
 }  // namespace
@@ -123,7 +102,7 @@ double agreement(const std::vector<hpe::CameraFrame>& ref, const std::vector<hpe
 int main(int argc, char** argv) {
   bool json = false;
   fs::path panoptic = fs::path(MCPL_SOURCE_DIR) / ".." / "shared" / "data" / "panoptic";
-  int cameras = 5, repeats = 20, camera_frames = 120, detect_every = 5;
+  int cameras = 5, repeats = 20, camera_frames = 120, detect_every = 5, pose_every = 1;
   bool camera = true;
   fs::path images;
   for (int i = 1; i < argc; ++i) {
@@ -135,8 +114,9 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) camera_frames = std::max(10, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--no-camera")) camera = false;
     else if (!std::strcmp(argv[i], "--detect-every") && i + 1 < argc) detect_every = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--pose-every") && i + 1 < argc) pose_every = std::max(1, std::atoi(argv[++i]));
     else {
-      std::fprintf(stderr, "hpe_bench: unknown option '%s' (--json, --panoptic DIR, --cameras N, --repeats K, --images DIR, --frames N, --detect-every N, --no-camera)\n", argv[i]);
+      std::fprintf(stderr, "hpe_bench: unknown option '%s' (--json, --panoptic DIR, --cameras N, --repeats K, --images DIR, --frames N, --detect-every N, --pose-every N, --no-camera)\n", argv[i]);
       return 1;
     }
   }
@@ -172,13 +152,15 @@ int main(int argc, char** argv) {
     if (camera) {
       if (images.empty()) images = "/usr/share/doc/opencv-doc/examples/data/vtest.avi";
       std::fprintf(stderr, "hpe_bench: camera graph on %s, %d frames\n", images.c_str(), camera_frames);
-      const CameraFigures every = camera_run(images, false, 2, 1, camera_frames);
-      const CameraFigures l2 = camera_run(images, false, 2, detect_every, camera_frames);
-      const CameraFigures l1 = camera_run(images, false, 1, detect_every, camera_frames);
-      const CameraFigures t2 = camera_run(images, true, 2, detect_every, camera_frames);
-      const CameraFigures t1 = camera_run(images, true, 1, detect_every, camera_frames);
+      const CameraFigures every = camera_run(images, false, 2, 1, 1, camera_frames);
+      const CameraFigures l2 = camera_run(images, false, 2, detect_every, pose_every, camera_frames);
+      const CameraFigures l1 = camera_run(images, false, 1, detect_every, pose_every, camera_frames);
+      const CameraFigures t2 = camera_run(images, true, 2, detect_every, pose_every, camera_frames);
+      const CameraFigures t1 = camera_run(images, true, 1, detect_every, pose_every, camera_frames);
       out["camera_frames"] = camera_frames;
       out["camera_detect_every"] = detect_every;
+      out["camera_pose_every"] = pose_every;
+      out["camera_pose_passes_per_frame"] = static_cast<double>(l2.pose_passes) / std::max<std::size_t>(1, l2.frames.size());
       out["camera_fps_lightning"] = l2.fps;
       out["camera_fps_lightning_1t"] = l1.fps;
       out["camera_fps_thunder"] = t2.fps;
@@ -188,8 +170,8 @@ int main(int argc, char** argv) {
       out["camera_pose_ms_p50_lightning"] = l2.ms_pose;
       out["camera_pose_ms_p50_thunder"] = t2.ms_pose;
       out["camera_skeletons_per_frame"] = static_cast<double>(every.skeletons) / std::max<std::size_t>(1, every.frames.size());
-      out["following_keypoints_within_10px"] = agreement(every.frames, l2.frames, 10);
-      out["following_keypoints_within_5px"] = agreement(every.frames, l2.frames, 5);
+      out["following_keypoints_within_10px"] = hpe::keypoint_agreement(every.frames, l2.frames, 10);
+      out["following_keypoints_within_5px"] = hpe::keypoint_agreement(every.frames, l2.frames, 5);
     }
     if (json) {
       std::printf("%s\n", out.dump(2).c_str());
@@ -201,9 +183,9 @@ int main(int argc, char** argv) {
     std::printf("  one outlier camera: MPJPE %.2f mm, worst joint seen by 3+ cameras %.1f mm\n", outlier.scores.mpjpe_mm, outlier.scores.worst_3_mm);
     std::printf("  master per frame set: p50 %.3f ms, p95 %.3f ms (one thread)\n", p50, p95);
     if (camera)
-      std::printf("  camera node (detector every %d frames, 2 pose copies): lightning %.1f fps on 2 threads (%.1f on 1), thunder %.1f (%.1f); "
+      std::printf("  camera node (detector every %d frames, pose network every %d steps, 2 pose copies): lightning %.1f fps on 2 threads (%.1f on 1), thunder %.1f (%.1f); "
                   "following keeps %.1f %% of the keypoints within 10 px of the detector-on-every-frame run (%.1f fps)\n",
-                  detect_every, out["camera_fps_lightning"].get<double>(), out["camera_fps_lightning_1t"].get<double>(), out["camera_fps_thunder"].get<double>(),
+                  detect_every, pose_every, out["camera_fps_lightning"].get<double>(), out["camera_fps_lightning_1t"].get<double>(), out["camera_fps_thunder"].get<double>(),
                   out["camera_fps_thunder_1t"].get<double>(), 100 * out["following_keypoints_within_10px"].get<double>(),
                   out["camera_fps_lightning_detect_every_frame"].get<double>());
     return 0;

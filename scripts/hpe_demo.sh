@@ -7,7 +7,7 @@
 # Run by scripts/demo.sh after the build. Skipped, with a message, when the frames are absent.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-out=$1
+out=${1:?usage: scripts/hpe_demo.sh OUTDIR [PANOPTIC_DEMO_DIR]}
 demo=${2:-../shared/data/panoptic/demo}
 mcpl=build/apps/mcpl
 if [ ! -f "$demo/camera_parameters.json" ]; then

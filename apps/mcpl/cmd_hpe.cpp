@@ -177,6 +177,10 @@ int run_detect(const DetectCli& c) {
     for (std::size_t i = 0; i < images.size(); ++i) {
       const cv::Mat img = cv::imread(images[i].string(), cv::IMREAD_COLOR);
       if (img.empty()) throw std::runtime_error(images[i].string() + ": not an image OpenCV reads");
+      const multiview::Camera& cam = *multiview::find_camera(cams, d.filename().string());
+      if (cam.width > 0 && (img.cols != cam.width || img.rows != cam.height))
+        throw std::invalid_argument(images[i].string() + ": " + std::to_string(img.cols) + " x " + std::to_string(img.rows) + ", but camera " + cam.name +
+                                    " is " + std::to_string(cam.width) + " x " + std::to_string(cam.height) + " in " + c.calib.file);
       hpe::Detection det;
       det.camera = d.filename().string();
       det.frame = frame_number(images[i]).value_or(static_cast<long>(i));

@@ -79,6 +79,12 @@ int run_camera(CameraCli c) {
     Graph graph = hpe::build_camera_graph(
         c.g,
         [&](const hpe::CameraFrame& f) {
+          // Pixels of an image of another size than the calibrated one would be triangulated
+          // through the wrong camera.
+          if (me->width > 0 && (f.width != me->width || f.height != me->height))
+            throw std::invalid_argument("hpe camera: frame " + std::to_string(f.frame) + " of " + c.images + " is " + std::to_string(f.width) + " x " +
+                                        std::to_string(f.height) + " pixels, camera '" + c.name + "' is calibrated at " + std::to_string(me->width) +
+                                        " x " + std::to_string(me->height));
           hpe::Detection det;
           det.camera = c.name;
           det.frame = f.frame;
@@ -99,7 +105,8 @@ int run_camera(CameraCli c) {
   const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
   if (c.json) {
     std::cout << nlohmann::json{{"camera", c.name},       {"frames", frames},  {"people", people}, {"seconds", secs},
-                                {"fps", frames / std::max(secs, 1e-9)}, {"detector_frames", stats.detector_frames}}
+                                {"fps", frames / std::max(secs, 1e-9)}, {"detector_frames", stats.detector_frames},
+                                {"pose_passes", stats.pose_passes},      {"carried_by_flow", stats.tracked}}
                      .dump()
               << "\n";
   } else {
@@ -179,6 +186,10 @@ void add_hpe_nodes(CLI::App* h, Command& selected) {
   cs->add_option("--fps", c->g.fps, "A recording's frame rate: frame N is stamped N / fps seconds")->check(CLI::PositiveNumber)->capture_default_str();
   cs->add_option("--detect-every", c->g.detect_every, "Run the person detector every N frames, following the people's skeletons between")
       ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cs->add_option("--pose-every", c->g.pose_every,
+                 "Run the pose network on a followed person one step in N, carrying their keypoints by optical flow between (1: every frame)")
+      ->check(CLI::Range(1, 100))
       ->capture_default_str();
   cs->add_option("--pose-copies", c->g.pose_copies, "Copies of the pose stage (the seed's worker nodes)")->check(CLI::Range(1, 16))->capture_default_str();
   add_camera_node_args(cs, c->g.node);

@@ -113,6 +113,7 @@ check camera_not_calibrated 1 "camera 'c9' is not in" -- "$mcpl" hpe camera --na
 # A camera whose networks do not load stops before it joins, naming the file.
 mkdir -p "$out/bad_models"
 echo "not a network" > "$out/bad_models/centernet-512.onnx"
+check camera_wrong_size 1 "frame 0 of /usr/share/doc/opencv-doc/examples/data/vtest.avi is 768 x 576 pixels, camera 'c0' is calibrated at 1920 x 1080" -- "$mcpl" hpe camera --name c0 --calibration "$out/calibration.json" --images /usr/share/doc/opencv-doc/examples/data/vtest.avi --no-dds --frames 2 --pose-every 2
 check camera_model_missing 1 "centernet-512.onnx" -- env MCPL_MODELS_DIR="$out/no_models" "$mcpl" hpe camera --name c0 --calibration "$out/calibration.json" --images /usr/share/doc/opencv-doc/examples/data --no-dds --frames 1
 check camera_model_corrupt 1 "bad_models/centernet-512.onnx" -- env MCPL_MODELS_DIR="$out/bad_models" "$mcpl" hpe camera --name c0 --calibration "$out/calibration.json" --images /usr/share/doc/opencv-doc/examples/data --no-dds --frames 1
 finish

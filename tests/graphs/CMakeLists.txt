@@ -22,6 +22,6 @@ mcpl_test(gaze_tests gaze/gaze_file_test.cpp gaze/pipeline_test.cpp gaze/lower_p
 target_link_libraries(gaze_tests PRIVATE mcpl::gaze mcpl::datagen_gaze nlohmann_json::nlohmann_json)
 target_compile_definitions(gaze_tests PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-mcpl_test(hpe_tests hpe/truth_test.cpp hpe/detections_master_test.cpp hpe/frame_sets_test.cpp hpe/dds_messages_test.cpp hpe/camera_graph_test.cpp)
+mcpl_test(hpe_tests hpe/truth_test.cpp hpe/detections_master_test.cpp hpe/frame_sets_test.cpp hpe/dds_messages_test.cpp hpe/camera_graph_test.cpp hpe/keypoint_tracker_test.cpp)
 target_link_libraries(hpe_tests PRIVATE mcpl::hpe)
 target_include_directories(hpe_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/nodes/multiview)  # rig.hpp

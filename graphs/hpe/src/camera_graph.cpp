@@ -8,7 +8,9 @@
 #include <stdexcept>
 
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
 
+#include "mcpl/hpe/keypoint_tracker.hpp"
 #include "mcpl/vision/frame_reader.hpp"
 
 namespace mcpl::hpe {
@@ -23,11 +25,21 @@ struct FrameToken {
   long frame = 0;  // the recording's frame number (from the file names, when they have them)
   double stamp = 0;
   cv::Mat image;
+  cv::Mat grey;  // for the flow (only with pose_every > 1)
+};
+
+// A person the pose stage is to find: in a box, and, when the flow is to carry them, their
+// skeleton of frame f - lag.
+struct Subject {
+  cv::Rect2f box;
+  std::optional<multiview::Skeleton2d> from;
+  int age = 0;  // flow steps since the network saw them
 };
 
 struct BoxedToken {
   FrameToken f;
-  std::vector<cv::Rect2f> boxes;
+  std::vector<Subject> people;
+  cv::Mat from_grey;  // frame f - lag, when someone is to be carried
   bool detected = false;
   double ms_detect = 0;
 };
@@ -37,14 +49,23 @@ struct PosedToken {
   double stamp = 0;
   int width = 0, height = 0;
   std::vector<multiview::Skeleton2d> people;
+  std::vector<int> ages;
+  int passes = 0, tracked = 0;
   bool detected = false;
   double ms_detect = 0, ms_pose = 0;
 };
 
-// What the publish stage feeds back: the boxes the frame's people give the frame `lag` later.
+// What the publish stage feeds back: the people of a frame, for the frame `lag` later.
+struct FollowedPerson {
+  cv::Rect2f box;
+  multiview::Skeleton2d skeleton;
+  int age = 0;
+};
 struct Followed {
   long index = 0;
-  std::vector<cv::Rect2f> boxes;
+  std::vector<FollowedPerson> people;
+  std::vector<cv::Rect2f> rejected;  // boxes whose skeletons lost the person
+  bool detected = false;             // the frame's boxes were the detector's
 };
 
 double wall_seconds() { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); }
@@ -70,6 +91,7 @@ struct Source : Process {
         t.index = f;
         t.frame = numbers && i < numbers->size() ? (*numbers)[i] : f;
         t.stamp = reader->live() ? wall_seconds() : o.stamp_offset + static_cast<double>(t.frame) / o.fps;
+        if (o.pose_every > 1) cv::cvtColor(t.image, t.grey, cv::COLOR_BGR2GRAY);
         ++f;
         co_await out.write(std::move(t));
       }
@@ -94,6 +116,11 @@ struct Boxes : Process {
   Task run() override {
     std::vector<cv::Rect2f> last_detection;
     long last_detection_frame = -1;
+    // The grey images of the last `lag` frames: the flow's starting frames.
+    std::vector<cv::Mat> greys(static_cast<std::size_t>(o.lag));
+    // The boxes of the newest detection the network found too little in (people too small or
+    // cut by the frame's edge): not taken in again between detections.
+    std::vector<cv::Rect2f> rejected;
     while (auto t = co_await in.read()) {
       BoxedToken b;
       std::optional<Followed> back;
@@ -101,7 +128,8 @@ struct Boxes : Process {
         back = co_await followed.read();
         if (!back || back->index != t->index - o.lag) throw std::logic_error("person_boxes: the followed people are not of frame f - lag");
       }
-      const bool due = t->index % o.detect_every == 0 || !back || back->boxes.empty();
+      if (back && back->detected) rejected = back->rejected;
+      const bool due = t->index % o.detect_every == 0 || !back || back->people.empty();
       if (due) {
         const auto t0 = Clock::now();
         last_detection.clear();
@@ -109,20 +137,32 @@ struct Boxes : Process {
         for (const dnn::PersonBox& p : detector.detect(t->image))
           if ((p.box & image).area() > 0) last_detection.push_back(p.box);
         last_detection_frame = t->index;
-        b.boxes = last_detection;
+        for (const cv::Rect2f& d : last_detection) b.people.push_back({d, std::nullopt, 0});
         b.detected = true;
         b.ms_detect = ms_since(t0);
       } else {
-        b.boxes = back->boxes;
+        cv::Mat& from_grey = greys[static_cast<std::size_t>(back->index % o.lag)];
+        for (FollowedPerson& p : back->people) {
+          Subject s{p.box, std::nullopt, 0};
+          if (p.age + 1 < o.pose_every && !from_grey.empty()) {
+            s.from = std::move(p.skeleton);
+            s.age = p.age + 1;
+            b.from_grey = from_grey;
+          }
+          b.people.push_back(std::move(s));
+        }
         // People the newest detection found after the followed skeletons' frame, and no
-        // followed person covers, are taken in now rather than `lag` frames later.
+        // followed person covers, are taken in now rather than `lag` frames later, unless the
+        // network found too little in the same box on an earlier detection's frame.
         if (last_detection_frame > back->index)
           for (const cv::Rect2f& d : last_detection) {
             bool covered = false;
-            for (const cv::Rect2f& f : back->boxes) covered = covered || iou(d, f) > 0.3;
-            if (!covered) b.boxes.push_back(d);
+            for (const FollowedPerson& f : back->people) covered = covered || iou(d, f.box) > 0.3;
+            for (const cv::Rect2f& r : rejected) covered = covered || iou(d, r) > 0.3;
+            if (!covered) b.people.push_back({d, std::nullopt, 0});
           }
       }
+      if (o.pose_every > 1) greys[static_cast<std::size_t>(t->index % o.lag)] = t->grey;
       b.f = std::move(*t);
       co_await out.write(std::move(b));
     }
@@ -139,7 +179,10 @@ struct Pose : Process {
   Out<PosedToken> out{this, "out"};
   dnn::MoveNet net;
   float margin;
+  KeypointTrackOptions flow;
   Pose(const CameraGraphOptions& o) : net(dnn::movenet_path(o.node.thunder)), margin(o.node.margin) {
+    flow.min_score = o.follow_min_score;
+    flow.min_joints = o.follow_min_joints;
     // The first pass sets the network up; done while the graph is built, not on frame 0.
     (void)net.forward(cv::Mat(net.input_side(), net.input_side(), CV_8UC3, cv::Scalar(0, 0, 0)));
   }
@@ -155,7 +198,26 @@ struct Pose : Process {
       p.height = b->f.image.rows;
       p.detected = b->detected;
       p.ms_detect = b->ms_detect;
-      for (const cv::Rect2f& box : b->boxes) p.people.push_back(pose_in_box(net, b->f.image, box, margin));
+      // The people the flow is to carry, in one flow computation; those it loses go through
+      // the network with the rest.
+      std::vector<multiview::Skeleton2d> from;
+      for (const Subject& s : b->people)
+        if (s.from) from.push_back(*s.from);
+      const std::vector<std::optional<multiview::Skeleton2d>> carried =
+          from.empty() ? std::vector<std::optional<multiview::Skeleton2d>>{} : track_keypoints(b->from_grey, b->f.grey, from, flow);
+      std::size_t next_carried = 0;
+      for (const Subject& s : b->people) {
+        const std::optional<multiview::Skeleton2d>* c = s.from ? &carried[next_carried++] : nullptr;
+        if (c && *c) {
+          p.people.push_back(**c);
+          p.ages.push_back(s.age);
+          ++p.tracked;
+        } else {
+          p.people.push_back(pose_in_box(net, b->f.image, s.box, margin));
+          p.ages.push_back(0);
+          ++p.passes;
+        }
+      }
       p.ms_pose = ms_since(t0);
       co_await out.write(std::move(p));
     }
@@ -180,18 +242,27 @@ struct Publish : Process {
       f.detected = p->detected;
       f.ms_detect = p->ms_detect;
       f.ms_pose = p->ms_pose;
+      f.tracked = p->tracked;
       Followed next;
       next.index = p->index;
+      next.detected = p->detected;
       // A skeleton that has lost the person (too few sure keypoints) is not published and
       // gives no box: the detector finds the person again.
-      for (multiview::Skeleton2d& s : p->people) {
+      for (std::size_t i = 0; i < p->people.size(); ++i) {
+        const multiview::Skeleton2d& s = p->people[i];
         const cv::Rect2f box = skeleton_box(s, o.follow_min_score, o.follow_min_joints);
-        if (box.area() <= 0) continue;
-        next.boxes.push_back(box);
-        f.people.push_back(std::move(s));
+        if (box.area() <= 0) {
+          next.rejected.emplace_back(static_cast<float>(s.box.x()), static_cast<float>(s.box.y()), static_cast<float>(s.box.z() - s.box.x()),
+                                     static_cast<float>(s.box.w() - s.box.y()));
+          continue;
+        }
+        next.people.push_back({box, s, p->ages[i]});
+        f.people.push_back(s);
       }
       ++stats->frames;
       stats->detector_frames += f.detected ? 1 : 0;
+      stats->pose_passes += p->passes;
+      stats->tracked += p->tracked;
       stats->people += static_cast<long>(f.people.size());
       if (publish) publish(f);
       co_await followed.write(std::move(next));
@@ -219,10 +290,32 @@ cv::Rect2f skeleton_box(const multiview::Skeleton2d& s, float min_score, int min
   return {x0 - mx, y0 - my, x1 - x0 + 2 * mx, y1 - y0 + 2 * my};
 }
 
+double keypoint_agreement(const std::vector<CameraFrame>& ref, const std::vector<CameraFrame>& run, double px, float min_score) {
+  long total = 0, close = 0;
+  for (std::size_t f = 0; f < ref.size() && f < run.size(); ++f)
+    for (const multiview::Skeleton2d& p : ref[f].people) {
+      const Eigen::Vector2d c = 0.5 * (p.box.head<2>() + p.box.tail<2>());
+      const multiview::Skeleton2d* best = nullptr;
+      double bd = 1e30;
+      for (const multiview::Skeleton2d& q : run[f].people) {
+        const double d = (0.5 * (q.box.head<2>() + q.box.tail<2>()) - c).norm();
+        if (d < bd) bd = d, best = &q;
+      }
+      for (std::size_t j = 0; j < p.joints.size(); ++j) {
+        const multiview::Keypoint& k = p.joints[j];
+        if (k.confidence < min_score) continue;
+        ++total;
+        if (best && best->joints[j].confidence > 0 && (best->joints[j].pixel - k.pixel).norm() <= px) ++close;
+      }
+    }
+  return total ? static_cast<double>(close) / static_cast<double>(total) : 0;
+}
+
 Graph build_camera_graph(const CameraGraphOptions& o, PublishFn publish, CameraRunStats& stats) {
   if (o.detect_every < 1) throw std::invalid_argument("hpe camera: the detector's period must be at least 1 frame");
   if (o.pose_copies < 1 || o.pose_copies > 16) throw std::invalid_argument("hpe camera: the pose stage takes 1 to 16 copies");
   if (o.lag < 1 || o.lag > 16) throw std::invalid_argument("hpe camera: the feedback's lag must be 1 to 16 frames");
+  if (o.pose_every < 1 || o.pose_every > 100) throw std::invalid_argument("hpe camera: the pose network's period must be 1 to 100 steps");
   if (!(o.fps > 0)) throw std::invalid_argument("hpe camera: the frame rate must be positive");
   if (o.loops < 1) throw std::invalid_argument("hpe camera: loops must be at least 1");
   // The runtime runs the copies in parallel; OpenCV's own threads inside each pass would only

@@ -19,10 +19,12 @@ struct CameraRun {
   CameraRunStats stats;
 };
 
-CameraRun run_on(const fs::path& dir, ExecutorKind ex, int threads, int copies) {
+CameraRun run_on(const fs::path& dir, ExecutorKind ex, int threads, int copies, int detect_every = 3, int pose_every = 1, int frames = 0) {
   CameraGraphOptions o;
   o.images = dir;
-  o.detect_every = 3;
+  o.detect_every = detect_every;
+  o.pose_every = pose_every;
+  o.max_frames = frames;
   o.pose_copies = copies;
   CameraRun r;
   Graph g = build_camera_graph(o, [&r](const CameraFrame& f) { r.frames.push_back(f); }, r.stats);
@@ -71,6 +73,42 @@ TEST(CameraGraph, DetectsOnItsPeriodFollowsBetweenAndIsTheSameOnAnyThreads) {
   }
 }
 
+// A real recording of people walking (opencv-doc's vtest.avi, about five a frame): with the
+// pose network on every other step, the flow carries the people between, the network sees far
+// fewer crops, the keypoints stay where the network on every frame puts them, and the run is
+// the same on one thread and on two.
+TEST(CameraGraph, TheFlowCarriesPeopleBetweenPoseNetworkPasses) {
+  const fs::path video = "/usr/share/doc/opencv-doc/examples/data/vtest.avi";
+  ASSERT_TRUE(fs::exists(video)) << "opencv-doc's vtest.avi (package opencv-doc)";
+  const CameraRun every = run_on(video, ExecutorKind::sequential, 1, 1, 8, 1, 16);
+  const CameraRun flow = run_on(video, ExecutorKind::sequential, 1, 1, 8, 2, 16);
+  const CameraRun flow2 = run_on(video, ExecutorKind::tbb, 2, 2, 8, 2, 16);
+  ASSERT_EQ(every.frames.size(), 16u);
+  ASSERT_EQ(flow.frames.size(), 16u);
+  EXPECT_EQ(every.stats.tracked, 0);
+  EXPECT_GT(flow.stats.tracked, 10);
+  // Each person published was either carried or seen by the network.
+  EXPECT_GE(flow.stats.pose_passes + flow.stats.tracked, flow.stats.people);
+  EXPECT_LE(flow.stats.pose_passes, 0.7 * every.stats.pose_passes);
+  const double agree = keypoint_agreement(every.frames, flow.frames, 10);
+  std::printf("flow: %ld network passes against %ld, %ld carried; %.3f of the keypoints within 10 px\n", flow.stats.pose_passes,
+              every.stats.pose_passes, flow.stats.tracked, agree);
+  EXPECT_GE(agree, 0.8);  // 0.844 measured; the network on every frame kept 0.95 (docs/hpe.md)
+  // The detector's frames see the network for everyone.
+  for (const CameraFrame& f : flow.frames)
+    if (f.detected) {
+      EXPECT_EQ(f.tracked, 0) << f.frame;
+    }
+  ASSERT_EQ(flow2.frames.size(), flow.frames.size());
+  for (std::size_t i = 0; i < flow.frames.size(); ++i) {
+    ASSERT_EQ(flow2.frames[i].people.size(), flow.frames[i].people.size()) << i;
+    EXPECT_EQ(flow2.frames[i].tracked, flow.frames[i].tracked) << i;
+    for (std::size_t p = 0; p < flow.frames[i].people.size(); ++p)
+      for (std::size_t j = 0; j < flow.frames[i].people[p].joints.size(); ++j)
+        EXPECT_EQ(flow2.frames[i].people[p].joints[j].pixel, flow.frames[i].people[p].joints[j].pixel) << i << " " << p << " " << j;
+  }
+}
+
 TEST(CameraGraph, BadOptionsAreRefused) {
   CameraGraphOptions o;
   o.images = "/usr/share/doc/opencv-doc/examples/data";
@@ -81,6 +119,9 @@ TEST(CameraGraph, BadOptionsAreRefused) {
   o.lag = 0;
   EXPECT_THROW((void)build_camera_graph(o, {}, s), std::invalid_argument);
   o.lag = 2;
+  o.pose_every = 0;
+  EXPECT_THROW((void)build_camera_graph(o, {}, s), std::invalid_argument);
+  o.pose_every = 1;
   o.images = "/no/such/folder";
   EXPECT_THROW((void)build_camera_graph(o, {}, s), std::runtime_error);
 }

@@ -12,7 +12,11 @@
 //          on a frame where nobody is being followed, and on the first `lag` frames; on the
 //          others each person's box is the box of their skeleton `lag` frames back (the
 //          feedback), and the newest detection's boxes that no followed person covers;
-// pose     MoveNet on each person's square crop, the keypoints back in the image's pixels;
+// pose     MoveNet on each person's square crop, the keypoints back in the image's pixels; with
+//          `pose_every` N > 1 a followed person goes through the network on one in N of the
+//          frames their feedback chain visits, and on the others their keypoints of frame
+//          f - lag are carried to frame f by optical flow (keypoint_tracker.hpp), the network
+//          taking them again when the flow loses them;
 // publish  hands each frame's skeletons on (to a file, to DDS) and feeds their boxes back.
 //
 // The feedback has `lag` frames of slack, so that many frames are in flight at once (one per
@@ -35,6 +39,7 @@ struct CameraGraphOptions {
   int detect_every = 5;          // the detector's period in frames (1: every frame)
   int pose_copies = 2;           // the pose stage's copies (the seed's worker nodes)
   int lag = 2;                   // frames between a skeleton and the box it gives (>= 1)
+  int pose_every = 1;            // a followed person's pose network one step in N, the flow between
   double fps = 30;               // a recording's stamps: frame / fps seconds
   double stamp_offset = 0;       // added to a recording's stamps
   int max_frames = 0;            // 0: every frame (a camera: until stopped)
@@ -50,11 +55,13 @@ struct CameraFrame {
   int width = 0, height = 0;
   std::vector<multiview::Skeleton2d> people;
   bool detected = false;  // the detector ran on this frame
+  int tracked = 0;        // people whose keypoints the flow carried (not the network)
   double ms_detect = 0, ms_pose = 0;  // the detector's and the pose networks' time on it
 };
 
 struct CameraRunStats {
   long frames = 0, detector_frames = 0, people = 0;
+  long pose_passes = 0, tracked = 0;  // crops through the pose network; people carried by the flow
 };
 
 using PublishFn = std::function<void(const CameraFrame&)>;
@@ -66,5 +73,10 @@ Graph build_camera_graph(const CameraGraphOptions& o, PublishFn publish, CameraR
 // The box a followed person gives the next frame: the box of their keypoints at least
 // `min_score`, when there are `min_joints` of them; an empty box otherwise.
 cv::Rect2f skeleton_box(const multiview::Skeleton2d& s, float min_score, int min_joints);
+
+// The share of the reference run's sure keypoints (min_score) that `run` has within `px`
+// pixels, frame by frame, each reference person matched to the run's person of nearest box
+// centre: what following or the flow costs against the network on every frame.
+double keypoint_agreement(const std::vector<CameraFrame>& ref, const std::vector<CameraFrame>& run, double px, float min_score = 0.3f);
 
 }  // namespace mcpl::hpe
