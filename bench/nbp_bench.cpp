@@ -5,12 +5,13 @@
 //   fused_ms_per_iter_2t   the fused-loop baseline (same kernels, no runtime), 2 threads
 //   overhead_pct           the runtime's cost against the fused loop: 100 (graph / fused - 1)
 //   renders_per_s          raster-core evaluations per second in the 2-thread graph
-// then, for the clamp, time per iteration against particles (64 .. 1024) and against triangles
-// (a triangle budget per part), and the resident memory after each iteration of a long run
+// then, for the clamp, time per iteration against particles (64 .. 1024), against the mesh
+// tolerance (0 = the meshes as they are .. 2 px) and against the window (half to 1.5 times its
+// own), and the resident memory after each iteration of a long run
 // (it must not grow with iterations). Graph and fused runs alternate and each figure is the best
 // of --repeat medians, so a busy machine shifts both alike: compare ratios within one run.
 //
-//   ./bench/nbp_bench [--json] [--quick] [--iterations N] [--repeat K] [--particles M] [--objects a,b]
+//   ./bench/nbp_bench [--json] [--quick] [--iterations N] [--repeat K] [--particles M] [--mesh-tolerance-px X] [--objects a,b]
 #include <nlohmann/json.hpp>
 
 #include <fstream>
@@ -32,6 +33,7 @@ const fs::path kSource = MCPL_SOURCE_DIR;
 struct Args {
   bool json = false, quick = false;
   int iterations = 8, repeat = 2, particles = 256;
+  double mesh_tolerance_px = pose::ConfigureOptions{}.mesh_tolerance_px;
   std::vector<std::string> objects{"clamp", "grey_pliers", "red_pliers", "longnose_pliers", "screwdriver", "flashlight"};
 };
 
@@ -42,14 +44,15 @@ double rss_mb() {
   return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
-pose::Problem problem_for(const std::string& tool, int particles, int iterations, std::size_t triangle_budget = 0) {
+pose::Problem problem_for(const std::string& tool, int particles, int iterations, double mesh_tolerance_px, int window = 0) {
   const fs::path urdf = kSource / "data/objects" / tool / (tool + ".urdf");
   const auto m = model::load_urdf(urdf);
   pose::ConfigureOptions o;
   o.particles = particles;
   o.iterations = iterations;
+  o.mesh_tolerance_px = mesh_tolerance_px;
+  o.raster_memory = window;
   pose::Design d = pose::configure(m, urdf, o);
-  d.synth.triangle_budget = triangle_budget;
   return pose::make_problem(d, urdf.parent_path(), scene::read_toolparts(kSource / "data/scenes/annotations" / (tool + "_0000000000_poses.yaml")));
 }
 
@@ -95,12 +98,13 @@ int main(int argc, char** argv) {
     else if (s == "--iterations") a.iterations = std::stoi(next());
     else if (s == "--repeat") a.repeat = std::stoi(next());
     else if (s == "--particles") a.particles = std::stoi(next());
+    else if (s == "--mesh-tolerance-px") a.mesh_tolerance_px = std::stod(next());
     else if (s == "--objects") {
       a.objects.clear();
       std::stringstream ss(next());
       for (std::string o; std::getline(ss, o, ',');) a.objects.push_back(o);
     } else {
-      std::cerr << "nbp_bench: unknown option '" << s << "'\n(options: --json --quick --iterations N --repeat K --particles M --objects a,b)\n";
+      std::cerr << "nbp_bench: unknown option '" << s << "'\n(options: --json --quick --iterations N --repeat K --particles M --mesh-tolerance-px X --objects a,b)\n";
       return 2;
     }
   }
@@ -113,11 +117,12 @@ int main(int argc, char** argv) {
   j["particles"] = a.particles;
   j["iterations"] = a.iterations;
   j["repeat"] = a.repeat;
+  j["mesh_tolerance_px"] = a.mesh_tolerance_px;
   nlohmann::json objects = nlohmann::json::array();
   std::vector<double> two;
   if (!a.json) std::cerr << "nbp_bench: " << a.particles << " particles per directed edge, " << a.iterations << " iterations per run, best of " << a.repeat << "\n";
   for (const std::string& tool : a.objects) {
-    const pose::Problem p = problem_for(tool, a.particles, a.iterations);
+    const pose::Problem p = problem_for(tool, a.particles, a.iterations, a.mesh_tolerance_px);
     std::uint64_t renders = 0;
     double g1 = 1e300, g2 = 1e300, f2 = 1e300;
     for (int k = 0; k < a.repeat; ++k) {  // interleaved: a busy moment costs every variant alike
@@ -149,27 +154,37 @@ int main(int argc, char** argv) {
   const std::string scaling_tool = std::find(a.objects.begin(), a.objects.end(), "clamp") != a.objects.end() ? "clamp" : a.objects.front();
   nlohmann::json by_particles = nlohmann::json::array();
   for (int m : a.quick ? std::vector<int>{16, 32} : std::vector<int>{64, 128, 256, 512, 1024}) {
-    const pose::Problem p = problem_for(scaling_tool, m, a.iterations);
+    const pose::Problem p = problem_for(scaling_tool, m, a.iterations, a.mesh_tolerance_px);
     const double ms = best_of(a.repeat, [&] { return graph_ms(p, 2); });
     by_particles.push_back({{"particles", m}, {"ms_per_iter_2t", ms}});
     if (!a.json) std::cerr << "  " << scaling_tool << " " << std::setw(5) << m << " particles: " << std::setprecision(1) << ms << " ms per iteration (2t)\n";
   }
   j["particles_scaling"] = {{"object", scaling_tool}, {"runs", by_particles}};
-  nlohmann::json by_triangles = nlohmann::json::array();
-  for (std::size_t budget : a.quick ? std::vector<std::size_t>{250} : std::vector<std::size_t>{250, 500, 1000, 0}) {
-    const pose::Problem p = problem_for(scaling_tool, a.particles, a.iterations, budget);
+  nlohmann::json by_tolerance = nlohmann::json::array();
+  for (double px : a.quick ? std::vector<double>{1} : std::vector<double>{0, 0.25, 0.5, 1, 2}) {
+    const pose::Problem p = problem_for(scaling_tool, a.particles, a.iterations, px);
     const double ms = best_of(a.repeat, [&] { return graph_ms(p, 2); });
-    by_triangles.push_back({{"triangle_budget", budget}, {"triangles", triangles_of(p)}, {"ms_per_iter_2t", ms}});
+    by_tolerance.push_back({{"mesh_tolerance_px", px}, {"triangles", triangles_of(p)}, {"ms_per_iter_2t", ms}});
     if (!a.json)
-      std::cerr << "  " << scaling_tool << " budget " << std::setw(5) << budget << " (" << triangles_of(p) << " triangles): " << std::setprecision(1) << ms
+      std::cerr << "  " << scaling_tool << " mesh tolerance " << px << " px (" << triangles_of(p) << " triangles): " << std::setprecision(1) << ms
                 << " ms per iteration (2t)\n";
   }
-  j["triangle_scaling"] = {{"object", scaling_tool}, {"runs", by_triangles}};
+  j["mesh_tolerance_scaling"] = {{"object", scaling_tool}, {"runs", by_tolerance}};
+  nlohmann::json by_window = nlohmann::json::array();
+  const int own = problem_for(scaling_tool, a.particles, a.iterations, a.mesh_tolerance_px).design.synth.raster_memory;
+  for (double f : a.quick ? std::vector<double>{1} : std::vector<double>{0.5, 0.75, 1, 1.5}) {
+    const int w = std::max(16, static_cast<int>(f * own));
+    const pose::Problem p = problem_for(scaling_tool, a.particles, a.iterations, a.mesh_tolerance_px, w);
+    const double ms = best_of(a.repeat, [&] { return graph_ms(p, 2); });
+    by_window.push_back({{"window", w}, {"ms_per_iter_2t", ms}});
+    if (!a.json) std::cerr << "  " << scaling_tool << " window " << w << " px: " << std::setprecision(1) << ms << " ms per iteration (2t)\n";
+  }
+  j["window_scaling"] = {{"object", scaling_tool}, {"own_window", own}, {"runs", by_window}};
 
   // Memory over a long run: the resident set after each iteration.
   {
     const int n = a.quick ? 6 : 60;
-    const pose::Problem p = problem_for(scaling_tool, a.particles, n);
+    const pose::Problem p = problem_for(scaling_tool, a.particles, n, a.mesh_tolerance_px);
     std::vector<double> rss;
     pose::GraphOptions o;
     o.run.executor = ExecutorKind::tbb;

@@ -9,6 +9,7 @@
 //                         check that the counts are the same
 //   --no-cull             draw both windings even where the mesh is closed and outward-oriented
 //   --triangle-budget N   simplify every part to at most N triangles first (model::LoadOptions)
+//   --mesh-tolerance-mm X simplify every part as far as its surface stays within X mm first
 //
 // Times are the thread's CPU time (seconds in --json). counts_hash in --json is a hash of every particle's counts: equal hashes, equal results.
 #include <nlohmann/json.hpp>
@@ -183,19 +184,25 @@ int main(int argc, char** argv) {
   bool json = false, with_baseline = false, cull = true;
   int particles = 256;
   long budget = 0;
+  double tolerance_mm = 0;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--json")) json = true;
     else if (!std::strcmp(argv[i], "--particles") && i + 1 < argc) particles = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--triangle-budget") && i + 1 < argc) budget = std::atol(argv[++i]);
+    else if (!std::strcmp(argv[i], "--mesh-tolerance-mm") && i + 1 < argc) tolerance_mm = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--baseline")) with_baseline = true;
     else if (!std::strcmp(argv[i], "--no-cull")) cull = false;
     else {
-      std::cerr << "usage: raster_bench [--json] [--particles N] [--triangle-budget N] [--baseline] [--no-cull]\n";
+      std::cerr << "usage: raster_bench [--json] [--particles N] [--triangle-budget N] [--mesh-tolerance-mm X] [--baseline] [--no-cull]\n";
       return 2;
     }
   }
   if (particles < 1) {
     std::cerr << "raster_bench: --particles must be at least 1\n";
+    return 2;
+  }
+  if (!(tolerance_mm >= 0)) {
+    std::cerr << "raster_bench: --mesh-tolerance-mm must be 0 (none) or more\n";
     return 2;
   }
   if (budget < 0) {
@@ -207,6 +214,7 @@ int main(int argc, char** argv) {
   out["benchmark"] = "mcpl raster_bench";
   out["particles_per_part"] = particles;
   out["triangle_budget"] = budget;
+  out["mesh_tolerance_mm"] = tolerance_mm;
   out["cull"] = cull;
   out["objects"] = nlohmann::json::array();
   double all_renders = 0, all_pixels = 0, all_seconds = 0, all_base_seconds = 0;
@@ -216,6 +224,7 @@ int main(int argc, char** argv) {
     const auto* target = f.target();
     model::LoadOptions load;
     load.triangle_budget = static_cast<std::size_t>(budget);
+    load.mesh_tolerance = tolerance_mm / 1000;
     const model::ArticulatedModel m = model::load_urdf(f.annotation_dir / target->urdf, load);
     std::vector<double> depth(static_cast<std::size_t>(f.camera.width * f.camera.height));
     std::vector<std::uint16_t> labels(depth.size());

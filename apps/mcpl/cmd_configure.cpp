@@ -26,7 +26,7 @@ int run_configure(const ConfigureCli& c) {
   std::cout << "object '" << d.synth.object << "': " << m.parts().size() << " parts, " << m.edges().size() << " edges\n"
             << "synth.yaml:   " << pose::to_string(d.synth.algorithm) << ", " << d.synth.raster_cores << " raster cores per unary unit, "
             << d.synth.pairwise_cores << " pairwise cores, " << d.synth.raster_memory << " x " << d.synth.raster_memory
-            << " raster memory -> " << (out / "synth.yaml").string() << "\n"
+            << " raster memory, meshes within " << d.synth.mesh_tolerance_mm << " mm -> " << (out / "synth.yaml").string() << "\n"
             << "runtime.yaml: " << d.runtime.particles << " particles, " << d.runtime.iterations << " iterations, seed "
             << d.runtime.seed << " -> " << (out / "runtime.yaml").string() << "\n";
   return kOk;
@@ -44,6 +44,10 @@ void add_configure(CLI::App& app, Command& selected) {
       ->check(CLI::NonNegativeNumber);
   s->add_option("--raster-mem", c->o.raster_memory, "W: the raster core's window is W x W pixels (default: from the largest part)")
       ->check(CLI::PositiveNumber);
+  s->add_option("--mesh-tolerance-px", c->o.mesh_tolerance_px,
+                 "Simplify each part's mesh as far as its surface moves by at most this many pixels at the view distance (0: keep the meshes)")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
   s->add_option("--particles", c->o.particles, "Particles per directed edge (NBP) or per filter")->check(CLI::PositiveNumber);
   s->add_option("--iterations", c->o.iterations, "Iterations")->check(CLI::PositiveNumber);
   s->add_option("--seed", c->o.seed, "Random seed");

@@ -14,6 +14,7 @@ target_include_directories(mcpl_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 # non-finite-number check) and console_bridge (its logger, captured for the error messages).
 target_link_libraries(mcpl_model
   PUBLIC Eigen3::Eigen
+  PRIVATE mcpl::geometry
   PRIVATE urdfdom::urdfdom_model console_bridge::console_bridge assimp::assimp
           meshoptimizer::meshoptimizer)
 mcpl_warnings(mcpl_model)

@@ -30,11 +30,16 @@ Algorithm parse_algorithm(const std::string& s) {
   throw ConfigError("unknown algorithm '" + s + "' (expected nbp, pf or parts-pf)");
 }
 
+namespace {
+constexpr double kToolPartsFocal = 536.544;  // pixels: the ToolParts camera the designs are sized for
+}  // namespace
+
 Design configure(const model::ArticulatedModel& m, const fs::path& urdf, const ConfigureOptions& o) {
   if (o.particles < 1) throw ConfigError("the number of particles must be at least 1 (got " + std::to_string(o.particles) + ")");
   if (o.iterations < 1) throw ConfigError("the number of iterations must be at least 1 (got " + std::to_string(o.iterations) + ")");
   if (o.raster_cores < 1) throw ConfigError("a unary unit needs at least 1 raster core (got " + std::to_string(o.raster_cores) + ")");
   if (!(o.view_distance > 0.05)) throw ConfigError("the view distance must be more than 0.05 m");
+  if (!(o.mesh_tolerance_px >= 0 && o.mesh_tolerance_px <= 100)) throw ConfigError("the mesh tolerance must be 0 to 100 pixels");
   Design d;
   SynthConfig& s = d.synth;
   s.algorithm = o.algorithm;
@@ -51,9 +56,11 @@ Design configure(const model::ArticulatedModel& m, const fs::path& urdf, const C
     double extent = 0;
     for (const auto& p : m.parts())
       if (!p.mesh.empty()) extent = std::max(extent, static_cast<double>(p.mesh.bounds().sizes().maxCoeff()));
-    const int w = static_cast<int>(std::ceil(536.544 * extent / o.view_distance / 10.0)) * 10;
+    const int w = static_cast<int>(std::ceil(kToolPartsFocal * extent / o.view_distance / 10.0)) * 10;
     s.raster_memory = std::clamp(w, 32, 320);
   }
+  // A pixel at the view distance is view_distance / f metres across.
+  s.mesh_tolerance_mm = o.mesh_tolerance_px * o.view_distance / kToolPartsFocal * 1000.0;
   RuntimeConfig& r = d.runtime;
   r.particles = o.particles;
   r.iterations = o.iterations;
@@ -83,7 +90,9 @@ void write_synth(const SynthConfig& c, const fs::path& file) {
   e << YAML::Key << "raster_cores" << YAML::Value << c.raster_cores << YAML::Comment("per unary unit");
   e << YAML::Key << "pairwise_cores" << YAML::Value << c.pairwise_cores;
   e << YAML::Key << "raster_memory" << YAML::Value << c.raster_memory << YAML::Comment("W: the window is W x W pixels");
-  e << YAML::Key << "triangle_budget" << YAML::Value << c.triangle_budget << YAML::Comment("per part; 0 = as loaded");
+  e << YAML::Key << "mesh_tolerance_mm" << YAML::Value << c.mesh_tolerance_mm
+    << YAML::Comment("each part's mesh simplified as far as its surface stays within this; 0 = as loaded");
+  e << YAML::Key << "triangle_budget" << YAML::Value << c.triangle_budget << YAML::Comment("per part; 0 = no cap");
   if (!c.replicas.empty()) {
     e << YAML::Key << "replicas" << YAML::Value << YAML::BeginMap;
     for (const auto& [k, v] : c.replicas) e << YAML::Key << k << YAML::Value << v;
@@ -191,7 +200,7 @@ class Reader {
 SynthConfig read_synth(const fs::path& file) {
   Reader r(file);
   const auto& n = r.root();
-  r.known({"algorithm", "object", "urdf", "raster_cores", "pairwise_cores", "raster_memory", "triangle_budget", "replicas", "fifo_depths",
+  r.known({"algorithm", "object", "urdf", "raster_cores", "pairwise_cores", "raster_memory", "mesh_tolerance_mm", "triangle_budget", "replicas", "fifo_depths",
            "number_formats"},
           n, "");
   SynthConfig c;
@@ -205,6 +214,7 @@ SynthConfig read_synth(const fs::path& file) {
   c.raster_cores = r.integer(n, "raster_cores", "", c.raster_cores, 1, 1024);
   c.pairwise_cores = r.integer(n, "pairwise_cores", "", c.pairwise_cores, 0, 1024);
   c.raster_memory = r.integer(n, "raster_memory", "", c.raster_memory, 8, 1024);
+  c.mesh_tolerance_mm = r.number(n, "mesh_tolerance_mm", "", 0, 0, 1000);
   c.triangle_budget = static_cast<std::size_t>(r.integer(n, "triangle_budget", "", 0, 0, 1 << 24));
   if (const auto f = n["fifo_depths"]) {
     c.fifo_depths.clear();

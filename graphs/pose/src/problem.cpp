@@ -179,6 +179,7 @@ Problem make_problem(const Design& design, const fs::path& design_dir, const sce
   if (urdf.is_relative()) urdf = design_dir / urdf;
   model::LoadOptions load = load_in;
   load.triangle_budget = sy.triangle_budget;
+  load.mesh_tolerance = sy.mesh_tolerance_mm / 1000.0;
   p.model = model::load_urdf(urdf, load);
   if (p.model.name() != rt.object)
     throw ConfigError("runtime.yaml: object '" + rt.object + "' but " + urdf.string() + " describes '" + p.model.name() + "'");

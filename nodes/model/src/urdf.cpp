@@ -626,6 +626,7 @@ class UrdfLoader {
       part.mesh.append(m);
     }
     part.source_triangles = part.mesh.triangle_count();
+    if (options_.mesh_tolerance > 0) (void)simplify_to_tolerance(part.mesh, options_.mesh_tolerance);
     if (options_.triangle_budget > 0 && part.mesh.triangle_count() > options_.triangle_budget) {
       const SimplifyResult r = simplify(part.mesh, options_.triangle_budget, options_.simplify);
       if (r.after > options_.triangle_budget)

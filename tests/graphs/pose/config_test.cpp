@@ -5,6 +5,8 @@
 #include <fstream>
 
 #include "mcpl/pose/config.hpp"
+#include "mcpl/pose/problem.hpp"
+#include "mcpl/scene/toolparts.hpp"
 
 namespace mcpl::pose {
 namespace {
@@ -31,9 +33,40 @@ TEST(Configure, ChoosesPairwiseCoresAndWindowFromTheObject) {
   EXPECT_GT(dc.synth.raster_memory, ds.synth.raster_memory);  // the clamp's bar is the largest part
   EXPECT_EQ(dc.runtime.particles, 256);
   EXPECT_EQ(dc.runtime.iterations, 100);
+  // Half a pixel at the view distance (0.7 m, the ToolParts camera's 536.544 px focal length).
+  EXPECT_NEAR(dc.synth.mesh_tolerance_mm, 0.5 * 0.7 / 536.544 * 1000, 1e-9);
   ConfigureOptions o;
   o.particles = 0;
   EXPECT_THROW(configure(clamp, urdf_of("clamp"), o), ConfigError);
+  o.particles = 256;
+  o.mesh_tolerance_px = -1;
+  EXPECT_THROW(configure(clamp, urdf_of("clamp"), o), ConfigError);
+  o.mesh_tolerance_px = 0;
+  EXPECT_EQ(configure(clamp, urdf_of("clamp"), o).synth.mesh_tolerance_mm, 0);
+}
+
+// The design's mesh tolerance reaches the problem: the parts are simplified, fewer triangles for
+// a larger tolerance, and back faces are still culled (the meshes stay closed).
+TEST(Configure, TheMeshToleranceSimplifiesTheProblemsMeshes) {
+  const fs::path urdf = urdf_of("clamp");
+  const auto m = model::load_urdf(urdf);
+  const scene::Frame f = scene::read_toolparts(fs::path(MCPL_SOURCE_DIR) / "data/scenes/annotations/clamp_0000000000_poses.yaml");
+  std::size_t last = 0;
+  for (const double px : {2.0, 0.5, 0.0}) {
+    ConfigureOptions o;
+    o.mesh_tolerance_px = px;
+    const Problem p = make_problem(configure(m, urdf, o), urdf.parent_path(), f);
+    std::size_t triangles = 0;
+    for (const auto& n : p.nodes) {
+      triangles += n.unary->triangles.size();
+      EXPECT_TRUE(n.unary->cull_back_faces) << n.name << " at " << px << " px";
+    }
+    EXPECT_GT(triangles, last) << px << " px";
+    last = triangles;
+  }
+  std::size_t full = 0;
+  for (const auto& part : m.parts()) full += part.mesh.triangle_count();
+  EXPECT_EQ(last, full);  // 0: the meshes as loaded
 }
 
 TEST(ConfigFiles, RoundTrip) {
@@ -56,6 +89,7 @@ TEST(ConfigFiles, RoundTrip) {
   EXPECT_EQ(s.algorithm, Algorithm::parts_pf);
   EXPECT_EQ(s.raster_cores, 16);
   EXPECT_EQ(s.raster_memory, 80);
+  EXPECT_DOUBLE_EQ(s.mesh_tolerance_mm, design.synth.mesh_tolerance_mm);
   EXPECT_EQ(s.fifo_depths.at("predict.out -> likelihood.in"), 33u);
   EXPECT_EQ(s.replicas, design.synth.replicas);
   EXPECT_EQ(s.urdf, design.synth.urdf);
@@ -96,6 +130,8 @@ TEST(ConfigFiles, BadValuesAreRejectedNamingTheFileAndTheKey) {
   EXPECT_HAS(error_of([&] { read_runtime(rt); }), "not valid YAML");
   std::ofstream(sy) << "algorithm: gradient-descent\nurdf: x.urdf\n";
   EXPECT_HAS(error_of([&] { read_synth(sy); }), "synth.yaml: 'algorithm': unknown algorithm 'gradient-descent'");
+  std::ofstream(sy) << "algorithm: nbp\nurdf: x.urdf\nmesh_tolerance_mm: -0.5\n";
+  EXPECT_HAS(error_of([&] { read_synth(sy); }), "'mesh_tolerance_mm' = -0.5 is outside [0, 1000]");
   std::ofstream(sy) << "algorithm: nbp\nurdf: x.urdf\nraster_cores: 0\n";
   EXPECT_HAS(error_of([&] { read_synth(sy); }), "'raster_cores' = 0 is outside [1, 1024]");
   std::ofstream(sy) << "algorithm: nbp\nurdf: x.urdf\nreplicas:\n  a->b/belief_unary: 1.5\n";

@@ -248,5 +248,41 @@ TEST(Mesh, UrdfTriangleBudgetSimplifiesEveryPartAndKeepsTheSourceCount) {
   EXPECT_TRUE(m.warnings().empty());
 }
 
+// A sphere of 5 cm radius: the polygon's sagitta is r (1 - cos(pi / n)), so at a tolerance of
+// 1 mm about 14 segments are enough where 64 were given; at a tenth of that it keeps far more.
+// Every vertex left stays on the sphere, the mesh stays closed, and 0 changes nothing.
+TEST(Mesh, SimplificationToAToleranceKeepsTheSurfaceWithinItAndTheMeshClosed) {
+  Mesh fine = make_sphere(0.05, 64);
+  const std::size_t before = fine.triangle_count();
+  Mesh coarse = fine, finer = fine, same = fine;
+  const SimplifyResult r = simplify_to_tolerance(coarse, 0.001);
+  const SimplifyResult r2 = simplify_to_tolerance(finer, 0.0001);
+  EXPECT_EQ(r.before, before);
+  EXPECT_LT(r.after, before / 4);
+  EXPECT_GT(r2.after, 2 * r.after);
+  EXPECT_LT(r2.after, before);
+  EXPECT_EQ(coarse.triangle_count(), r.after);
+  EXPECT_TRUE(closed_and_oriented(coarse));
+  EXPECT_TRUE(closed_and_oriented(finer));
+  for (const auto& v : coarse.vertices) EXPECT_NEAR(v.norm(), 0.05, 1e-6);  // collapses keep vertices of the original
+  // The volume lost is about what a shell of the tolerance's thickness holds, not more.
+  const double full = 4.0 / 3.0 * 3.14159265358979 * 0.05 * 0.05 * 0.05;
+  EXPECT_GT(coarse.signed_volume(), full - 4 * 3.14159265358979 * 0.05 * 0.05 * 0.001);
+  EXPECT_EQ(simplify_to_tolerance(same, 0).after, before);
+  EXPECT_EQ(same.triangle_count(), before);
+}
+
+TEST(Mesh, UrdfMeshToleranceSimplifiesEveryPartBeforeTheBudget) {
+  LoadOptions o;
+  o.mesh_tolerance = 0.001;
+  o.primitive_segments = 64;
+  const auto m = parse(robot("  <link name=\"ball\"><visual><geometry><sphere radius=\"0.05\"/></geometry></visual></link>\n"), o);
+  EXPECT_EQ(m.part("ball").source_triangles, 2u * 64u * 31u);
+  EXPECT_LT(m.part("ball").triangle_count(), m.part("ball").source_triangles / 4);
+  o.triangle_budget = 50;
+  const auto capped = parse(robot("  <link name=\"ball\"><visual><geometry><sphere radius=\"0.05\"/></geometry></visual></link>\n"), o);
+  EXPECT_LE(capped.part("ball").triangle_count(), 50u);
+}
+
 }  // namespace
 }  // namespace mcpl::model::test

@@ -35,7 +35,10 @@ struct SynthConfig {
   int raster_cores = 8;        // per unary unit
   int pairwise_cores = 1;      // 0 for objects whose graph has no neighbour of a neighbour
   int raster_memory = 150;     // W: the raster core's window is W x W pixels
-  std::size_t triangle_budget = 0;  // per part, 0 = the meshes as they are
+  // Each part's mesh simplified as far as its surface stays within this of where it was (mm; 0:
+  // the meshes as they are), then capped at triangle_budget triangles (0: no cap).
+  double mesh_tolerance_mm = 0;
+  std::size_t triangle_budget = 0;
   std::map<std::string, std::size_t> fifo_depths{{"default", 16}};  // by channel name; "default" for the rest
   // Per replicable stage, overriding raster_cores / pairwise_cores for that stage alone (what
   // `mcpl balance` writes): "<stream>/belief_unary", "<stream>/message_unary" (raster cores),
@@ -72,6 +75,9 @@ struct ConfigureOptions {
   int pairwise_cores = -1;  // -1: 1 if the graph has a node with two neighbours, else 0
   int raster_memory = 0;    // 0: from the largest part seen at view_distance
   double view_distance = 0.7;
+  // The meshes at the resolution the camera shows them: simplified as far as their surface moves
+  // by at most this fraction of a pixel at view_distance (0: the meshes as they are).
+  double mesh_tolerance_px = 0.5;
   int particles = 256;
   int iterations = 100;
   std::uint64_t seed = 1;

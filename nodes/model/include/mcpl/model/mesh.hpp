@@ -75,4 +75,10 @@ struct SimplifyResult {
 // simplifier would leave no triangle at all the mesh is left unchanged.
 SimplifyResult simplify(Mesh& mesh, std::size_t triangle_budget, const SimplifyOptions& options = {});
 
+// Simplifies mesh in place as far as its surface stays within `tolerance` (metres, the
+// deformation meshoptimizer measures, made absolute by the mesh's extent) of where it was: a
+// mesh at the resolution a camera can show, given what a pixel is at the distance it is seen
+// from. Edge collapses only (topology kept); a tolerance of 0 leaves the mesh unchanged.
+SimplifyResult simplify_to_tolerance(Mesh& mesh, double tolerance);
+
 }  // namespace mcpl::model

@@ -100,7 +100,10 @@ struct LoadOptions {
   // false: only the graph; mesh files are neither resolved nor read (those parts have empty
   // meshes and `sources` holds the names as written); primitives are still generated.
   bool load_meshes = true;
-  std::size_t triangle_budget = 0;   // per part; 0 = no simplification
+  // Per part: first simplified as far as its surface stays within mesh_tolerance (metres; 0:
+  // not), then to at most triangle_budget triangles (0: no cap).
+  double mesh_tolerance = 0;
+  std::size_t triangle_budget = 0;
   SimplifyOptions simplify;
   int primitive_segments = 32;       // for cylinder and sphere visuals
 };

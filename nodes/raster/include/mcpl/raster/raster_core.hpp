@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "mcpl/geometry/mesh_topology.hpp"
 #include "mcpl/raster/raster_core_kernel.hpp"
 #include "mcpl/raster/segmentation.hpp"
 
@@ -81,29 +82,9 @@ RasterCounts raster_core(const Intrinsics<S>& k, std::span<const Vertex3<S>> ver
                                                                               mem.posed.data(), mem.camera.data(), mem.todo.data());
 }
 
-// Whether a mesh is closed and consistently oriented: every undirected edge is shared by exactly
-// two triangles, which run along it in opposite directions. (With signed_volume > 0 the
-// orientation is outward: what Faces::front needs.) Triangles with a repeated index fail.
-inline bool is_closed_mesh(std::span<const std::array<std::uint32_t, 3>> triangles) {
-  if (triangles.empty()) return false;
-  std::vector<std::uint64_t> directed;  // (from << 32) | to, one per triangle side
-  directed.reserve(triangles.size() * 3);
-  for (const auto& tri : triangles)
-    for (int i = 0; i < 3; ++i) {
-      const std::uint32_t from = tri[static_cast<std::size_t>(i)], to = tri[static_cast<std::size_t>((i + 1) % 3)];
-      if (from == to) return false;
-      directed.push_back((static_cast<std::uint64_t>(from) << 32) | to);
-    }
-  std::sort(directed.begin(), directed.end());
-  // Each directed edge once (a repeat is two triangles running the same way, or more than two on
-  // the edge), and its reverse present (then, with the reverse also unique, exactly two).
-  for (std::size_t i = 0; i < directed.size(); ++i) {
-    if (i + 1 < directed.size() && directed[i + 1] == directed[i]) return false;
-    const std::uint64_t reverse = (directed[i] << 32) | (directed[i] >> 32);
-    if (!std::binary_search(directed.begin(), directed.end(), reverse)) return false;
-  }
-  return true;
-}
+// Whether a mesh is closed and consistently oriented (with signed_volume > 0 the orientation is
+// outward: what Faces::front needs).
+using geometry::is_closed_mesh;
 
 // Signed volume of a mesh (positive for a closed mesh whose triangles are counter-clockwise
 // seen from outside).

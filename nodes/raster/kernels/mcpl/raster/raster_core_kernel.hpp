@@ -187,6 +187,91 @@ Window centred_window(const Intrinsics<S>& k, int width, int height, const Verte
   return win;
 }
 
+namespace detail {
+
+// The particle's window and a fresh generation of the memory: false when the window is empty
+// (the part's centre behind the camera or its window off the image; nothing to draw).
+template <class F, int W>
+inline bool begin_particle(const RasterCoreConfig<F>& cfg, const RasterPose<typename F::coord>& pose, uint32_t stamp[], uint32_t& generation,
+                           RasterCounts& c) {
+  c.window = centred_window(cfg.camera, cfg.image_width, cfg.image_height, to_camera(pose, cfg.centre), cfg.window);
+  if (c.window.width == 0) return false;
+  const int w = cfg.window;
+  if (++generation == 0) {  // the stamp wrapped: clear once every 2^32 particles
+    for (int i = 0; i < W * W; ++i) {
+      if (i >= w * w) break;
+      stamp[i] = 0;
+    }
+    generation = 1;
+  }
+  return true;
+}
+
+template <class F>
+inline CoreFragment<typename F::depth> core_fragment(const RasterCoreConfig<F>& cfg, const Window& win, const typename F::depth observed[],
+                                                     const uint16_t labels[], typename F::depth zbuf[], uint8_t fbuf[], uint32_t stamp[],
+                                                     uint32_t generation) {
+  CoreFragment<typename F::depth> frag = {stamp, zbuf, fbuf, observed, cfg.has_labels ? labels : 0, cfg.image_width, cfg.window, win.x0, win.y0,
+                                          generation, cfg.label, cfg.threshold, 0, 0, 0, 0, 0, 0, 0, 0};
+  return frag;
+}
+
+// The posed mesh: every vertex transformed and projected once.
+template <class F, int MaxV>
+inline void pose_vertices(const RasterCoreConfig<F>& cfg, const RasterPose<typename F::coord>& pose, const Window& win,
+                          const Vertex3<typename F::coord> vertices[], PosedVertex<typename F::screen> posed[], Vertex3<typename F::coord> camera[]) {
+  typedef typename F::coord C;
+  typedef typename F::screen S;
+  const int x0 = win.x0, x1 = win.x0 + win.width - 1, y0 = win.y0, y1 = win.y0 + win.height - 1;
+  const RasterPose<C> p = pose;
+  const Intrinsics<S> k = cfg.camera;
+  const C near = cfg.near;
+  const int nv = cfg.vertices;
+  for (int i = 0; i < MaxV; ++i) {
+    if (i >= nv) break;
+    PosedVertex<S>& pv = posed[i];
+    camera[i] = to_camera(p, vertices[i]);
+    pv.behind = !(camera[i].z >= near);
+    pv.s = project(k, camera[i]);  // meaningless when behind, but without a branch
+    pixel_bounds(pv.s.u, x0, x1, pv.u0, pv.u1);
+    pixel_bounds(pv.s.v, y0, y1, pv.v0, pv.v1);
+  }
+}
+
+// Which triangles can cover a pixel of the window, without a branch per triangle: those with
+// a pixel centre in their bounding box that face the camera (or any way, with Faces::both),
+// and those crossing the near plane (for the clipper to decide). Returns how many, in todo.
+template <class S, int MaxT, class Tri>
+inline int select_triangles(int nt, const Tri triangles[], const PosedVertex<S> posed[], Faces faces, uint32_t todo[]) {
+  int n = 0;
+  const bool front_only = faces == Faces::front;
+  for (int i = 0; i < MaxT; ++i) {
+    if (i >= nt) break;
+    const Tri& tri = triangles[i];
+    const PosedVertex<S>&a = posed[tri[0]], &b = posed[tri[1]], &d = posed[tri[2]];
+    const bool box = (min3(a.u0, b.u0, d.u0) <= max3(a.u1, b.u1, d.u1)) & (min3(a.v0, b.v0, d.v0) <= max3(a.v1, b.v1, d.v1));
+    const bool faces_us = !front_only || edge(a.s, b.s, d.s.u, d.s.v) < numeric::zero<S>();
+    todo[n] = static_cast<uint32_t>(i);
+    n += static_cast<int>((box & faces_us) | ((a.behind | b.behind | d.behind) != 0));
+  }
+  return n;
+}
+
+template <class D>
+inline void end_particle(const CoreFragment<D>& frag, int triangles, RasterCounts& c) {
+  c.rendered = frag.rendered;
+  c.inliers = frag.inliers;
+  c.occluded = frag.occluded;
+  c.missing = frag.missing;
+  c.overlap = frag.overlap;
+  c.overlap_inliers = frag.overlap_inliers;
+  c.overlap_missing = frag.overlap_missing;
+  c.triangles = static_cast<uint32_t>(triangles);
+  c.fragments = frag.fragments;
+}
+
+}  // namespace detail
+
 // One particle through one raster core.
 //   vertices[cfg.vertices], triangles[cfg.triangles]: the part's mesh (part frame; Tri is any
 //     type with operator[] giving the three vertex indices);
@@ -210,50 +295,14 @@ RasterCounts raster_core_kernel(const RasterCoreConfig<F>& cfg, const RasterPose
   typedef typename F::screen S;
   typedef typename F::depth D;
   RasterCounts c;
-  c.window = centred_window(cfg.camera, cfg.image_width, cfg.image_height, detail::to_camera(pose, cfg.centre), cfg.window);
-  if (c.window.width == 0) return c;
-  const int w = cfg.window;
-  if (++generation == 0) {  // the stamp wrapped: clear once every 2^32 particles
-    for (int i = 0; i < W * W; ++i) {
-      if (i >= w * w) break;
-      stamp[i] = 0;
-    }
-    generation = 1;
-  }
+  if (!detail::begin_particle<F, W>(cfg, pose, stamp, generation, c)) return c;
   const Window win = c.window;
-  detail::CoreFragment<D> frag = {stamp, zbuf, fbuf, observed, cfg.has_labels ? labels : 0, cfg.image_width, w, win.x0, win.y0, generation,
-                                  cfg.label, cfg.threshold, 0, 0, 0, 0, 0, 0, 0, 0};
-  // The posed mesh: every vertex transformed and projected once.
-  const int x0 = win.x0, x1 = win.x0 + win.width - 1, y0 = win.y0, y1 = win.y0 + win.height - 1;
-  const RasterPose<C> p = pose;
+  detail::CoreFragment<D> frag = detail::core_fragment(cfg, win, observed, labels, zbuf, fbuf, stamp, generation);
+  detail::pose_vertices<F, MaxV>(cfg, pose, win, vertices, posed, camera);
+  const int n = detail::select_triangles<S, MaxT>(cfg.triangles, triangles, posed, cfg.faces, todo);
   const Intrinsics<S> k = cfg.camera;
   const C near = cfg.near;
-  const int nv = cfg.vertices, nt = cfg.triangles;
-  for (int i = 0; i < MaxV; ++i) {
-    if (i >= nv) break;
-    detail::PosedVertex<S>& pv = posed[i];
-    camera[i] = detail::to_camera(p, vertices[i]);
-    pv.behind = !(camera[i].z >= near);
-    pv.s = detail::project(k, camera[i]);  // meaningless when behind, but without a branch
-    detail::pixel_bounds(pv.s.u, x0, x1, pv.u0, pv.u1);
-    detail::pixel_bounds(pv.s.v, y0, y1, pv.v0, pv.v1);
-  }
-  // Which triangles can cover a pixel of the window, without a branch per triangle: those with
-  // a pixel centre in their bounding box that face the camera (or any way, with Faces::both),
-  // and those crossing the near plane (for the clipper to decide).
-  int n = 0;
   const Faces faces = cfg.faces;
-  const bool front_only = faces == Faces::front;
-  for (int i = 0; i < MaxT; ++i) {
-    if (i >= nt) break;
-    const Tri& tri = triangles[i];
-    const detail::PosedVertex<S>&a = posed[tri[0]], &b = posed[tri[1]], &d = posed[tri[2]];
-    const bool box = (detail::min3(a.u0, b.u0, d.u0) <= detail::max3(a.u1, b.u1, d.u1)) &
-                     (detail::min3(a.v0, b.v0, d.v0) <= detail::max3(a.v1, b.v1, d.v1));
-    const bool faces_us = !front_only || detail::edge(a.s, b.s, d.s.u, d.s.v) < numeric::zero<S>();
-    todo[n] = static_cast<uint32_t>(i);
-    n += static_cast<int>((box & faces_us) | ((a.behind | b.behind | d.behind) != 0));
-  }
   for (int j = 0; j < MaxT; ++j) {
     if (j >= n) break;
     const Tri& tri = triangles[todo[j]];
@@ -266,15 +315,7 @@ RasterCounts raster_core_kernel(const RasterCoreConfig<F>& cfg, const RasterPose
                             detail::max3(a.v1, b.v1, d.v1), frag, faces);
     }
   }
-  c.rendered = frag.rendered;
-  c.inliers = frag.inliers;
-  c.occluded = frag.occluded;
-  c.missing = frag.missing;
-  c.overlap = frag.overlap;
-  c.overlap_inliers = frag.overlap_inliers;
-  c.overlap_missing = frag.overlap_missing;
-  c.triangles = static_cast<uint32_t>(n);
-  c.fragments = frag.fragments;
+  detail::end_particle(frag, n, c);
   return c;
 }
 
