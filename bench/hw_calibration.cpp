@@ -59,6 +59,10 @@ pose::Problem problem(const std::string& tool, pose::Algorithm a, int particles,
   o.raster_cores = raster_cores;
   o.pairwise_cores = pairwise_cores;
   o.raster_memory = window;
+  // The meshes as they are: the fit is against the paper's FPGA times, and the fitted prices
+  // (docs/hardware-model-calibration.json) were made with the full meshes; configure's default
+  // simplification would change every count the fit sees.
+  o.mesh_tolerance_px = 0;
   const pose::Design d = pose::configure(model::load_urdf(urdf), urdf, o);
   return pose::make_problem(d, urdf.parent_path(), scene::read_toolparts(kSource / "data/scenes/annotations" / (tool + "_0000000000_poses.yaml")));
 }
