@@ -5,6 +5,7 @@
 //   fused_ms_per_iter_2t   the fused-loop baseline (same kernels, no runtime), 2 threads
 //   overhead_pct           the runtime's cost against the fused loop: 100 (graph / fused - 1)
 //   renders_per_s          raster-core evaluations per second in the 2-thread graph
+// and over the tools median_ms_per_iter_2t and max_ms_per_iter_2t (the slowest tool),
 // then, for the clamp, time per iteration against particles (64 .. 1024), against the mesh
 // tolerance (0 = the meshes as they are .. 2 px) and against the window (half to 1.5 times its
 // own), and the resident memory after each iteration of a long run
@@ -14,6 +15,7 @@
 //   ./bench/nbp_bench [--json] [--quick] [--iterations N] [--repeat K] [--particles M] [--mesh-tolerance-px X] [--objects a,b]
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -150,6 +152,7 @@ int main(int argc, char** argv) {
   }
   j["objects"] = objects;
   j["median_ms_per_iter_2t"] = pose::median(two);
+  j["max_ms_per_iter_2t"] = two.empty() ? 0.0 : *std::max_element(two.begin(), two.end());  // the goal: no tool above 25 ms
 
   const std::string scaling_tool = std::find(a.objects.begin(), a.objects.end(), "clamp") != a.objects.end() ? "clamp" : a.objects.front();
   nlohmann::json by_particles = nlohmann::json::array();
