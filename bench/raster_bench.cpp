@@ -10,6 +10,8 @@
 //   --no-cull             draw both windings even where the mesh is closed and outward-oriented
 //   --triangle-budget N   simplify every part to at most N triangles first (model::LoadOptions)
 //   --mesh-tolerance-mm X simplify every part as far as its surface stays within X mm first
+//   --float               also time the portable kernel in float on the same particles, and
+//                         report how far its counts are from double's
 //
 // Times are the thread's CPU time (seconds in --json). counts_hash in --json is a hash of every particle's counts: equal hashes, equal results.
 #include <nlohmann/json.hpp>
@@ -181,7 +183,7 @@ bool same(const raster::RasterCounts& a, const raster::RasterCounts& b) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool json = false, with_baseline = false, cull = true;
+  bool json = false, with_baseline = false, cull = true, with_float = false;
   int particles = 256;
   long budget = 0;
   double tolerance_mm = 0;
@@ -191,9 +193,10 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--triangle-budget") && i + 1 < argc) budget = std::atol(argv[++i]);
     else if (!std::strcmp(argv[i], "--mesh-tolerance-mm") && i + 1 < argc) tolerance_mm = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--baseline")) with_baseline = true;
+    else if (!std::strcmp(argv[i], "--float")) with_float = true;
     else if (!std::strcmp(argv[i], "--no-cull")) cull = false;
     else {
-      std::cerr << "usage: raster_bench [--json] [--particles N] [--triangle-budget N] [--mesh-tolerance-mm X] [--baseline] [--no-cull]\n";
+      std::cerr << "usage: raster_bench [--json] [--particles N] [--triangle-budget N] [--mesh-tolerance-mm X] [--baseline] [--float] [--no-cull]\n";
       return 2;
     }
   }
@@ -217,7 +220,7 @@ int main(int argc, char** argv) {
   out["mesh_tolerance_mm"] = tolerance_mm;
   out["cull"] = cull;
   out["objects"] = nlohmann::json::array();
-  double all_renders = 0, all_pixels = 0, all_seconds = 0, all_base_seconds = 0;
+  double all_renders = 0, all_pixels = 0, all_seconds = 0, all_base_seconds = 0, all_float_seconds = 0;
   bool all_same = true;
   for (const char* tool : {"clamp", "grey_pliers", "red_pliers", "longnose_pliers", "screwdriver", "flashlight"}) {
     const scene::Frame f = scene::read_toolparts(scenes / "images/test" / (std::string(tool) + "_0000000000"));
@@ -235,7 +238,8 @@ int main(int argc, char** argv) {
       }
     const int window = pose::configure(m, f.annotation_dir / target->urdf, {}).synth.raster_memory;  // as mcpl configure chooses
     std::uint64_t renders = 0, pixels = 0, triangles = 0;
-    double seconds = 0, base_seconds = 0;
+    double seconds = 0, base_seconds = 0, float_seconds = 0;
+    std::uint64_t float_rendered_diff = 0, float_inlier_diff = 0, float_pixels = 0;
     bool culled = true, counts_same = true;
     CountsHash hash;
     Rng rng(1);
@@ -276,6 +280,46 @@ int main(int argc, char** argv) {
         base_seconds += cpu_seconds() - t1;
         for (std::size_t i = 0; i < ps.size(); ++i) counts_same = counts_same && same(base[i].counts, got[i].counts) && base[i].phi == got[i].phi;
       }
+      if (with_float) {
+        // The same particles through the portable kernel in float: its speed, and its counts'
+        // distance from double's (the rendered and the inlier pixels, summed over particles).
+        std::vector<raster::Vertex3<float>> fv;
+        for (const auto& q : setup->vertices) fv.push_back({static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z)});
+        const std::vector<float> fdepth(depth.begin(), depth.end());
+        const raster::ObservationView<float> fobs{f.camera.width, f.camera.height, fdepth.data(), labels.data()};
+        const raster::Intrinsics<float> fk{static_cast<float>(f.camera.fx), static_cast<float>(f.camera.fy), static_cast<float>(f.camera.cx),
+                                           static_cast<float>(f.camera.cy)};
+        const raster::Vertex3<float> fc{static_cast<float>(setup->centre.x), static_cast<float>(setup->centre.y), static_cast<float>(setup->centre.z)};
+        raster::RasterMemory<float> fmem(window);
+        std::vector<raster::RasterCounts> fgot(ps.size());
+        std::vector<std::array<std::array<float, 3>, 3>> fr(ps.size());
+        std::vector<std::array<float, 3>> ft(ps.size());
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+          const auto m4 = geometry::to_matrix(ps[i].pose);
+          for (int a2 = 0; a2 < 3; ++a2) {
+            ft[i][static_cast<std::size_t>(a2)] = static_cast<float>(m4.m[a2][3]);
+            for (int b2 = 0; b2 < 3; ++b2) fr[i][static_cast<std::size_t>(a2)][static_cast<std::size_t>(b2)] = static_cast<float>(m4.m[a2][b2]);
+          }
+        }
+        const raster::Faces faces = setup->cull_back_faces ? raster::Faces::front : raster::Faces::both;
+        const double t2 = cpu_seconds();
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+          float r3[3][3], t3[3];
+          for (int a2 = 0; a2 < 3; ++a2) {
+            t3[a2] = ft[i][static_cast<std::size_t>(a2)];
+            for (int b2 = 0; b2 < 3; ++b2) r3[a2][b2] = fr[i][static_cast<std::size_t>(a2)][static_cast<std::size_t>(b2)];
+          }
+          fgot[i] = raster::raster_core<float>(fk, fv, setup->triangles, r3, t3, fc, fobs, setup->label, static_cast<float>(setup->depth_threshold),
+                                               static_cast<float>(setup->near), fmem, faces);
+        }
+        float_seconds += cpu_seconds() - t2;
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+          const auto d = [](std::uint32_t x, std::uint32_t y) { return static_cast<std::uint64_t>(x > y ? x - y : y - x); };
+          float_rendered_diff += d(fgot[i].rendered, got[i].counts.rendered);
+          float_inlier_diff += d(fgot[i].inliers, got[i].counts.inliers);
+          float_pixels += got[i].counts.rendered;
+        }
+      }
       renders += ps.size();
       triangles += part.mesh.triangles.size();
       if (sink < 0) std::cerr << "";  // keep the work observable
@@ -285,6 +329,12 @@ int main(int argc, char** argv) {
                      {"pixels_per_s", static_cast<double>(pixels) / seconds},
                      {"mean_pixels_per_render", static_cast<double>(pixels) / static_cast<double>(renders)}, {"culled", culled},
                      {"counts_hash", hash.h}};
+    if (with_float) {
+      o["float_renders_per_s"] = static_cast<double>(renders) / float_seconds;
+      o["float_rendered_diff_share"] = static_cast<double>(float_rendered_diff) / static_cast<double>(std::max<std::uint64_t>(1, float_pixels));
+      o["float_inlier_diff_share"] = static_cast<double>(float_inlier_diff) / static_cast<double>(std::max<std::uint64_t>(1, float_pixels));
+      all_float_seconds += float_seconds;
+    }
     if (with_baseline) {
       o["baseline_seconds"] = base_seconds;
       o["baseline_renders_per_s"] = static_cast<double>(renders) / base_seconds;
@@ -301,6 +351,7 @@ int main(int argc, char** argv) {
   }
   out["renders_per_s"] = all_renders / all_seconds;
   out["pixels_per_s"] = all_pixels / all_seconds;
+  if (with_float) out["float_renders_per_s"] = all_renders / all_float_seconds;
   if (with_baseline) {
     out["baseline_renders_per_s"] = all_renders / all_base_seconds;
     out["baseline_pixels_per_s"] = all_pixels / all_base_seconds;
