@@ -78,7 +78,7 @@ double best_of(int k, F f) {
 
 std::size_t triangles_of(const pose::Problem& p) {
   std::size_t n = 0;
-  for (const auto& part : p.model.parts()) n += part.triangle_count();
+  for (const auto& node : p.nodes) n += node.unary->triangles.size();  // as the raster cores draw them
   return n;
 }
 

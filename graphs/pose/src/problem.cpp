@@ -47,6 +47,15 @@ std::map<std::string, int> read_label_names(const scene::Frame& f) {
 
 raster::Vertex3<double> vertex(const Eigen::Vector3f& v) { return {v.x(), v.y(), v.z()}; }
 
+// The mesh a raster core draws for a part: simplified to the design's tolerance, then to its
+// triangle budget (synth.yaml's mesh_tolerance_mm and triangle_budget; 0: as loaded).
+model::Mesh drawn_mesh(const model::Mesh& loaded, const SynthConfig& sy) {
+  model::Mesh m = loaded;
+  (void)model::simplify_to_tolerance(m, sy.mesh_tolerance_mm / 1000.0);
+  (void)model::simplify(m, sy.triangle_budget);
+  return m;
+}
+
 // A unary unit's setup for a mesh seen through the frame's observation with `label` as its mask.
 std::shared_ptr<const raster::UnarySetup> unary_setup(const Problem& p, const model::Mesh& mesh, std::uint16_t label) {
   auto s = std::make_shared<raster::UnarySetup>();
@@ -177,10 +186,9 @@ Problem make_problem(const Design& design, const fs::path& design_dir, const sce
 
   fs::path urdf = rt.urdf;
   if (urdf.is_relative()) urdf = design_dir / urdf;
-  model::LoadOptions load = load_in;
-  load.triangle_budget = sy.triangle_budget;
-  load.mesh_tolerance = sy.mesh_tolerance_mm / 1000.0;
-  p.model = model::load_urdf(urdf, load);
+  // The model as the object is: the metrics (ADD-S against the part's surface) and the
+  // kinematics read it. Only the raster cores draw simplified meshes (drawn_mesh).
+  p.model = model::load_urdf(urdf, load_in);
   if (p.model.name() != rt.object)
     throw ConfigError("runtime.yaml: object '" + rt.object + "' but " + urdf.string() + " describes '" + p.model.name() + "'");
   if (const scene::ObjectInstance* target = frame.target(); target && target->name != p.model.name())
@@ -225,7 +233,7 @@ Problem make_problem(const Design& design, const fs::path& design_dir, const sce
     const auto fk = p.model.forward_kinematics(p.model.default_configuration());
     model::Mesh all;
     for (std::size_t i = 0; i < p.model.parts().size(); ++i) {
-      model::Mesh m = p.model.parts()[i].mesh;
+      model::Mesh m = drawn_mesh(p.model.parts()[i].mesh, sy);
       m.transform(fk[i]);
       all.append(m);
       p.parts.push_back({p.model.parts()[i].name, 0, fk[i]});
@@ -235,7 +243,7 @@ Problem make_problem(const Design& design, const fs::path& design_dir, const sce
     p.nodes.push_back(make_node(p, p.model.name(), all, kObject));
   } else {
     for (std::size_t i = 0; i < p.model.parts().size(); ++i) {
-      p.nodes.push_back(make_node(p, p.model.parts()[i].name, p.model.parts()[i].mesh, part_label[i]));
+      p.nodes.push_back(make_node(p, p.model.parts()[i].name, drawn_mesh(p.model.parts()[i].mesh, sy), part_label[i]));
       p.parts.push_back({p.model.parts()[i].name, i, Eigen::Isometry3d::Identity()});
     }
   }

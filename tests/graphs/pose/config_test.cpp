@@ -45,8 +45,9 @@ TEST(Configure, ChoosesPairwiseCoresAndWindowFromTheObject) {
   EXPECT_EQ(configure(clamp, urdf_of("clamp"), o).synth.mesh_tolerance_mm, 0);
 }
 
-// The design's mesh tolerance reaches the problem: the parts are simplified, fewer triangles for
-// a larger tolerance, and back faces are still culled (the meshes stay closed).
+// The design's mesh tolerance reaches the raster cores: their meshes are simplified, fewer
+// triangles for a larger tolerance, back faces still culled (the meshes stay closed), while the
+// problem's model keeps the object's meshes.
 TEST(Configure, TheMeshToleranceSimplifiesTheProblemsMeshes) {
   const fs::path urdf = urdf_of("clamp");
   const auto m = model::load_urdf(urdf);
@@ -62,6 +63,8 @@ TEST(Configure, TheMeshToleranceSimplifiesTheProblemsMeshes) {
       EXPECT_TRUE(n.unary->cull_back_faces) << n.name << " at " << px << " px";
     }
     EXPECT_GT(triangles, last) << px << " px";
+    // The model keeps the object's own meshes: the metrics measure against its real surface.
+    for (std::size_t i = 0; i < m.parts().size(); ++i) EXPECT_EQ(p.model.parts()[i].triangle_count(), m.parts()[i].triangle_count()) << px << " px";
     last = triangles;
   }
   std::size_t full = 0;
