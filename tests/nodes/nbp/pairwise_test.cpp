@@ -2,11 +2,14 @@
 // tools' real joints and for poses off the joint's motion.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "mcpl/geometry/eigen.hpp"
 #include "mcpl/geometry/random.hpp"
 #include "mcpl/nbp/joint_model.hpp"
+#include "mcpl/nbp/neighbour.hpp"
 #include "mcpl/runtime/rng.hpp"
 
 namespace mcpl::nbp {
@@ -100,6 +103,96 @@ TEST(Pairwise, AFixedJointAcceptsOnlyItsOwnPose) {
   EXPECT_NEAR(pairwise_potential(j, p.parent, p.child, kWeight, kBeta), 1.0, 1e-9);
   p.child = geometry::from_translation(Vec3<double>{0.01, 0, 0}) * p.child;
   EXPECT_NEAR(pairwise_potential(j, p.parent, p.child, kWeight, kBeta), std::exp(-kBeta * 0.01), 1e-6);
+}
+
+// The potential as first written: the joint value by atan2 (or the projection on the axis),
+// clamped, the joint's pose there, and the distance of the relative pose to it. The kernel
+// works the same distance out without the angle (joint_potential); both must agree.
+double reference_potential(const JointModel<double>& j, const DualQuat<double>& parent, const DualQuat<double>& child) {
+  const DualQuat<double> rel = geometry::inverse(parent) * child;
+  double q = joint_value_of(j, rel);
+  if (j.kind != JointKind::continuous) q = std::clamp(q, j.lower, j.upper);
+  return std::exp(-kBeta * geometry::distance(rel, joint_pose(j, q), kWeight));
+}
+
+TEST(Pairwise, AgreesWithTheJointValueFormulationOnEveryKindOfJoint) {
+  Rng rng(7);
+  std::vector<JointModel<double>> joints;
+  for (const char* tool : {"clamp", "grey_pliers", "red_pliers", "longnose_pliers", "screwdriver", "flashlight"})
+  {
+    const auto m = load(tool);
+    for (const auto& e : m.edges()) joints.push_back(joint_model(e));
+  }
+  // Beyond the tools: limits past a half turn, a continuous joint, an offset axis, a fixed joint.
+  JointModel<double> wide;
+  wide.kind = JointKind::revolute;
+  wide.origin = geometry::random_pose<double>(rng, {-0.05, -0.05, -0.05}, {0.05, 0.05, 0.05});
+  wide.axis = geometry::normalise(Vec3<double>{0.3, -0.5, 0.8});
+  wide.axis_point = {0.02, -0.01, 0.03};
+  wide.lower = -4.0;
+  wide.upper = 1.0;
+  joints.push_back(wide);
+  JointModel<double> continuous = wide;
+  continuous.kind = JointKind::continuous;
+  joints.push_back(continuous);
+  JointModel<double> fixed = wide;
+  fixed.kind = JointKind::fixed;
+  joints.push_back(fixed);
+  int compared = 0, clamped = 0;
+  for (const JointModel<double>& j : joints) {
+    for (int k = 0; k < 400; ++k) {
+      const auto parent = geometry::random_pose<double>(rng, {-0.3, -0.3, 0.5}, {0.3, 0.3, 1.0});
+      DualQuat<double> child;
+      if (k % 2 == 0) {  // on the joint's motion, anywhere from beyond the lower limit to beyond the upper
+        const double q = j.lower - 1.0 + (j.upper - j.lower + 2.0) * rng.uniform();
+        child = parent * joint_pose(j, q);
+        clamped += q < j.lower || q > j.upper;
+      } else {  // near it: a small random motion off the manifold
+        const DualQuat<double> off = geometry::from_rotation_translation(geometry::random_rotation<double>(rng, 0.3),
+                                                                         geometry::random_gaussian_vector<double>(rng, 0.01));
+        child = parent * joint_pose(j, j.lower + (j.upper - j.lower) * rng.uniform()) * off;
+      }
+      const double want = reference_potential(j, parent, child);
+      const double got = pairwise_potential(j, parent, child, kWeight, kBeta);
+      EXPECT_NEAR(got, want, 1e-9 * std::max(1.0, want)) << "kind " << static_cast<int>(j.kind) << " pair " << k;
+      ++compared;
+    }
+  }
+  EXPECT_GT(clamped, 500);  // the limits were exercised
+  EXPECT_EQ(compared, static_cast<int>(joints.size()) * 400);
+  // A rotation by a half turn about an axis perpendicular to a revolute joint's: no twist can be
+  // read (q = 0), and q = 0 lies outside [0.2, 0.5], so the potential measures to the lower limit.
+  JointModel<double> offset = wide;
+  offset.axis = {0, 0, 1};
+  offset.origin = DualQuat<double>::identity();
+  offset.lower = 0.2;
+  offset.upper = 0.5;
+  const DualQuat<double> flip = geometry::from_rotation(Quat<double>{0, 1, 0, 0});
+  EXPECT_NEAR(pairwise_potential(offset, DualQuat<double>::identity(), flip, kWeight, kBeta),
+              reference_potential(offset, DualQuat<double>::identity(), flip), 1e-12);
+}
+
+TEST(Pairwise, TheCoreGivesThePotentialsBitsForEveryPair) {
+  Rng rng(8);
+  const auto m = load("grey_pliers");
+  constexpr int kM = 64;
+  for (const auto& e : m.edges()) {
+    const JointModel<double> j = joint_model(e);
+    DualQuat<double> others[kM];
+    double w[kM], terms[kM];
+    for (int k = 0; k < kM; ++k) {
+      others[k] = geometry::random_pose<double>(rng, {-0.3, -0.3, 0.5}, {0.3, 0.3, 1.0});
+      w[k] = rng.uniform();
+    }
+    const DualQuat<double> x_s = others[0] * joint_pose(j, e.lower);
+    for (const bool s_is_parent : {true, false}) {
+      pairwise_core<kM>(j, s_is_parent, x_s, others, w, partition(kM, 0, 1), kWeight, kBeta, terms);
+      for (int k = 0; k < kM; ++k) {
+        const double psi = s_is_parent ? pairwise_potential(j, x_s, others[k], kWeight, kBeta) : pairwise_potential(j, others[k], x_s, kWeight, kBeta);
+        EXPECT_EQ(terms[k], w[k] * psi) << e.name << " " << k;
+      }
+    }
+  }
 }
 
 TEST(Pairwise, WorksInSinglePrecision) {

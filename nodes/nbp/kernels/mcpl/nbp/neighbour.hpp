@@ -36,12 +36,15 @@ inline Partition partition(int m, int core, int cores) {
 template <int MaxM, class P, class Wt>
 void pairwise_core(const JointModel<P>& j, bool s_is_parent, const DualQuat<P>& x_s, const DualQuat<P> x_t[], const Wt w[], Partition part,
                    P rotation_weight, Wt beta, Wt terms[]) {
+  const JointFrame<P> f = joint_frame(j);
+  // m = origin^-1 x_parent^-1 x_child, associated as pairwise_potential does: with s the parent
+  // the left factor is the same for every pair.
+  const DualQuat<P> left_s = f.origin_inverse * geometry::inverse(x_s);
   for (int i = 0; i < MaxM; ++i) {
     const int k = part.begin + i;
     if (k >= part.end) break;
-    const Wt psi = s_is_parent ? pairwise_potential<Wt, P>(j, x_s, x_t[k], rotation_weight, beta)
-                               : pairwise_potential<Wt, P>(j, x_t[k], x_s, rotation_weight, beta);
-    terms[k] = w[k] * psi;
+    const DualQuat<P> m = s_is_parent ? left_s * x_t[k] : (f.origin_inverse * geometry::inverse(x_t[k])) * x_s;
+    terms[k] = w[k] * joint_potential<Wt, P>(j, f, m, rotation_weight, beta);
   }
 }
 

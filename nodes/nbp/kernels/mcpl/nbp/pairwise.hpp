@@ -106,21 +106,106 @@ S joint_value_of(const JointModel<S>& j, const DualQuat<S>& rel) {
   return geometry::math::zero<S>();
 }
 
+// What the potential needs of a joint besides its model, worked out once per core call rather
+// than per pair: the inverse of the joint's origin, and a revolute joint's limits as the twists
+// there and as the sines of their half angles (the comparison that clamps the joint value).
+template <class P>
+struct JointFrame {
+  DualQuat<P> origin_inverse = DualQuat<P>::identity();
+  bool has_lower = false, has_upper = false;  // a limit that can clamp (a revolute one within a half turn)
+  P lower_sin = geometry::math::zero<P>(), upper_sin = geometry::math::zero<P>();  // sin(limit / 2)
+  Quat<P> lower_twist{}, upper_twist{};       // the joint's rotation at each limit
+};
+
+template <class P>
+JointFrame<P> joint_frame(const JointModel<P>& j) {
+  JointFrame<P> f;
+  f.origin_inverse = geometry::inverse(j.origin);
+  if (j.kind == JointKind::revolute) {
+    const P half = geometry::math::lit<P>(0.5), pi = geometry::math::pi<P>();
+    // A half angle beyond a quarter turn either way is never passed by the twist's (in [-pi/2, pi/2]).
+    f.has_lower = j.lower > -pi;
+    f.has_upper = j.upper < pi;
+    const P hl = half * j.lower, hu = half * j.upper;
+    f.lower_sin = geometry::math::sin<P>(hl);
+    f.upper_sin = geometry::math::sin<P>(hu);
+    f.lower_twist = Quat<P>{geometry::math::cos<P>(hl), f.lower_sin * j.axis.x, f.lower_sin * j.axis.y, f.lower_sin * j.axis.z};
+    f.upper_twist = Quat<P>{geometry::math::cos<P>(hu), f.upper_sin * j.axis.x, f.upper_sin * j.axis.y, f.upper_sin * j.axis.z};
+  }
+  return f;
+}
+
+// psi from m = origin^-1 x_parent^-1 x_child, the child's pose relative to the joint at zero:
+// the distance from m to M(q) at the clamped joint value q, which equals the distance from
+// x_parent^-1 x_child to origin M(q) (the distance is invariant under a motion applied on the
+// left: the translations' difference is rotated, the rotation between them unchanged).
+//
+// Worked out without the joint value's angle: a revolute joint's twist about its axis is
+// (c, s axis) / n with c = m.real.w, s = m.real.vec . axis, n = |(c, s)| (c >= 0: q and -q are one
+// rotation); its half angle is below the lower limit's exactly when s < sin(lower / 2) n, the sine
+// being increasing on the half angles' [-pi/2, pi/2]; at a limit the twist is the limit's. So one
+// square root and a division replace the atan2, the sine and cosine, the joint's pose and its
+// product with the origin.
+template <class Wt, class P>
+Wt joint_potential(const JointModel<P>& j, const JointFrame<P>& f, const DualQuat<P>& m, P rotation_weight, Wt beta) {
+  const P zero = geometry::math::zero<P>(), two = geometry::math::lit<P>(2.0);
+  const Vec3<P> t = geometry::translation(m);
+  Vec3<P> t_joint{};      // the translation of M(q)
+  Quat<P> r_joint{};      // its rotation (identity unless revolute)
+  switch (j.kind) {
+    case JointKind::prismatic: {
+      P q = geometry::dot(t, j.axis);
+      if (q < j.lower) q = j.lower;
+      if (q > j.upper) q = j.upper;
+      t_joint = j.axis * q;
+      break;
+    }
+    case JointKind::revolute:
+    case JointKind::continuous: {
+      const Quat<P>& r = m.real;
+      P c = r.w, s = r.x * j.axis.x + r.y * j.axis.y + r.z * j.axis.z;
+      if (c < zero) {
+        c = -c;
+        s = -s;
+      }
+      const P n = geometry::math::sqrt<P>(c * c + s * s);
+      const bool turned = geometry::math::tiny<P>() < n;  // else no twist can be read: q = 0
+      const bool clamps = j.kind == JointKind::revolute;
+      const bool below = clamps && f.has_lower && (turned ? s < f.lower_sin * n : zero < f.lower_sin);
+      const bool above = clamps && f.has_upper && (turned ? s > f.upper_sin * n : f.upper_sin < zero);
+      if (below) {
+        r_joint = f.lower_twist;
+      } else if (above) {
+        r_joint = f.upper_twist;
+      } else if (turned) {
+        const P inv = geometry::math::one<P>() / n;
+        const P si = s * inv;
+        r_joint = Quat<P>{c * inv, si * j.axis.x, si * j.axis.y, si * j.axis.z};
+      }
+      // Rotation about the line through axis_point: T(p) R T(-p).
+      t_joint = j.axis_point - geometry::rotate(r_joint, j.axis_point);
+      break;
+    }
+    case JointKind::fixed:
+      break;
+  }
+  const Quat<P> e = geometry::conjugate(m.real) * r_joint;
+  const P rotation = two * geometry::math::atan2<P>(geometry::norm(e.vec()), geometry::math::abs(e.w));
+  const P d = geometry::norm(t - t_joint) + rotation_weight * rotation;
+  const Wt arg = -(beta * numeric::convert<Wt>(d));
+  return numeric::exp(arg);
+}
+
 // psi for one pair of particles. rotation_weight turns radians into metres (the distance is
 // translation + weight * rotation); beta is the exponential's rate (1 / metres). The geometry is
 // in the pose format P, the exponential in the weight format Wt (mixed precision: a 16-bit pose
-// cannot hold beta * d, a weight can).
+// cannot hold beta * d, a weight can). The products are associated as pairwise_core's, so both
+// give the same bits.
 template <class Wt, class P>
 Wt pairwise_potential(const JointModel<P>& j, const DualQuat<P>& x_parent, const DualQuat<P>& x_child, P rotation_weight, Wt beta) {
-  const DualQuat<P> rel = geometry::inverse(x_parent) * x_child;
-  P q = joint_value_of(j, rel);
-  if (j.kind != JointKind::continuous) {
-    if (q < j.lower) q = j.lower;
-    if (q > j.upper) q = j.upper;
-  }
-  const P d = geometry::distance(rel, joint_pose(j, q), rotation_weight);
-  const Wt arg = -(beta * numeric::convert<Wt>(d));
-  return numeric::exp(arg);
+  const JointFrame<P> f = joint_frame(j);
+  const DualQuat<P> m = (f.origin_inverse * geometry::inverse(x_parent)) * x_child;
+  return joint_potential<Wt, P>(j, f, m, rotation_weight, beta);
 }
 // One number type for both.
 template <class S>
