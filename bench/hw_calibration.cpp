@@ -63,6 +63,7 @@ pose::Problem problem(const std::string& tool, pose::Algorithm a, int particles,
   // (docs/hardware-model-calibration.json) were made with the full meshes; configure's default
   // simplification would change every count the fit sees.
   o.mesh_tolerance_px = 0;
+  o.pixel_step = 1;  // and at the camera's resolution, likewise
   const pose::Design d = pose::configure(model::load_urdf(urdf), urdf, o);
   return pose::make_problem(d, urdf.parent_path(), scene::read_toolparts(kSource / "data/scenes/annotations" / (tool + "_0000000000_poses.yaml")));
 }

@@ -36,6 +36,7 @@ struct Args {
   bool json = false, quick = false;
   int iterations = 8, repeat = 2, particles = 256;
   double mesh_tolerance_px = pose::ConfigureOptions{}.mesh_tolerance_px;
+  int pixel_step = pose::ConfigureOptions{}.pixel_step;
   std::vector<std::string> objects{"clamp", "grey_pliers", "red_pliers", "longnose_pliers", "screwdriver", "flashlight"};
 };
 
@@ -46,13 +47,14 @@ double rss_mb() {
   return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
-pose::Problem problem_for(const std::string& tool, int particles, int iterations, double mesh_tolerance_px, int window = 0) {
+pose::Problem problem_for(const std::string& tool, int particles, int iterations, double mesh_tolerance_px, int pixel_step, int window = 0) {
   const fs::path urdf = kSource / "data/objects" / tool / (tool + ".urdf");
   const auto m = model::load_urdf(urdf);
   pose::ConfigureOptions o;
   o.particles = particles;
   o.iterations = iterations;
   o.mesh_tolerance_px = mesh_tolerance_px;
+  o.pixel_step = pixel_step;
   o.raster_memory = window;
   pose::Design d = pose::configure(m, urdf, o);
   return pose::make_problem(d, urdf.parent_path(), scene::read_toolparts(kSource / "data/scenes/annotations" / (tool + "_0000000000_poses.yaml")));
@@ -101,12 +103,13 @@ int main(int argc, char** argv) {
     else if (s == "--repeat") a.repeat = std::stoi(next());
     else if (s == "--particles") a.particles = std::stoi(next());
     else if (s == "--mesh-tolerance-px") a.mesh_tolerance_px = std::stod(next());
+    else if (s == "--pixel-step") a.pixel_step = std::stoi(next());
     else if (s == "--objects") {
       a.objects.clear();
       std::stringstream ss(next());
       for (std::string o; std::getline(ss, o, ',');) a.objects.push_back(o);
     } else {
-      std::cerr << "nbp_bench: unknown option '" << s << "'\n(options: --json --quick --iterations N --repeat K --particles M --mesh-tolerance-px X --objects a,b)\n";
+      std::cerr << "nbp_bench: unknown option '" << s << "'\n(options: --json --quick --iterations N --repeat K --particles M --mesh-tolerance-px X --pixel-step N --objects a,b)\n";
       return 2;
     }
   }
@@ -120,11 +123,12 @@ int main(int argc, char** argv) {
   j["iterations"] = a.iterations;
   j["repeat"] = a.repeat;
   j["mesh_tolerance_px"] = a.mesh_tolerance_px;
+  j["pixel_step"] = a.pixel_step;
   nlohmann::json objects = nlohmann::json::array();
   std::vector<double> two;
   if (!a.json) std::cerr << "nbp_bench: " << a.particles << " particles per directed edge, " << a.iterations << " iterations per run, best of " << a.repeat << "\n";
   for (const std::string& tool : a.objects) {
-    const pose::Problem p = problem_for(tool, a.particles, a.iterations, a.mesh_tolerance_px);
+    const pose::Problem p = problem_for(tool, a.particles, a.iterations, a.mesh_tolerance_px, a.pixel_step);
     std::uint64_t renders = 0;
     double g1 = 1e300, g2 = 1e300, f2 = 1e300;
     for (int k = 0; k < a.repeat; ++k) {  // interleaved: a busy moment costs every variant alike
@@ -157,7 +161,7 @@ int main(int argc, char** argv) {
   const std::string scaling_tool = std::find(a.objects.begin(), a.objects.end(), "clamp") != a.objects.end() ? "clamp" : a.objects.front();
   nlohmann::json by_particles = nlohmann::json::array();
   for (int m : a.quick ? std::vector<int>{16, 32} : std::vector<int>{64, 128, 256, 512, 1024}) {
-    const pose::Problem p = problem_for(scaling_tool, m, a.iterations, a.mesh_tolerance_px);
+    const pose::Problem p = problem_for(scaling_tool, m, a.iterations, a.mesh_tolerance_px, a.pixel_step);
     const double ms = best_of(a.repeat, [&] { return graph_ms(p, 2); });
     by_particles.push_back({{"particles", m}, {"ms_per_iter_2t", ms}});
     if (!a.json) std::cerr << "  " << scaling_tool << " " << std::setw(5) << m << " particles: " << std::setprecision(1) << ms << " ms per iteration (2t)\n";
@@ -165,7 +169,7 @@ int main(int argc, char** argv) {
   j["particles_scaling"] = {{"object", scaling_tool}, {"runs", by_particles}};
   nlohmann::json by_tolerance = nlohmann::json::array();
   for (double px : a.quick ? std::vector<double>{1} : std::vector<double>{0, 0.25, 0.5, 1, 2}) {
-    const pose::Problem p = problem_for(scaling_tool, a.particles, a.iterations, px);
+    const pose::Problem p = problem_for(scaling_tool, a.particles, a.iterations, px, a.pixel_step);
     const double ms = best_of(a.repeat, [&] { return graph_ms(p, 2); });
     by_tolerance.push_back({{"mesh_tolerance_px", px}, {"triangles", triangles_of(p)}, {"ms_per_iter_2t", ms}});
     if (!a.json)
@@ -173,11 +177,19 @@ int main(int argc, char** argv) {
                 << " ms per iteration (2t)\n";
   }
   j["mesh_tolerance_scaling"] = {{"object", scaling_tool}, {"runs", by_tolerance}};
+  nlohmann::json by_step = nlohmann::json::array();
+  for (int step : a.quick ? std::vector<int>{2} : std::vector<int>{1, 2, 3}) {
+    const pose::Problem p = problem_for(scaling_tool, a.particles, a.iterations, a.mesh_tolerance_px, step);
+    const double ms = best_of(a.repeat, [&] { return graph_ms(p, 2); });
+    by_step.push_back({{"pixel_step", step}, {"window", p.design.synth.raster_memory}, {"ms_per_iter_2t", ms}});
+    if (!a.json) std::cerr << "  " << scaling_tool << " pixel step " << step << ": " << std::setprecision(1) << ms << " ms per iteration (2t)\n";
+  }
+  j["pixel_step_scaling"] = {{"object", scaling_tool}, {"runs", by_step}};
   nlohmann::json by_window = nlohmann::json::array();
-  const int own = problem_for(scaling_tool, a.particles, a.iterations, a.mesh_tolerance_px).design.synth.raster_memory;
+  const int own = problem_for(scaling_tool, a.particles, a.iterations, a.mesh_tolerance_px, a.pixel_step).design.synth.raster_memory;
   for (double f : a.quick ? std::vector<double>{1} : std::vector<double>{0.5, 0.75, 1, 1.5}) {
     const int w = std::max(16, static_cast<int>(f * own));
-    const pose::Problem p = problem_for(scaling_tool, a.particles, a.iterations, a.mesh_tolerance_px, w);
+    const pose::Problem p = problem_for(scaling_tool, a.particles, a.iterations, a.mesh_tolerance_px, a.pixel_step, w);
     const double ms = best_of(a.repeat, [&] { return graph_ms(p, 2); });
     by_window.push_back({{"window", w}, {"ms_per_iter_2t", ms}});
     if (!a.json) std::cerr << "  " << scaling_tool << " window " << w << " px: " << std::setprecision(1) << ms << " ms per iteration (2t)\n";
@@ -187,7 +199,7 @@ int main(int argc, char** argv) {
   // Memory over a long run: the resident set after each iteration.
   {
     const int n = a.quick ? 6 : 60;
-    const pose::Problem p = problem_for(scaling_tool, a.particles, n, a.mesh_tolerance_px);
+    const pose::Problem p = problem_for(scaling_tool, a.particles, n, a.mesh_tolerance_px, a.pixel_step);
     std::vector<double> rss;
     pose::GraphOptions o;
     o.run.executor = ExecutorKind::tbb;

@@ -25,8 +25,8 @@ int run_configure(const ConfigureCli& c) {
   pose::write_runtime(d.runtime, out / "runtime.yaml");
   std::cout << "object '" << d.synth.object << "': " << m.parts().size() << " parts, " << m.edges().size() << " edges\n"
             << "synth.yaml:   " << pose::to_string(d.synth.algorithm) << ", " << d.synth.raster_cores << " raster cores per unary unit, "
-            << d.synth.pairwise_cores << " pairwise cores, " << d.synth.raster_memory << " x " << d.synth.raster_memory
-            << " raster memory, meshes within " << d.synth.mesh_tolerance_mm << " mm -> " << (out / "synth.yaml").string() << "\n"
+            << d.synth.pairwise_cores << " pairwise cores, pixel step " << d.synth.pixel_step << ", " << d.synth.raster_memory << " x "
+            << d.synth.raster_memory << " raster memory, meshes within " << d.synth.mesh_tolerance_mm << " mm -> " << (out / "synth.yaml").string() << "\n"
             << "runtime.yaml: " << d.runtime.particles << " particles, " << d.runtime.iterations << " iterations, seed "
             << d.runtime.seed << " -> " << (out / "runtime.yaml").string() << "\n";
   return kOk;
@@ -42,8 +42,12 @@ void add_configure(CLI::App& app, Command& selected) {
   s->add_option("--raster-cores", c->o.raster_cores, "Raster cores per unary unit")->check(CLI::PositiveNumber);
   s->add_option("--pairwise-cores", c->o.pairwise_cores, "Pairwise-potential cores (default: 1 if a part has two neighbours, else 0)")
       ->check(CLI::NonNegativeNumber);
-  s->add_option("--raster-mem", c->o.raster_memory, "W: the raster core's window is W x W pixels (default: from the largest part)")
+  s->add_option("--raster-mem", c->o.raster_memory, "W: the raster core's window is W x W pixels of the decimated frame (default: from the largest part)")
       ->check(CLI::PositiveNumber);
+  s->add_option("--pixel-step", c->o.pixel_step,
+                "The raster cores see every n-th pixel of every n-th row (1: the camera's resolution; 2: a quarter of the pixels)")
+      ->check(CLI::Range(1, pose::kMaxPixelStep))
+      ->capture_default_str();
   s->add_option("--mesh-tolerance-px", c->o.mesh_tolerance_px,
                  "Simplify each part's mesh as far as its surface moves by at most this many pixels at the view distance (0: keep the meshes)")
       ->check(CLI::Range(0.0, 100.0))

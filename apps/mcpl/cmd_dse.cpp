@@ -22,7 +22,7 @@ struct DseCli {
   std::string urdf, scene, out, pick;
   std::vector<std::string> algorithms{"nbp", "parts-pf", "pf"}, architectures{"shared"};
   std::vector<int> raster_cores{1, 2, 4, 8, 16}, pairwise_cores{0, 1, 2, 4}, raster_memory{70, 80, 150}, particles{64, 128, 256};
-  int iterations = 20, threads = 0;
+  int iterations = 20, threads = 0, pixel_step = 1;
   std::uint64_t seed = 1;
   bool quiet = false;
   std::vector<std::string> package_paths;
@@ -57,6 +57,7 @@ int run_dse(const DseCli& c) {
   space.pairwise_cores = c.pairwise_cores;
   space.raster_memory = c.raster_memory;
   space.particles = c.particles;
+  space.pixel_step = c.pixel_step;
   space.iterations = c.iterations;
   space.seed = c.seed;
   space.threads = c.threads;
@@ -128,7 +129,9 @@ void add_dse(CLI::App& app, Command& selected) {
   s->add_option("--raster-cores", c->raster_cores, "Raster cores per unary unit, comma-separated")->delimiter(',');
   s->add_option("--pairwise-cores", c->pairwise_cores, "Pairwise-potential cores, comma-separated (NBP on an object with a part of two neighbours)")
       ->delimiter(',');
-  s->add_option("--raster-mem", c->raster_memory, "Raster-core memories W (a W x W window), comma-separated")->delimiter(',');
+  s->add_option("--raster-mem", c->raster_memory, "Raster-core memories W (a W x W window of the decimated frame), comma-separated")->delimiter(',');
+  s->add_option("--pixel-step", c->pixel_step, "Every design's pixel step, as mcpl configure's (1: the camera's resolution, as the hardware model was fitted)")
+      ->capture_default_str();
   s->add_option("--particles", c->particles, "Particles per directed edge (NBP) or per filter, comma-separated")->delimiter(',');
   s->add_option("--architectures", c->architectures,
                 "Datapaths, comma-separated: shared (one datapath takes the streams in turn, the first paper's) and per-stream (mcpl lower's)")

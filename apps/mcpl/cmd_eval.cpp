@@ -26,6 +26,7 @@ struct EvalCli {
   std::string scenes, algorithm = "nbp", executor = "tbb", table, numeric = "double";
   int particles = 256, iterations = 100, threads = 0;
   double mesh_tolerance_px = pose::ConfigureOptions{}.mesh_tolerance_px;
+  int pixel_step = pose::ConfigureOptions{}.pixel_step;
   std::uint64_t seed = 1;
   bool json = false, quiet = false;
   std::vector<std::string> objects;  // only these targets
@@ -60,6 +61,7 @@ int run_eval(const EvalCli& c) {
     co.iterations = c.iterations;
     co.seed = c.seed;
     co.mesh_tolerance_px = c.mesh_tolerance_px;
+    co.pixel_step = c.pixel_step;
     const pose::Design d = pose::configure(m, urdf, co);
     pose::Problem p = pose::make_problem(d, urdf.parent_path(), f, load_options(c.package_paths));
     pose::GraphOptions go;
@@ -140,6 +142,9 @@ void add_eval(CLI::App& app, Command& selected) {
   s->add_option("--seed", c->seed, "Random seed of every run");
   s->add_option("--mesh-tolerance-px", c->mesh_tolerance_px, "The designs' mesh tolerance, as mcpl configure's (0: the meshes as they are)")
       ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
+  s->add_option("--pixel-step", c->pixel_step, "The designs' pixel step, as mcpl configure's (1: the camera's resolution)")
+      ->check(CLI::Range(1, pose::kMaxPixelStep))
       ->capture_default_str();
   s->add_option("--objects", c->objects, "Only frames whose target is one of these (comma-separated)")->delimiter(',');
   s->add_option("--executor", c->executor, "tbb or sequential")->check(CLI::IsMember({"tbb", "sequential"}));

@@ -12,11 +12,16 @@ check configure_pf 0 "runtime.yaml" -- "$mcpl" configure --urdf "$src/data/objec
   --particles 24 --iterations 3 --out "$out/ppf"
 check configure_bad_algorithm 2 "algorithm" -- "$mcpl" configure --urdf "$src/data/objects/clamp/clamp.urdf" --algorithm icp --out "$out/x"
 check configure_zero_particles 2 "particles" -- "$mcpl" configure --urdf "$src/data/objects/clamp/clamp.urdf" --particles 0 --out "$out/x"
+check configure_bad_pixel_step 2 "pixel-step" -- "$mcpl" configure --urdf "$src/data/objects/clamp/clamp.urdf" --pixel-step 0 --out "$out/x"
+if grep -q '^pixel_step: 2' "$out/nbp/synth.yaml"; then ok "configure's default pixel step is 2"; else bad "synth.yaml lacks pixel_step: 2"; fi
 
 check run 0 "ADD-S" -- "$mcpl" run --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene" --threads 2 \
   --overlay "$out/overlay.png" --profile "$out/profile.json" --trace "$out/trace.json" --svg "$out/graph.svg"
 check run_progress 0 "iteration 3/3" -- "$mcpl" run --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene"
 for f in overlay.png profile.json trace.json graph.svg; do exists "$out/$f"; done
+# The overlay is drawn at the camera's resolution, whatever the design's pixel step.
+png_size=$(od -An -tu1 -j16 -N8 "$out/overlay.png" | awk '{print $1*16777216+$2*65536+$3*256+$4 "x" $5*16777216+$6*65536+$7*256+$8}')
+if [ "$png_size" = "640x480" ]; then ok "overlay at 640x480"; else bad "overlay is $png_size, not 640x480"; fi
 check run_json 0 '"output_hash"' -- "$mcpl" run --json --quiet --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene"
 for key in algorithm iterations particles per_iteration_ms parts trans_err_cm rot_err_deg add_s_cm peak_rss_mb; do
   if grep -q "\"$key\"" "$out/run_json.log"; then ok "run --json has $key"; else bad "run --json lacks $key"; fi

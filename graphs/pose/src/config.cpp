@@ -40,26 +40,31 @@ Design configure(const model::ArticulatedModel& m, const fs::path& urdf, const C
   if (o.raster_cores < 1) throw ConfigError("a unary unit needs at least 1 raster core (got " + std::to_string(o.raster_cores) + ")");
   if (!(o.view_distance > 0.05)) throw ConfigError("the view distance must be more than 0.05 m");
   if (!(o.mesh_tolerance_px >= 0 && o.mesh_tolerance_px <= 100)) throw ConfigError("the mesh tolerance must be 0 to 100 pixels");
+  if (o.pixel_step < 1 || o.pixel_step > kMaxPixelStep)
+    throw ConfigError("the pixel step must be 1 to " + std::to_string(kMaxPixelStep) + " (got " + std::to_string(o.pixel_step) + ")");
   Design d;
   SynthConfig& s = d.synth;
   s.algorithm = o.algorithm;
   s.object = m.name();
   s.urdf = fs::absolute(urdf).lexically_normal().string();
   s.raster_cores = o.raster_cores;
+  s.pixel_step = o.pixel_step;
   bool neighbour_of_neighbour = false;
   for (std::size_t i = 0; i < m.parts().size(); ++i) neighbour_of_neighbour = neighbour_of_neighbour || m.neighbours(i).size() >= 2;
   s.pairwise_cores = o.pairwise_cores >= 0 ? o.pairwise_cores : (neighbour_of_neighbour && o.algorithm == Algorithm::nbp ? 1 : 0);
   if (o.raster_memory > 0) {
     s.raster_memory = o.raster_memory;
   } else {
-    // The largest part's largest extent, seen at the view distance by the ToolParts camera.
+    // The largest part's largest extent, seen at the view distance by the ToolParts camera
+    // through the decimated sensor.
     double extent = 0;
     for (const auto& p : m.parts())
       if (!p.mesh.empty()) extent = std::max(extent, static_cast<double>(p.mesh.bounds().sizes().maxCoeff()));
-    const int w = static_cast<int>(std::ceil(kToolPartsFocal * extent / o.view_distance / 10.0)) * 10;
-    s.raster_memory = std::clamp(w, 32, 320);
+    const int w = static_cast<int>(std::ceil(kToolPartsFocal * extent / o.view_distance / o.pixel_step / 10.0)) * 10;
+    s.raster_memory = std::clamp(w, 16, 320);
   }
-  // A pixel at the view distance is view_distance / f metres across.
+  // A pixel at the view distance is view_distance / f metres across (the camera's pixel: the
+  // silhouette's edges still fall where the full-resolution sensor puts them).
   s.mesh_tolerance_mm = o.mesh_tolerance_px * o.view_distance / kToolPartsFocal * 1000.0;
   RuntimeConfig& r = d.runtime;
   r.particles = o.particles;
@@ -89,6 +94,7 @@ void write_synth(const SynthConfig& c, const fs::path& file) {
   e << YAML::Key << "urdf" << YAML::Value << c.urdf;
   e << YAML::Key << "raster_cores" << YAML::Value << c.raster_cores << YAML::Comment("per unary unit");
   e << YAML::Key << "pairwise_cores" << YAML::Value << c.pairwise_cores;
+  e << YAML::Key << "pixel_step" << YAML::Value << c.pixel_step << YAML::Comment("the raster cores see every n-th pixel of every n-th row");
   e << YAML::Key << "raster_memory" << YAML::Value << c.raster_memory << YAML::Comment("W: the window is W x W pixels");
   e << YAML::Key << "mesh_tolerance_mm" << YAML::Value << c.mesh_tolerance_mm
     << YAML::Comment("each part's mesh simplified as far as its surface stays within this; 0 = as loaded");
@@ -200,7 +206,7 @@ class Reader {
 SynthConfig read_synth(const fs::path& file) {
   Reader r(file);
   const auto& n = r.root();
-  r.known({"algorithm", "object", "urdf", "raster_cores", "pairwise_cores", "raster_memory", "mesh_tolerance_mm", "triangle_budget", "replicas", "fifo_depths",
+  r.known({"algorithm", "object", "urdf", "raster_cores", "pairwise_cores", "pixel_step", "raster_memory", "mesh_tolerance_mm", "triangle_budget", "replicas", "fifo_depths",
            "number_formats"},
           n, "");
   SynthConfig c;
@@ -213,6 +219,7 @@ SynthConfig read_synth(const fs::path& file) {
   c.urdf = r.path(r.get<std::string>(n, "urdf", "", "", true));
   c.raster_cores = r.integer(n, "raster_cores", "", c.raster_cores, 1, 1024);
   c.pairwise_cores = r.integer(n, "pairwise_cores", "", c.pairwise_cores, 0, 1024);
+  c.pixel_step = r.integer(n, "pixel_step", "", c.pixel_step, 1, kMaxPixelStep);
   c.raster_memory = r.integer(n, "raster_memory", "", c.raster_memory, 8, 1024);
   c.mesh_tolerance_mm = r.number(n, "mesh_tolerance_mm", "", 0, 0, 1000);
   c.triangle_budget = static_cast<std::size_t>(r.integer(n, "triangle_budget", "", 0, 0, 1 << 24));

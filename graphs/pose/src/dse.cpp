@@ -47,6 +47,7 @@ ConfigureOptions options_of(const DseConfig& c, const DseSpace& s) {
   o.raster_cores = c.raster_cores;
   o.pairwise_cores = c.pairwise_cores;
   o.raster_memory = c.raster_memory;
+  o.pixel_step = s.pixel_step;
   o.particles = c.particles;
   o.iterations = s.iterations;
   o.seed = s.seed;
@@ -85,11 +86,15 @@ void check_space(const DseSpace& s, const scene::Frame& frame) {
   check_list(s.pairwise_cores, "--pairwise-cores", 0, "a core count cannot be negative");
   check_list(s.particles, "--particles", 1, "a filter needs at least 1 particle");
   check_list(s.raster_memory, "--raster-mem", 8, "the raster core's window is at least 8 x 8 pixels");
-  const int side = std::min(frame.camera.width, frame.camera.height);
+  if (s.pixel_step < 1 || s.pixel_step > kMaxPixelStep)
+    throw std::invalid_argument("--pixel-step: " + std::to_string(s.pixel_step) + " is not allowed (1 to " + std::to_string(kMaxPixelStep) + ")");
+  const int width = (frame.camera.width + s.pixel_step - 1) / s.pixel_step, height = (frame.camera.height + s.pixel_step - 1) / s.pixel_step;
+  const int side = std::min(width, height);
   for (int w : s.raster_memory)
     if (w > side)
       throw std::invalid_argument("--raster-mem: " + std::to_string(w) + " x " + std::to_string(w) + " is larger than the image of '" + frame.id + "' (" +
-                                  std::to_string(frame.camera.width) + " x " + std::to_string(frame.camera.height) + "): the window must fit in it");
+                                  std::to_string(width) + " x " + std::to_string(height) + (s.pixel_step > 1 ? " at pixel step " + std::to_string(s.pixel_step) : std::string()) +
+                                  "): the window must fit in it");
   if (s.iterations < 1) throw std::invalid_argument("--iterations: " + std::to_string(s.iterations) + " is not allowed (at least 1)");
 }
 

@@ -176,13 +176,18 @@ Problem make_problem(const fs::path& synth_file, const fs::path& runtime_file, c
   return p;
 }
 
-Problem make_problem(const Design& design, const fs::path& design_dir, const scene::Frame& frame, const model::LoadOptions& load_in) {
+Problem make_problem(const Design& design, const fs::path& design_dir, const scene::Frame& camera_frame, const model::LoadOptions& load_in) {
   Problem p;
   p.design = design;
-  p.frame = frame;
   const RuntimeConfig& rt = design.runtime;
   const SynthConfig& sy = design.synth;
-  scene::validate(frame, frame.id);
+  scene::validate(camera_frame, camera_frame.id);
+  // Everything the estimator reads is the frame through the design's sensor; only the overlay
+  // is drawn at the camera's own resolution.
+  p.picture = camera_frame.rgb.empty() ? camera_frame.depth : camera_frame.rgb;
+  p.picture_camera = camera_frame.camera;
+  p.frame = scene::decimate(camera_frame, sy.pixel_step);
+  const scene::Frame& frame = p.frame;
 
   fs::path urdf = rt.urdf;
   if (urdf.is_relative()) urdf = design_dir / urdf;

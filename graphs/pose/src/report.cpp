@@ -148,8 +148,7 @@ void write_overlay(const Problem& p, const Report& rep, const std::string& png) 
     for (const PartResult& pr : rep.parts) worst = std::max(worst, pr.errors.add_s_cm);
     title << std::fixed << std::setprecision(2) << "  worst ADD-S " << worst << " cm";
   }
-  const cv::Mat& base = p.frame.rgb.empty() ? p.frame.depth : p.frame.rgb;
-  const cv::Mat pic = viz::draw_overlay(base, p.frame.camera, drawn, viz::OverlayStyle::wireframe, title.str());
+  const cv::Mat pic = viz::draw_overlay(p.picture, p.picture_camera, drawn, viz::OverlayStyle::wireframe, title.str());
   const std::filesystem::path out(png);
   if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
   if (!cv::imwrite(out.string(), pic)) throw std::runtime_error("cannot write the overlay '" + png + "'");

@@ -1,6 +1,7 @@
 #include "mcpl/scene/frame.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 namespace mcpl::scene {
@@ -52,6 +53,38 @@ void validate(const Frame& f, const std::string& where) {
     const auto& m = p.camera_T_part.matrix();
     if (!m.allFinite()) throw SceneError(where + ": the pose of part '" + p.name + "' is not finite");
   }
+}
+
+namespace {
+cv::Mat every_step(const cv::Mat& m, int step, int width, int height) {
+  if (m.empty()) return m;
+  cv::Mat out(height, width, m.type());
+  const std::size_t bytes = m.elemSize();
+  for (int v = 0; v < height; ++v) {
+    const std::uint8_t* src = m.ptr<std::uint8_t>(v * step);
+    std::uint8_t* dst = out.ptr<std::uint8_t>(v);
+    for (int u = 0; u < width; ++u) std::memcpy(dst + static_cast<std::size_t>(u) * bytes, src + static_cast<std::size_t>(u * step) * bytes, bytes);
+  }
+  return out;
+}
+}  // namespace
+
+Frame decimate(const Frame& f, int step) {
+  if (step < 1) throw SceneError(f.id + ": a pixel step must be at least 1 (got " + std::to_string(step) + ")");
+  if (step == 1) return f;
+  Frame d = f;
+  Camera& c = d.camera;
+  c.width = (f.camera.width + step - 1) / step;
+  c.height = (f.camera.height + step - 1) / step;
+  c.fx = f.camera.fx / step;
+  c.fy = f.camera.fy / step;
+  c.cx = f.camera.cx / step;
+  c.cy = f.camera.cy / step;
+  d.rgb = every_step(f.rgb, step, c.width, c.height);
+  d.depth = every_step(f.depth, step, c.width, c.height);
+  d.labels = every_step(f.labels, step, c.width, c.height);
+  d.depth_gt = every_step(f.depth_gt, step, c.width, c.height);
+  return d;
 }
 
 Eigen::Isometry3d pose_from_vector(const std::vector<double>& v, const std::string& where) {

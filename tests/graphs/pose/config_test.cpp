@@ -6,6 +6,7 @@
 
 #include "mcpl/pose/config.hpp"
 #include "mcpl/pose/problem.hpp"
+#include "mcpl/geometry/eigen.hpp"
 #include "mcpl/scene/toolparts.hpp"
 
 namespace mcpl::pose {
@@ -43,6 +44,52 @@ TEST(Configure, ChoosesPairwiseCoresAndWindowFromTheObject) {
   EXPECT_THROW(configure(clamp, urdf_of("clamp"), o), ConfigError);
   o.mesh_tolerance_px = 0;
   EXPECT_EQ(configure(clamp, urdf_of("clamp"), o).synth.mesh_tolerance_mm, 0);
+  o.pixel_step = 0;
+  EXPECT_THROW(configure(clamp, urdf_of("clamp"), o), ConfigError);
+  o.pixel_step = kMaxPixelStep + 1;
+  EXPECT_THROW(configure(clamp, urdf_of("clamp"), o), ConfigError);
+}
+
+// The pixel step: the raster cores see the frame through a coarser sensor, the window shrinks
+// with it, and the likelihood's shares at the true pose hardly move while the pixels drop to a
+// quarter. The overlay's picture stays at the camera's resolution.
+TEST(Configure, ThePixelStepDecimatesWhatTheRasterCoresSee) {
+  const fs::path urdf = urdf_of("grey_pliers");
+  const auto m = model::load_urdf(urdf);
+  const scene::Frame f = scene::read_toolparts(fs::path(MCPL_SOURCE_DIR) / "data/scenes/annotations/grey_pliers_0000000000_poses.yaml");
+  ConfigureOptions o;
+  o.pixel_step = 1;
+  const Problem full = make_problem(configure(m, urdf, o), urdf.parent_path(), f);
+  o.pixel_step = 2;
+  const Design d2 = configure(m, urdf, o);
+  EXPECT_EQ(d2.synth.pixel_step, 2);
+  EXPECT_NEAR(d2.synth.raster_memory, full.design.synth.raster_memory / 2, 10);
+  const Problem half = make_problem(d2, urdf.parent_path(), f);
+  EXPECT_EQ(half.frame.camera.width, f.camera.width / 2);
+  EXPECT_EQ(half.frame.camera.height, f.camera.height / 2);
+  EXPECT_EQ(half.picture.cols, f.camera.width);
+  EXPECT_EQ(half.picture_camera.fx, f.camera.fx);
+  ASSERT_EQ(half.nodes.size(), full.nodes.size());
+  for (std::size_t i = 0; i < full.nodes.size(); ++i) {
+    const raster::UnarySetup& a = *full.nodes[i].unary;
+    const raster::UnarySetup& b = *half.nodes[i].unary;
+    EXPECT_DOUBLE_EQ(b.camera.fx, a.camera.fx / 2);
+    EXPECT_EQ(b.window, half.design.synth.raster_memory);
+    const scene::PartAnnotation* truth = f.part(m.parts()[i].name);
+    ASSERT_NE(truth, nullptr);
+    raster::ParticleToken t;
+    t.pose = geometry::dual_quat_from_isometry(truth->camera_T_part);
+    raster::RasterMemory<double> ma(a.window), mb(b.window);
+    const raster::UnaryToken ua = raster::evaluate_unary(a, t, ma), ub = raster::evaluate_unary(b, t, mb);
+    const raster::UnaryTerms ta = raster::unary_terms(ua.counts, a.segmentation->count(ua.counts.window), a.params);
+    const raster::UnaryTerms tb = raster::unary_terms(ub.counts, b.segmentation->count(ub.counts.window), b.params);
+    const std::string part = m.parts()[i].name;
+    EXPECT_NEAR(ub.counts.rendered, ua.counts.rendered / 4.0, 0.1 * ua.counts.rendered / 4.0 + 4) << part;
+    EXPECT_NEAR(tb.iou, ta.iou, 0.05) << part;
+    EXPECT_NEAR(tb.depth_share, ta.depth_share, 0.05) << part;
+    EXPECT_GT(ua.counts.rendered, 200u) << part;  // the agreement above is not 0 against 0
+    EXPECT_GT(ta.iou, 0.25) << part;
+  }
 }
 
 // The design's mesh tolerance reaches the raster cores: their meshes are simplified, fewer
@@ -92,6 +139,7 @@ TEST(ConfigFiles, RoundTrip) {
   EXPECT_EQ(s.algorithm, Algorithm::parts_pf);
   EXPECT_EQ(s.raster_cores, 16);
   EXPECT_EQ(s.raster_memory, 80);
+  EXPECT_EQ(s.pixel_step, design.synth.pixel_step);
   EXPECT_DOUBLE_EQ(s.mesh_tolerance_mm, design.synth.mesh_tolerance_mm);
   EXPECT_EQ(s.fifo_depths.at("predict.out -> likelihood.in"), 33u);
   EXPECT_EQ(s.replicas, design.synth.replicas);
@@ -135,6 +183,8 @@ TEST(ConfigFiles, BadValuesAreRejectedNamingTheFileAndTheKey) {
   EXPECT_HAS(error_of([&] { read_synth(sy); }), "synth.yaml: 'algorithm': unknown algorithm 'gradient-descent'");
   std::ofstream(sy) << "algorithm: nbp\nurdf: x.urdf\nmesh_tolerance_mm: -0.5\n";
   EXPECT_HAS(error_of([&] { read_synth(sy); }), "'mesh_tolerance_mm' = -0.5 is outside [0, 1000]");
+  std::ofstream(sy) << "algorithm: nbp\nurdf: x.urdf\npixel_step: 0\n";
+  EXPECT_HAS(error_of([&] { read_synth(sy); }), "'pixel_step' = 0 is outside [1, 8]");
   std::ofstream(sy) << "algorithm: nbp\nurdf: x.urdf\nraster_cores: 0\n";
   EXPECT_HAS(error_of([&] { read_synth(sy); }), "'raster_cores' = 0 is outside [1, 1024]");
   std::ofstream(sy) << "algorithm: nbp\nurdf: x.urdf\nreplicas:\n  a->b/belief_unary: 1.5\n";

@@ -140,6 +140,44 @@ TEST(ToolParts, BadFramesAreRejectedNamingTheFileAndTheProblem) {
   fs::remove_all(root);
 }
 
+// A coarser sensor: every step-th pixel of every step-th row, the camera scaled so that a point
+// projects onto the pixel that was kept for it.
+TEST(Frame, DecimationKeepsEveryStepthPixelAndScalesTheCamera) {
+  Frame f = sample_frame();
+  f.camera.width = 641;  // odd: the last column is kept
+  f.depth = cv::Mat(480, 641, CV_16UC1);
+  for (int v = 0; v < 480; ++v)
+    for (int u = 0; u < 641; ++u) f.depth.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(u + 7 * v);
+  f.rgb = cv::Mat(480, 641, CV_8UC3, cv::Scalar(1, 2, 3));
+  f.labels = cv::Mat(480, 641, CV_16UC1, cv::Scalar(0));
+  f.labels.at<std::uint16_t>(100, 300) = 9;
+  f.depth_gt = f.depth.clone();
+  validate(f, "sample");
+  for (const int step : {2, 3}) {
+    const Frame d = decimate(f, step);
+    validate(d, "decimated");
+    EXPECT_EQ(d.camera.width, (641 + step - 1) / step);
+    EXPECT_EQ(d.camera.height, 480 / step);
+    EXPECT_DOUBLE_EQ(d.camera.fx, f.camera.fx / step);
+    EXPECT_DOUBLE_EQ(d.camera.cy, f.camera.cy / step);
+    for (int v = 0; v < d.camera.height; v += 7)
+      for (int u = 0; u < d.camera.width; u += 5) {
+        ASSERT_EQ(d.depth.at<std::uint16_t>(v, u), f.depth.at<std::uint16_t>(v * step, u * step)) << u << "," << v;
+        ASSERT_EQ(d.depth_gt.at<std::uint16_t>(v, u), f.depth.at<std::uint16_t>(v * step, u * step));
+      }
+    EXPECT_EQ(d.labels.at<std::uint16_t>(100 / step, 300 / step), step == 2 ? 9 : 0);  // (300, 100) is kept at 2, not at 3
+    // A point on the ray of kept pixel (step u, step v) projects onto (u, v) in the coarse camera.
+    const double z = 0.8, u = 40, v = 30;
+    const double x = (step * u - f.camera.cx) * z / f.camera.fx, y = (step * v - f.camera.cy) * z / f.camera.fy;
+    EXPECT_NEAR(d.camera.fx * x / z + d.camera.cx, u, 1e-9);
+    EXPECT_NEAR(d.camera.fy * y / z + d.camera.cy, v, 1e-9);
+    ASSERT_EQ(d.parts.size(), 1u);
+    EXPECT_TRUE(d.parts[0].camera_T_part.isApprox(f.parts[0].camera_T_part));
+  }
+  EXPECT_EQ(decimate(f, 1).depth.data, f.depth.data);  // step 1 is the frame itself
+  EXPECT_THROW(decimate(f, 0), SceneError);
+}
+
 TEST(Bop, AFrameRoundTrips) {
   const fs::path root = fresh_dir("bop");
   const Frame f = sample_frame();

@@ -28,13 +28,19 @@ enum class Algorithm { nbp, rigid_pf, parts_pf };
 std::string to_string(Algorithm a);
 Algorithm parse_algorithm(const std::string& s);  // "nbp" | "pf" | "parts-pf"; ConfigError otherwise
 
+constexpr int kMaxPixelStep = 8;
+
 struct SynthConfig {
   Algorithm algorithm = Algorithm::nbp;
   std::string object;          // the URDF's robot name
   std::string urdf;            // absolute, or relative to the file's folder
   int raster_cores = 8;        // per unary unit
   int pairwise_cores = 1;      // 0 for objects whose graph has no neighbour of a neighbour
-  int raster_memory = 150;     // W: the raster core's window is W x W pixels
+  // The raster cores see the frame through a sensor pixel_step times coarser (scene::decimate:
+  // every pixel_step-th pixel of every pixel_step-th row, the intrinsics scaled): a quarter of
+  // the pixels at 2, and the likelihood's shares hardly move (docs/pose.md).
+  int pixel_step = 1;
+  int raster_memory = 150;     // W: the raster core's window is W x W pixels (of the decimated frame)
   // Each part's mesh simplified as far as its surface stays within this of where it was (mm; 0:
   // the meshes as they are), then capped at triangle_budget triangles (0: no cap).
   double mesh_tolerance_mm = 0;
@@ -73,7 +79,8 @@ struct ConfigureOptions {
   Algorithm algorithm = Algorithm::nbp;
   int raster_cores = 8;
   int pairwise_cores = -1;  // -1: 1 if the graph has a node with two neighbours, else 0
-  int raster_memory = 0;    // 0: from the largest part seen at view_distance
+  int raster_memory = 0;    // 0: from the largest part seen at view_distance, in pixel_step pixels
+  int pixel_step = 2;       // the raster cores see every pixel_step-th pixel of every pixel_step-th row
   double view_distance = 0.7;
   // The meshes at the resolution the camera shows them: simplified as far as their surface moves
   // by at most this fraction of a pixel at view_distance (0: the meshes as they are).

@@ -33,6 +33,9 @@ struct DseSpace {
   std::vector<int> pairwise_cores{0, 1, 2, 4};
   std::vector<int> raster_memory{70, 80, 150};
   std::vector<int> particles{64, 128, 256};
+  // One pixel step for the whole sweep (the windows above are in its pixels); 1 is the
+  // resolution the hardware model was fitted at (docs/hardware-model.md).
+  int pixel_step = 1;
   std::vector<Architecture> architectures{Architecture::shared};
   int iterations = 20;  // of the accuracy run and of the recorded run
   std::uint64_t seed = 1;

@@ -68,7 +68,9 @@ struct Problem {
   Design design;
   std::filesystem::path synth_file, runtime_file;
   model::ArticulatedModel model;
-  scene::Frame frame;
+  scene::Frame frame;  // as the design's sensor sees it (synth.yaml's pixel_step)
+  cv::Mat picture;     // the frame's colour (or depth) image at the camera's resolution, for overlays
+  scene::Camera picture_camera;
   std::vector<Node> nodes;
   std::vector<Stream> streams;
   std::vector<PartMap> parts;  // one per model part, in the model's order

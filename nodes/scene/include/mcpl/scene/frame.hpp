@@ -73,6 +73,14 @@ struct Frame {
 // naming `where` (a file or frame id) and the problem.
 void validate(const Frame& f, const std::string& where);
 
+// The frame as a camera with a `step` times coarser sensor would see it: pixel (u, v) of the
+// result is pixel (step u, step v) of f (every image sampled, never averaged: a depth reading or
+// a label stays one the sensor made), the image ceil(width / step) x ceil(height / step), and
+// fx, fy, cx, cy divided by step (pixel centres at integer coordinates, so pixel step u's
+// centre, u * step, maps to u). Poses and annotations are unchanged. step 1 returns f.
+// SceneError for step < 1.
+Frame decimate(const Frame& f, int step);
+
 // [x, y, z, qw, qx, qy, qz] <-> pose. The quaternion must be finite and of norm within 1e-3 of
 // 1 (it is then normalised); otherwise SceneError naming `where`.
 Eigen::Isometry3d pose_from_vector(const std::vector<double>& v, const std::string& where);
