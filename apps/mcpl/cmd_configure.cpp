@@ -49,7 +49,7 @@ void add_configure(CLI::App& app, Command& selected) {
       ->check(CLI::Range(1, pose::kMaxPixelStep))
       ->capture_default_str();
   s->add_option("--mesh-tolerance-px", c->o.mesh_tolerance_px,
-                 "Simplify each part's mesh as far as its surface moves by at most this many pixels at the view distance (0: keep the meshes)")
+                 "Simplify each part's mesh as far as its surface moves by at most this many pixels (of the decimated frame) at the view distance (0: keep the meshes)")
       ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
   s->add_option("--particles", c->o.particles, "Particles per directed edge (NBP) or per filter")->check(CLI::PositiveNumber);

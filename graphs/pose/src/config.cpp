@@ -63,9 +63,9 @@ Design configure(const model::ArticulatedModel& m, const fs::path& urdf, const C
     const int w = static_cast<int>(std::ceil(kToolPartsFocal * extent / o.view_distance / o.pixel_step / 10.0)) * 10;
     s.raster_memory = std::clamp(w, 16, 320);
   }
-  // A pixel at the view distance is view_distance / f metres across (the camera's pixel: the
-  // silhouette's edges still fall where the full-resolution sensor puts them).
-  s.mesh_tolerance_mm = o.mesh_tolerance_px * o.view_distance / kToolPartsFocal * 1000.0;
+  // A pixel of what the raster cores see is pixel_step camera pixels, view_distance / f metres
+  // each at the view distance.
+  s.mesh_tolerance_mm = o.mesh_tolerance_px * o.pixel_step * o.view_distance / kToolPartsFocal * 1000.0;
   RuntimeConfig& r = d.runtime;
   r.particles = o.particles;
   r.iterations = o.iterations;

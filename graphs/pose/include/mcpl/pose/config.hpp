@@ -82,8 +82,9 @@ struct ConfigureOptions {
   int raster_memory = 0;    // 0: from the largest part seen at view_distance, in pixel_step pixels
   int pixel_step = 2;       // the raster cores see every pixel_step-th pixel of every pixel_step-th row
   double view_distance = 0.7;
-  // The meshes at the resolution the camera shows them: simplified as far as their surface moves
-  // by at most this fraction of a pixel at view_distance (0: the meshes as they are).
+  // The meshes at the resolution the raster cores see them: simplified as far as their surface
+  // moves by at most this fraction of a pixel (of the decimated frame: pixel_step camera pixels)
+  // at view_distance (0: the meshes as they are).
   double mesh_tolerance_px = 0.5;
   int particles = 256;
   int iterations = 100;
