@@ -45,7 +45,7 @@ void add_configure(CLI::App& app, Command& selected) {
   s->add_option("--raster-mem", c->o.raster_memory, "W: the raster core's window is W x W pixels of the decimated frame (default: from the largest part)")
       ->check(CLI::PositiveNumber);
   s->add_option("--pixel-step", c->o.pixel_step,
-                "The raster cores see every n-th pixel of every n-th row (1: the camera's resolution; 2: a quarter of the pixels)")
+                "The raster cores see every n-th pixel of every n-th row (1: the camera's resolution; 3: a ninth of the pixels)")
       ->check(CLI::Range(1, pose::kMaxPixelStep))
       ->capture_default_str();
   s->add_option("--mesh-tolerance-px", c->o.mesh_tolerance_px,

@@ -13,7 +13,7 @@ check configure_pf 0 "runtime.yaml" -- "$mcpl" configure --urdf "$src/data/objec
 check configure_bad_algorithm 2 "algorithm" -- "$mcpl" configure --urdf "$src/data/objects/clamp/clamp.urdf" --algorithm icp --out "$out/x"
 check configure_zero_particles 2 "particles" -- "$mcpl" configure --urdf "$src/data/objects/clamp/clamp.urdf" --particles 0 --out "$out/x"
 check configure_bad_pixel_step 2 "pixel-step" -- "$mcpl" configure --urdf "$src/data/objects/clamp/clamp.urdf" --pixel-step 0 --out "$out/x"
-if grep -q '^pixel_step: 2' "$out/nbp/synth.yaml"; then ok "configure's default pixel step is 2"; else bad "synth.yaml lacks pixel_step: 2"; fi
+if grep -q '^pixel_step: 3' "$out/nbp/synth.yaml"; then ok "configure's default pixel step is 3"; else bad "synth.yaml lacks pixel_step: 3"; fi
 
 check run 0 "ADD-S" -- "$mcpl" run --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene" --threads 2 \
   --overlay "$out/overlay.png" --profile "$out/profile.json" --trace "$out/trace.json" --svg "$out/graph.svg"

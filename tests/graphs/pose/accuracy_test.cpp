@@ -25,9 +25,10 @@ const fs::path kSource = MCPL_SOURCE_DIR;
 // second per tool in the Release tree). One seed: a smoke test of the estimator in each number
 // format, not its success rate (mcpl eval measures that over a scene set, docs/pose.md). At 64
 // particles the clamp's bar needs about 20 iterations; at 12 it ended within 1 cm on some seeds
-// and not on others, at the camera's resolution as at pixel step 2.
+// and not on others, at the camera's resolution as at pixel step 2, and at 20 in fixed point at
+// pixel step 3 it ended at 1.003 cm.
 constexpr double kAddSBoundCm = 1.0;
-constexpr int kParticles = 64, kIterations = 20;
+constexpr int kParticles = 64, kIterations = 24;
 constexpr std::uint64_t kSeed = 1;
 
 class Accuracy : public ::testing::TestWithParam<std::tuple<std::string, Numeric>> {};

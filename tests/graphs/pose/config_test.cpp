@@ -34,10 +34,10 @@ TEST(Configure, ChoosesPairwiseCoresAndWindowFromTheObject) {
   EXPECT_GT(dc.synth.raster_memory, ds.synth.raster_memory);  // the clamp's bar is the largest part
   EXPECT_EQ(dc.runtime.particles, 256);
   EXPECT_EQ(dc.runtime.iterations, 100);
-  // Half a pixel of the decimated frame (2 camera pixels) at the view distance (0.7 m, the
+  // Half a pixel of the decimated frame (3 camera pixels) at the view distance (0.7 m, the
   // ToolParts camera's 536.544 px focal length).
-  EXPECT_EQ(dc.synth.pixel_step, 2);
-  EXPECT_NEAR(dc.synth.mesh_tolerance_mm, 0.5 * 2 * 0.7 / 536.544 * 1000, 1e-9);
+  EXPECT_EQ(dc.synth.pixel_step, 3);
+  EXPECT_NEAR(dc.synth.mesh_tolerance_mm, 0.5 * 3 * 0.7 / 536.544 * 1000, 1e-9);
   ConfigureOptions o;
   o.particles = 0;
   EXPECT_THROW(configure(clamp, urdf_of("clamp"), o), ConfigError);

@@ -80,7 +80,7 @@ struct ConfigureOptions {
   int raster_cores = 8;
   int pairwise_cores = -1;  // -1: 1 if the graph has a node with two neighbours, else 0
   int raster_memory = 0;    // 0: from the largest part seen at view_distance, in pixel_step pixels
-  int pixel_step = 2;       // the raster cores see every pixel_step-th pixel of every pixel_step-th row
+  int pixel_step = 3;       // the raster cores see every pixel_step-th pixel of every pixel_step-th row
   double view_distance = 0.7;
   // The meshes at the resolution the raster cores see them: simplified as far as their surface
   // moves by at most this fraction of a pixel (of the decimated frame: pixel_step camera pixels)
