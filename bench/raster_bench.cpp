@@ -236,7 +236,11 @@ int main(int argc, char** argv) {
         depth[static_cast<std::size_t>(v * f.camera.width + u)] = f.depth_m(u, v);
         labels[static_cast<std::size_t>(v * f.camera.width + u)] = f.labels.at<std::uint16_t>(v, u);
       }
-    const int window = pose::configure(m, f.annotation_dir / target->urdf, {}).synth.raster_memory;  // as mcpl configure chooses
+    // The window mcpl configure chooses for the camera's own pixels (this bench draws the frame at
+    // its resolution; configure's default pixel step would size the window for a coarser one).
+    pose::ConfigureOptions full;
+    full.pixel_step = 1;
+    const int window = pose::configure(m, f.annotation_dir / target->urdf, full).synth.raster_memory;
     std::uint64_t renders = 0, pixels = 0, triangles = 0;
     double seconds = 0, base_seconds = 0, float_seconds = 0;
     std::uint64_t float_rendered_diff = 0, float_inlier_diff = 0, float_pixels = 0;

@@ -110,7 +110,8 @@ int run_eval(const EvalCli& c) {
       << pose::median(s.add_s) << " | " << std::setprecision(0) << 100.0 * rate << "% | " << std::setprecision(1) << pose::median(s.ms) << " |\n";
   }
   std::ostringstream head;
-  head << "# mcpl eval: " << c.algorithm << " in " << c.numeric << ", " << c.particles << " particles, " << c.iterations << " iterations, seed " << c.seed << ", scenes "
+  head << "# mcpl eval: " << c.algorithm << " in " << c.numeric << ", " << c.particles << " particles, " << c.iterations << " iterations, pixel step " << c.pixel_step << ", meshes within "
+       << c.mesh_tolerance_px << " px, seed " << c.seed << ", scenes "
        << c.scenes << "\n\n";
   const std::string table_path = c.table.empty() ? "out/eval_" + c.algorithm + ".md" : c.table;
   write_file(table_path, head.str() + t.str());
@@ -120,6 +121,8 @@ int run_eval(const EvalCli& c) {
     j["numeric"] = c.numeric;
     j["particles"] = c.particles;
     j["iterations"] = c.iterations;
+    j["pixel_step"] = c.pixel_step;
+    j["mesh_tolerance_px"] = c.mesh_tolerance_px;
     j["scenes"] = c.scenes;
     j["objects"] = objects;
     j["runs"] = runs;

@@ -109,8 +109,9 @@ int run_lower(const LowerCli& c) {
   if (c.synth.empty() || c.runtime.empty()) throw std::invalid_argument("lower: --synth and --runtime are required (or --graph gaze)");
   const pose::Problem p = c.scene.empty() ? problem_on_rendered_frame(c) : c.problem();
   if (c.scene.empty())
-    std::cout << "no --scene: a frame of '" << p.model.name() << "' rendered by the dataset generator (seed " << kRenderedSeed << ", " << p.frame.camera.width << "x"
-              << p.frame.camera.height << " camera)\n";
+    std::cout << "no --scene: a frame of '" << p.model.name() << "' rendered by the dataset generator (seed " << kRenderedSeed << ", " << p.picture_camera.width << "x"
+              << p.picture_camera.height << " camera, seen at pixel step " << p.design.synth.pixel_step << ": " << p.frame.camera.width << "x"
+              << p.frame.camera.height << ")\n";
   const pose::Numeric numeric = pose::parse_numeric(c.numeric);
   if (numeric == pose::Numeric::fixed) pose::check_fixed_formats(p);  // before anything is written
   pose::LowerOptions o;

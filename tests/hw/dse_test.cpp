@@ -76,6 +76,10 @@ TEST(Dse, TheSweepRunsTheCpuOncePerGroupAndReplaysTheRest) {
   std::vector<std::string> seen;
   const pose::DseResult r = pose::explore(kClamp, frame_of("clamp"), small_space(), {}, [&](std::size_t, std::size_t, double, const std::string& w) { seen.push_back(w); });
   EXPECT_EQ(r.cpu_runs, 4u);  // nbp and pf, one particles, one window: a fixed-point run and a recorded run each
+  // The fixed design's window is configure's for the sweep's pixel step, not for configure's default.
+  pose::ConfigureOptions own;
+  own.pixel_step = small_space().pixel_step;
+  EXPECT_EQ(r.fixed_window, pose::configure(model::load_urdf(kClamp), kClamp, own).synth.raster_memory);
   // nbp: 2 raster x 3 pairwise; pf: 2 raster x 1.
   ASSERT_EQ(r.points.size(), 8u);
   std::size_t skipped = 0;
@@ -218,6 +222,13 @@ TEST(Dse, ABadSweepIsRefusedNamingTheOption) {
   refused(s, "--pairwise-cores");
   s = small_space();
   s.raster_memory = {700};  // the frame is 640 x 480
+  refused(s, "--raster-mem");
+  s = small_space();
+  s.pixel_step = 0;
+  refused(s, "--pixel-step");
+  s = small_space();
+  s.pixel_step = 3;
+  s.raster_memory = {200};  // fits the camera's 480 rows, not the 160 of every third
   refused(s, "--raster-mem");
   s = small_space();
   s.particles = {};

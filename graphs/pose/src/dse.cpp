@@ -27,11 +27,12 @@ void check_list(const std::vector<int>& v, const char* option, int least, const 
 }
 
 // The first paper's configurations (Table 3: each tool's own, Table 4: the filters with 16 raster
-// cores), by object name; for another object its own window stands in for Table 3's.
-int table3_window(const std::string& object, int own) {
+// cores), by object name, in pixels of the sweep's pixel step (the paper's are the camera's); for
+// another object its own window stands in for Table 3's.
+int table3_window(const std::string& object, int own, int pixel_step) {
   static const std::map<std::string, int> w{{"clamp", 150}, {"grey_pliers", 80}, {"red_pliers", 80}, {"longnose_pliers", 80}, {"screwdriver", 70}, {"flashlight", 80}};
   const auto it = w.find(object);
-  return it == w.end() ? own : it->second;
+  return it == w.end() ? own : (it->second + pixel_step - 1) / pixel_step;
 }
 
 int nearest(const std::vector<int>& v, int x) {
@@ -110,11 +111,12 @@ DseResult explore(const fs::path& urdf, const scene::Frame& frame, const DseSpac
   // configure()'s own choices for the object: whether NBP needs a pairwise core, its window.
   ConfigureOptions own;
   own.algorithm = Algorithm::nbp;
+  own.pixel_step = space.pixel_step;
   const Design defaults = configure(model, urdf, own);
   const bool needs_pairwise = defaults.synth.pairwise_cores > 0;
   res.fixed_window = defaults.synth.raster_memory;
   const std::vector<metrics::PartModelInfo> info = metrics::make_model_info(model);
-  const int paper_window = nearest(space.raster_memory, table3_window(model.name(), res.fixed_window));
+  const int paper_window = nearest(space.raster_memory, table3_window(model.name(), res.fixed_window, space.pixel_step));
   const int paper_particles = *std::max_element(space.particles.begin(), space.particles.end());
 
   // The sweep, grouped by what a CPU run depends on.

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kSuffixes[] = {"_rgb.png", "_depth.png", "_poses.yaml", "_labels.png"};
+constexpr const char* kSuffixes[] = {"_rgb.png", "_depth.png", "_depth_gt.png", "_poses.yaml", "_labels.png"};
 
 struct Paths {
   fs::path root;
@@ -34,14 +34,14 @@ bool ends_with(const std::string& s, const std::string& suf) {
 // From any file of a frame (or the images/SPLIT/ID prefix) to all its paths.
 Paths locate(const fs::path& path) {
   std::error_code ec;
-  if (!fs::exists(path, ec) && !fs::exists(path.string() + "_depth.png", ec))
-    throw SceneError(path.string() + ": no such file, and no frame " + path.filename().string() + "_depth.png beside it");
   std::string name = path.filename().string();
   for (const char* suf : kSuffixes)
     if (ends_with(name, suf)) {
       name.resize(name.size() - std::string(suf).size());
       break;
     }
+  if (!fs::exists(path, ec) && !fs::exists(path.string() + "_depth.png", ec))
+    throw SceneError(path.string() + ": no such file" + (name != path.filename().string() ? " (no frame " + name + " there)" : ", and no frame " + name + " (" + name + "_depth.png) beside it"));
   const fs::path dir = path.parent_path();
   Paths p;
   p.id = name;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "ap_fixed.h"
 #include "mcpl/geometry/eigen.hpp"
 #include "mcpl/geometry/random.hpp"
 #include "mcpl/nbp/joint_model.hpp"
@@ -192,6 +193,63 @@ TEST(Pairwise, TheCoreGivesThePotentialsBitsForEveryPair) {
         EXPECT_EQ(terms[k], w[k] * psi) << e.name << " " << k;
       }
     }
+  }
+}
+
+// In the paper's pose format (16 bits, 4 of them integer: nothing beyond +-8) the potential
+// follows double's as closely as the joint-value formulation does in that format, also where the
+// twist about the axis is nearly undefined (a half turn about an axis across the joint's), where
+// 1 / n would overflow the format.
+TEST(Pairwise, FollowsDoubleInThePapersFixedPointPoseFormat) {
+  typedef ap_fixed<16, 4> P;
+  const auto to_p = [](const DualQuat<double>& q) { return geometry::cast<P>(q); };
+  Rng rng(9);
+  const auto m = load("grey_pliers");
+  double worst = 0, worst_old = 0, sum = 0, sum_old = 0;
+  int n = 0;
+  for (const auto& e : m.edges()) {
+    const JointModel<double> jd = joint_model(e);
+    const JointModel<P> jp = cast<P>(jd);
+    for (int k = 0; k < 200; ++k) {
+      const Pair p = place(e, e.lower + (e.upper - e.lower) * rng.uniform(), rng);
+      const DualQuat<double> off = geometry::from_rotation_translation(geometry::random_rotation<double>(rng, 0.05),
+                                                                       geometry::random_gaussian_vector<double>(rng, 0.003));
+      const DualQuat<double> child = p.child * off;
+      const double want = pairwise_potential(jd, p.parent, child, kWeight, kBeta);
+      const float got = pairwise_potential<float, P>(jp, to_p(p.parent), to_p(child), P(kWeight), static_cast<float>(kBeta));
+      worst = std::max(worst, std::abs(static_cast<double>(got) - want));
+      sum += std::abs(static_cast<double>(got) - want);
+      {
+        const DualQuat<P> rel = geometry::inverse(to_p(p.parent)) * to_p(child);
+        P q = joint_value_of(jp, rel);
+        if (q < jp.lower) q = jp.lower;
+        if (q > jp.upper) q = jp.upper;
+        const P d = geometry::distance(rel, joint_pose(jp, q), P(kWeight));
+        const float old = numeric::exp(-(static_cast<float>(kBeta) * numeric::convert<float>(d)));
+        worst_old = std::max(worst_old, std::abs(static_cast<double>(old) - want));
+        sum_old += std::abs(static_cast<double>(old) - want);
+        ++n;
+      }
+    }
+  }
+  // A 16-bit pose is coarse against beta = 50 / m (psi moves by a quarter on average for either
+  // formulation); the rewrite must be no coarser than the joint-value formulation in that format.
+  EXPECT_LT(sum / n, 1.1 * sum_old / n + 0.005) << "mean error " << sum / n << " against " << sum_old / n;
+  EXPECT_LT(worst, worst_old + 0.02) << "worst error " << worst << " against " << worst_old;
+  JointModel<double> hinge;
+  hinge.kind = JointKind::revolute;
+  hinge.axis = {0, 0, 1};
+  hinge.lower = -1;
+  hinge.upper = 1;
+  // Almost a half turn about x: w and the component along z both small; 181 / 4096 makes n within
+  // a hair of 1/16, where 1 / n = 16 would wrap to about 0 in the format.
+  for (const double c : {0.004, 0.01, 0.03, 181.0 / 4096}) {
+    const Quat<double> r{c, std::sqrt(1 - 2 * c * c), 0, c};
+    const DualQuat<double> child = geometry::from_rotation(r);
+    const double want = pairwise_potential(hinge, DualQuat<double>::identity(), child, kWeight, kBeta);
+    const float got = pairwise_potential<float, P>(cast<P>(hinge), to_p(DualQuat<double>::identity()), to_p(child), P(kWeight), static_cast<float>(kBeta));
+    EXPECT_LT(want, 1e-6) << c;
+    EXPECT_LT(got, 1e-3f) << c;
   }
 }
 

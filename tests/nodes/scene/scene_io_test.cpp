@@ -58,7 +58,7 @@ TEST(ToolParts, AFrameRoundTripsFromAnyOfItsFiles) {
   write_toolparts(root, "test", f);
   for (const fs::path& p : {root / "images/test/scene0007_0000000003_rgb.png", root / "images/test/scene0007_0000000003_depth.png",
                            root / "annotations/scene0007_0000000003_poses.yaml", root / "annotations/scene0007_0000000003_labels.png",
-                           root / "images/test/scene0007_0000000003"}) {
+                           root / "annotations/scene0007_0000000003_depth_gt.png", root / "images/test/scene0007_0000000003"}) {
     SCOPED_TRACE(p.string());
     const Frame g = read_toolparts(p);
     EXPECT_EQ(g.id, f.id);
@@ -135,6 +135,8 @@ TEST(ToolParts, BadFramesAreRejectedNamingTheFileAndTheProblem) {
   std::ofstream(poses) << "clamp_bar: [unclosed\n";
   EXPECT_THROW_HAS(read_toolparts(poses), "not valid YAML");
   EXPECT_THROW_HAS(read_toolparts(root / "nowhere.png"), "nowhere.png: no such file");
+  // A frame that is not there, named by one of its files: the message names the frame.
+  EXPECT_THROW_HAS(read_toolparts(root / "annotations/scene0007_0000000099_poses.yaml"), "no such file (no frame scene0007_0000000099 there)");
   std::ofstream(root / "stray.png") << "x";
   EXPECT_THROW_HAS(read_toolparts(root / "stray.png"), "no such file");
   fs::remove_all(root);

@@ -144,7 +144,7 @@ JointFrame<P> joint_frame(const JointModel<P>& j) {
 // (c, s axis) / n with c = m.real.w, s = m.real.vec . axis, n = |(c, s)| (c >= 0: q and -q are one
 // rotation); its half angle is below the lower limit's exactly when s < sin(lower / 2) n, the sine
 // being increasing on the half angles' [-pi/2, pi/2]; at a limit the twist is the limit's. So one
-// square root and a division replace the atan2, the sine and cosine, the joint's pose and its
+// square root and two divisions replace the atan2, the sine and cosine, the joint's pose and its
 // product with the origin.
 template <class Wt, class P>
 Wt joint_potential(const JointModel<P>& j, const JointFrame<P>& f, const DualQuat<P>& m, P rotation_weight, Wt beta) {
@@ -178,9 +178,11 @@ Wt joint_potential(const JointModel<P>& j, const JointFrame<P>& f, const DualQua
       } else if (above) {
         r_joint = f.upper_twist;
       } else if (turned) {
-        const P inv = geometry::math::one<P>() / n;
-        const P si = s * inv;
-        r_joint = Quat<P>{c * inv, si * j.axis.x, si * j.axis.y, si * j.axis.z};
+        // Two quotients, each within [-1, 1], rather than 1 / n: in a 16-bit pose format (nothing
+        // beyond +-8) 1 / n wraps for n < 1/8, and a wrap near 0 would leave a null twist, whose
+        // rotation error reads as 0.
+        const P si = s / n;
+        r_joint = Quat<P>{c / n, si * j.axis.x, si * j.axis.y, si * j.axis.z};
       }
       // Rotation about the line through axis_point: T(p) R T(-p).
       t_joint = j.axis_point - geometry::rotate(r_joint, j.axis_point);
