@@ -1,9 +1,14 @@
 // nbp_bench: how fast PMPNBP runs, per tool, on the first frame of data/scenes with the design
 // `mcpl configure` makes (256 particles per directed edge unless --particles):
-//   ms_per_iter_1t         the streamed graph on the TBB executor, 1 thread (median iteration)
+//   ms_per_iter_1t         the streamed graph on the TBB executor, 1 thread (median iteration),
+//                          its per-particle streams in bursts (GraphOptions::burst: auto_burst)
 //   ms_per_iter_2t         ... 2 threads
-//   fused_ms_per_iter_2t   the fused-loop baseline (same kernels, no runtime), 2 threads
-//   overhead_pct           the runtime's cost against the fused loop: 100 (graph / fused - 1)
+//   fused_ms_per_iter_1t   the fused-loop baseline (same kernels, no runtime), 1 thread
+//   fused_ms_per_iter_2t   ... 2 threads
+//   overhead_pct           the runtime's cost against the fused loop, 2 threads: 100 (graph / fused - 1)
+//   overhead_pct_1t        ... 1 thread
+//   burst1_ms_per_iter_2t  the graph with a particle a token (the FPGA's stream), 2 threads,
+//   burst1_overhead_pct    and its cost against the fused loop
 //   renders_per_s          raster-core evaluations per second in the 2-thread graph
 // and over the tools median_ms_per_iter_2t and max_ms_per_iter_2t (the slowest tool),
 // then, for the clamp, time per iteration against particles (64 .. 1024), against the mesh
@@ -60,10 +65,12 @@ pose::Problem problem_for(const std::string& tool, int particles, int iterations
   return pose::make_problem(d, urdf.parent_path(), scene::read_toolparts(kSource / "data/scenes/annotations" / (tool + "_0000000000_poses.yaml")));
 }
 
-double graph_ms(const pose::Problem& p, int threads, std::uint64_t* renders = nullptr) {
+double graph_ms(const pose::Problem& p, int threads, std::uint64_t* renders = nullptr, std::size_t burst = 0, bool priorities = true) {
   pose::GraphOptions o;
   o.run.executor = ExecutorKind::tbb;
   o.run.threads = threads;
+  o.run.priorities = priorities;
+  o.burst = burst;
   const pose::EstimateResult r = pose::estimate_graph(p, o);
   if (renders) *renders = r.renders / static_cast<std::uint64_t>(p.iterations());
   return pose::median(r.iteration_ms);
@@ -125,40 +132,78 @@ int main(int argc, char** argv) {
   j["mesh_tolerance_px"] = a.mesh_tolerance_px;
   j["pixel_step"] = a.pixel_step;
   nlohmann::json objects = nlohmann::json::array();
-  std::vector<double> two;
+  std::vector<double> two, overheads;
   if (!a.json) std::cerr << "nbp_bench: " << a.particles << " particles per directed edge, " << a.iterations << " iterations per run, best of " << a.repeat << "\n";
   for (const std::string& tool : a.objects) {
     const pose::Problem p = problem_for(tool, a.particles, a.iterations, a.mesh_tolerance_px, a.pixel_step);
     std::uint64_t renders = 0;
-    double g1 = 1e300, g2 = 1e300, f2 = 1e300;
+    double g1 = 1e300, g2 = 1e300, f1 = 1e300, f2 = 1e300, b2 = 1e300;
     for (int k = 0; k < a.repeat; ++k) {  // interleaved: a busy moment costs every variant alike
       g2 = std::min(g2, graph_ms(p, 2, &renders));
       f2 = std::min(f2, fused_ms(p, 2));
+      b2 = std::min(b2, graph_ms(p, 2, nullptr, 1));
       g1 = std::min(g1, graph_ms(p, 1));
+      f1 = std::min(f1, fused_ms(p, 1));
     }
     const double rps = static_cast<double>(renders) / (g2 / 1000.0);
     objects.push_back({{"name", tool},
                        {"parts", p.nodes.size()},
                        {"streams", p.streams.size()},
                        {"triangles", triangles_of(p)},
+                       {"burst", pose::auto_burst(p)},
                        {"ms_per_iter_1t", g1},
                        {"ms_per_iter_2t", g2},
+                       {"fused_ms_per_iter_1t", f1},
                        {"fused_ms_per_iter_2t", f2},
                        {"overhead_pct", 100.0 * (g2 / f2 - 1.0)},
+                       {"overhead_pct_1t", 100.0 * (g1 / f1 - 1.0)},
+                       {"burst1_ms_per_iter_2t", b2},
+                       {"burst1_overhead_pct", 100.0 * (b2 / f2 - 1.0)},
                        {"speedup_2t", g1 / g2},
                        {"renders_per_iter", renders},
                        {"renders_per_s", rps}});
     two.push_back(g2);
+    overheads.push_back(100.0 * (g2 / f2 - 1.0));
     if (!a.json)
       std::cerr << std::fixed << std::setprecision(1) << "  " << std::setw(16) << std::left << tool << std::right << " 1t " << std::setw(7) << g1
-                << " ms   2t " << std::setw(7) << g2 << " ms   fused 2t " << std::setw(7) << f2 << " ms   overhead " << std::setw(5)
-                << 100.0 * (g2 / f2 - 1.0) << " %   " << std::setprecision(0) << rps << " renders/s\n";
+                << " ms   2t " << std::setw(7) << g2 << " ms   fused 1t " << std::setw(7) << f1 << " ms   2t " << std::setw(7) << f2
+                << " ms   overhead 1t " << std::setw(5) << 100.0 * (g1 / f1 - 1.0) << " %   2t " << std::setw(5) << 100.0 * (g2 / f2 - 1.0)
+                << " %   burst 1: " << std::setw(7) << b2 << " ms (" << 100.0 * (b2 / f2 - 1.0) << " %)   " << std::setprecision(0) << rps
+                << " renders/s\n";
   }
   j["objects"] = objects;
   j["median_ms_per_iter_2t"] = pose::median(two);
   j["max_ms_per_iter_2t"] = two.empty() ? 0.0 : *std::max_element(two.begin(), two.end());  // the goal: no tool above 25 ms
+  j["median_overhead_pct"] = pose::median(overheads);  // the goal: within 5 %
 
   const std::string scaling_tool = std::find(a.objects.begin(), a.objects.end(), "clamp") != a.objects.end() ? "clamp" : a.objects.front();
+  // What the runtime's two measures do, on the clamp and the grey pliers: particles a token (1,
+  // the FPGA's stream, or the CPU's burst) and the pairwise cores' priorities, on and off,
+  // against the fused loop; interleaved, best of --repeat (at least 3).
+  nlohmann::json scheduling = nlohmann::json::array();
+  for (const std::string& tool : a.objects) {
+    if (tool != "clamp" && tool != "grey_pliers") continue;
+    const pose::Problem p = problem_for(tool, a.particles, a.iterations, a.mesh_tolerance_px, a.pixel_step);
+    double best[5] = {1e300, 1e300, 1e300, 1e300, 1e300};
+    for (int k = 0; k < std::max(a.repeat, a.quick ? 1 : 3); ++k) {
+      best[0] = std::min(best[0], fused_ms(p, 2));
+      best[1] = std::min(best[1], graph_ms(p, 2, nullptr, 1, false));
+      best[2] = std::min(best[2], graph_ms(p, 2, nullptr, 1, true));
+      best[3] = std::min(best[3], graph_ms(p, 2, nullptr, 0, false));
+      best[4] = std::min(best[4], graph_ms(p, 2, nullptr, 0, true));
+    }
+    const auto pct = [&](double g) { return 100.0 * (g / best[0] - 1.0); };
+    scheduling.push_back({{"object", tool},
+                          {"fused_ms_per_iter_2t", best[0]},
+                          {"burst1_no_priorities", {{"ms_per_iter_2t", best[1]}, {"overhead_pct", pct(best[1])}}},
+                          {"burst1_priorities", {{"ms_per_iter_2t", best[2]}, {"overhead_pct", pct(best[2])}}},
+                          {"burst_no_priorities", {{"ms_per_iter_2t", best[3]}, {"overhead_pct", pct(best[3])}}},
+                          {"burst_priorities", {{"ms_per_iter_2t", best[4]}, {"overhead_pct", pct(best[4])}}}});
+    if (!a.json)
+      std::cerr << "  " << tool << " overhead, 2 threads: burst 1 " << std::setprecision(1) << pct(best[1]) << " % (priorities " << pct(best[2])
+                << " %), burst " << pose::auto_burst(p) << " " << pct(best[3]) << " % (priorities " << pct(best[4]) << " %)\n";
+  }
+  j["scheduling"] = scheduling;
   nlohmann::json by_particles = nlohmann::json::array();
   for (int m : a.quick ? std::vector<int>{16, 32} : std::vector<int>{64, 128, 256, 512, 1024}) {
     const pose::Problem p = problem_for(scaling_tool, m, a.iterations, a.mesh_tolerance_px, a.pixel_step);
@@ -204,6 +249,7 @@ int main(int argc, char** argv) {
     pose::GraphOptions o;
     o.run.executor = ExecutorKind::tbb;
     o.run.threads = 2;
+    o.burst = 0;
     (void)pose::estimate_graph(p, o, [&](int, double, const std::vector<pose::Particle>&) { rss.push_back(rss_mb()); });
     const std::size_t early = std::min<std::size_t>(rss.size() - 1, 4);
     j["memory"] = {{"object", scaling_tool},

@@ -67,6 +67,7 @@ int run_eval(const EvalCli& c) {
     pose::GraphOptions go;
     go.run.executor = parse_executor(c.executor);
     go.run.threads = c.threads;
+    go.burst = 0;  // the CPU's bursts: the same results, fewer hand-overs
     pose::EstimateResult r = numeric == pose::Numeric::double_ ? pose::estimate_graph(p, go) : pose::estimate_numeric(p, numeric, c.threads);
     if (!info.count(m.name())) info[m.name()] = metrics::make_model_info(p.model);
     const pose::Report rep = pose::make_report(p, r, info[m.name()]);

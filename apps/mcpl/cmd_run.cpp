@@ -14,12 +14,14 @@
 #include "mcpl/pose/lower.hpp"
 #include "mcpl/pose/numeric.hpp"
 #include "mcpl/pose/report.hpp"
+#include "mcpl/runtime/burst.hpp"
 
 namespace mcpl::cli {
 
 namespace {
 struct RunCli : DesignArgs {
   std::size_t trace_cap = RunOptions{}.trace_event_cap;
+  std::size_t burst = 0;
   bool json = false, fused = false, full = false;
   std::string profile, trace, overlay, dot, svg, record, numeric = "double";
 };
@@ -31,7 +33,9 @@ int run_run(const RunCli& c) {
   if (progress_lines)
     std::cerr << "mcpl: " << pose::to_string(p.design.synth.algorithm) << " on '" << p.frame.id << "' (" << p.model.name() << ", "
               << p.nodes.size() << " nodes, " << p.streams.size() << " message streams, " << p.particles() << " particles, "
-              << p.iterations() << " iterations, " << (c.fused ? std::string("fused loop") : c.executor) << ")\n";
+              << p.iterations() << " iterations, "
+              << (c.fused ? std::string("fused loop") : c.executor + ", " + std::to_string(c.burst == 0 ? pose::auto_burst(p) : c.burst) + " particles a token")
+              << ")\n";
   const pose::Numeric numeric = pose::parse_numeric(c.numeric);
   if (numeric != pose::Numeric::double_ && (!c.profile.empty() || !c.trace.empty() || !c.dot.empty() || !c.svg.empty()))
     throw pose::ConfigError("--numeric " + c.numeric + " runs the kernels' loop, not the graph: --profile, --trace, --dot and --svg need --numeric double");
@@ -48,6 +52,7 @@ int run_run(const RunCli& c) {
     pose::GraphOptions go = c.graph_options();
     go.run.trace = !c.trace.empty();
     go.run.trace_event_cap = c.trace_cap;
+    go.burst = c.burst;
     r = pose::estimate_graph(p, go, progress);
     write_artefacts(*r.run, c.profile, c.trace, c.dot, c.svg, c.full);
   }
@@ -67,6 +72,10 @@ void add_run(CLI::App& app, Command& selected) {
   auto c = std::make_shared<RunCli>();
   CLI::App* s = app.add_subcommand("run", "Estimate an object's pose in one frame with a design made by 'mcpl configure'");
   add_design_options(s, *c);
+  s->add_option("--burst", c->burst,
+                "Particles a token on the per-particle streams: 0 (default) the largest that divides M up to 8, 1 the FPGA's stream (a "
+                "particle a token, as --profile of `mcpl profile` sees it); the results do not depend on it")
+      ->check(CLI::Range(std::size_t{0}, kBurstMax));
   s->add_flag("--fused", c->fused, "Run the fused-loop baseline (the same kernels, no runtime) instead of the graph");
   s->add_flag("--json", c->json, "Print one JSON object");
   s->add_option("--profile", c->profile, "Write the graph's profile (JSON) to this file");

@@ -53,7 +53,7 @@ class TbbEngine final : public detail::Engine {
  public:
   TbbEngine(Graph& g, const RunOptions& o, int threads)
       // With one thread in the arena nothing runs concurrently: plain stores, immediate wakes.
-      : Engine(g, o, /*concurrent=*/threads > 1, "tbb", threads), graph_(g), arena_(threads) {}
+      : Engine(g, o, /*concurrent=*/threads > 1, "tbb", threads), graph_(g), arena_(threads), priorities_(o.priorities) {}
 
  private:
   using Node = tbb::flow::function_node<WakeMsg, tbb::flow::continue_msg>;
@@ -61,11 +61,17 @@ class TbbEngine final : public detail::Engine {
     arena_.execute([&] {
       flow_ = std::make_unique<tbb::flow::graph>();
       for (std::size_t i = 0; i < graph_.processes().size(); ++i) {
-        nodes_.push_back(std::make_unique<Node>(*flow_, tbb::flow::serial, [](const WakeMsg& m) {
-          Process* p = m.process.load(std::memory_order_acquire);
-          run_process(*p);
-          return tbb::flow::continue_msg{};
-        }));
+        // GraphBuilder::set_priority: a prioritised node's tasks go through the flow graph's
+        // priority queue, served highest first; the others take TBB's ordinary path.
+        const tbb::flow::node_priority_t priority = priorities_ ? graph_.processes()[i]->priority() : tbb::flow::no_priority;
+        nodes_.push_back(std::make_unique<Node>(
+            *flow_, tbb::flow::serial,
+            [](const WakeMsg& m) {
+              Process* p = m.process.load(std::memory_order_acquire);
+              run_process(*p);
+              return tbb::flow::continue_msg{};
+            },
+            priority));
       }
       fn();
       nodes_.clear();
@@ -111,6 +117,7 @@ class TbbEngine final : public detail::Engine {
   tbb::task_arena arena_;
   std::unique_ptr<tbb::flow::graph> flow_;
   std::vector<std::unique_ptr<Node>> nodes_;
+  bool priorities_;
 };
 
 }  // namespace

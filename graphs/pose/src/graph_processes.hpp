@@ -4,6 +4,10 @@
 // the estimates sink) and the per-particle stages as the runtime's adapters over their kernels
 // (pairwise sampler, pairwise core, adder tree, weight merger; the raster core is
 // nodes/raster's). Private to graphs/pose/src.
+//
+// The per-particle streams carry bursts of b particles (runtime/burst.hpp; b divides M): b = 1
+// is the FPGA's stream, a particle a token, what the lowering, the service record and the
+// hardware model see; a CPU run takes a larger b for fewer hand-overs, with the same results.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -16,6 +20,7 @@
 #include "mcpl/nbp/neighbour.hpp"
 #include "mcpl/pose/estimator.hpp"
 #include "mcpl/runtime.hpp"
+#include "mcpl/runtime/burst.hpp"
 
 namespace mcpl::pose::stages {
 
@@ -27,14 +32,18 @@ struct MessageToken {
   int iteration = 0;
   std::shared_ptr<const Message> message;
 };
-struct PairJob {
-  std::uint32_t index = 0;
-  Particle mu;
+// A burst of mu_ts for one pairwise core, with the messages it scores them against.
+struct PairJobs {
+  Burst<raster::ParticleToken> mu;
   std::shared_ptr<const std::vector<std::shared_ptr<const Message>>> neighbours;
 };
+// What one core gives back for a burst: per job, per neighbour message, the core's partition
+// of w_ut^(j) psi (per_job terms a job, one job after another).
 struct PairTerms {
-  std::uint32_t index = 0;
-  std::vector<double> terms;  // per neighbour message, the core's partition of w_ut^(j) psi
+  std::uint32_t size = 0;
+  std::array<std::uint32_t, kBurstMax> index{};
+  std::size_t per_job = 0;
+  std::vector<double> terms;
 };
 struct NeighbourToken {
   std::uint32_t index = 0;
@@ -51,29 +60,34 @@ struct EstimateToken {
   std::shared_ptr<const std::vector<Particle>> belief;
 };
 
+using Particles = Burst<raster::ParticleToken>;
+using Unaries = Burst<raster::UnaryToken>;
+using Neighbours = Burst<NeighbourToken>;
+using Weights = Burst<WeightToken>;
+
 inline std::size_t count(const Problem& p) { return static_cast<std::size_t>(p.particles()); }
 
 // The set-level processes fire once per iteration: a whole set or message on their set ports,
-// M particles on their particle ports.
+// M / b bursts on their particle ports.
 inline Rate per_set() { return Rate(1); }
-inline Rate per_particle_set(const Problem& p) { return Rate(static_cast<std::int64_t>(count(p))); }
+inline Rate per_particle_set(const Problem& p, std::size_t b) { return Rate(static_cast<std::int64_t>(count(p) / b)); }
 
 // Draws mu_ts from bel_s with the annealed jitter and sends it down the three datastreams.
 class BeliefSampler final : public Process {
  public:
   In<BeliefToken> belief{this, "belief"};
   std::unique_ptr<In<BeliefToken>> neighbour_belief;  // bel_t, for the neighbour's proposal
-  Out<raster::ParticleToken> ds0{this, "ds0"};
-  Out<raster::ParticleToken> mu{this, "mu"};
-  std::unique_ptr<Out<raster::ParticleToken>> ds1, ds2;
-  BeliefSampler(const Problem& p, std::size_t e) : p_(p), e_(e) {
+  Out<Particles> ds0{this, "ds0"};
+  Out<Particles> mu{this, "mu"};
+  std::unique_ptr<Out<Particles>> ds1, ds2;
+  BeliefSampler(const Problem& p, std::size_t e, std::size_t b) : p_(p), e_(e), b_(b) {
     if (p.streams[e].pairwise) {
       neighbour_belief = std::make_unique<In<BeliefToken>>(this, "neighbour_belief");
-      ds1 = std::make_unique<Out<raster::ParticleToken>>(this, "ds1");
+      ds1 = std::make_unique<Out<Particles>>(this, "ds1");
     }
-    if (!p.streams[e].neighbours.empty()) ds2 = std::make_unique<Out<raster::ParticleToken>>(this, "ds2");
+    if (!p.streams[e].neighbours.empty()) ds2 = std::make_unique<Out<Particles>>(this, "ds2");
     for (PortBase* q : inputs()) q->set_rate(per_set());
-    for (PortBase* q : outputs()) q->set_rate(per_particle_set(p));
+    for (PortBase* q : outputs()) q->set_rate(per_particle_set(p, b));
   }
   std::string kind() const override { return "belief_sampler"; }
   Task run() override {
@@ -85,9 +99,12 @@ class BeliefSampler final : public Process {
         nb = co_await neighbour_belief->read();
         if (!nb) co_return;
       }
-      for (std::size_t i = 0; i < m; ++i) {
-        const Particle* other = nb ? &(*nb->particles)[i] : nullptr;
-        const raster::ParticleToken t{static_cast<std::uint32_t>(i), sample_from_belief(p_, e_, it, i, (*b->particles)[i], other)};
+      for (std::size_t first = 0; first < m; first += b_) {
+        Particles t;
+        for (std::size_t i = first; i < first + b_; ++i) {
+          const Particle* other = nb ? &(*nb->particles)[i] : nullptr;
+          t.push_back(raster::ParticleToken{static_cast<std::uint32_t>(i), sample_from_belief(p_, e_, it, i, (*b->particles)[i], other)});
+        }
         co_await ds0.write(t);
         if (ds1) co_await ds1->write(t);
         if (ds2) co_await ds2->write(t);
@@ -98,7 +115,7 @@ class BeliefSampler final : public Process {
 
  private:
   const Problem& p_;
-  std::size_t e_;
+  std::size_t e_, b_;
 };
 
 // Datastream1's first stage: a pose of t compatible with mu_ts under the joint.
@@ -110,22 +127,22 @@ struct PairwiseSamplerKernel {
     return raster::ParticleToken{t.index, sample_compatible(*p, e, it, t.index, t.pose)};
   }
 };
-using PairwiseSampler = Map<raster::ParticleToken, raster::ParticleToken, PairwiseSamplerKernel>;
+using PairwiseSampler = Map<Particles, Particles, Each<PairwiseSamplerKernel>>;
 
 // Datastream2's fetch: the previous messages of the streams u -> t, then every mu_ts to each
 // pairwise-potential core.
 class NeighbourFetch final : public Process {
  public:
-  In<raster::ParticleToken> mu{this, "mu"};
+  In<Particles> mu{this, "mu"};
   std::vector<std::unique_ptr<In<MessageToken>>> messages;
-  std::vector<std::unique_ptr<Out<PairJob>>> cores;
-  NeighbourFetch(const Problem& p, std::size_t e, int n_cores) : p_(p) {
+  std::vector<std::unique_ptr<Out<PairJobs>>> cores;
+  NeighbourFetch(const Problem& p, std::size_t e, int n_cores, std::size_t b) : p_(p), b_(b) {
     for (std::size_t u = 0; u < p.streams[e].neighbours.size(); ++u)
       messages.push_back(std::make_unique<In<MessageToken>>(this, "message" + std::to_string(u)));
-    for (int c = 0; c < n_cores; ++c) cores.push_back(std::make_unique<Out<PairJob>>(this, "core" + std::to_string(c)));
+    for (int c = 0; c < n_cores; ++c) cores.push_back(std::make_unique<Out<PairJobs>>(this, "core" + std::to_string(c)));
     for (PortBase* q : inputs()) q->set_rate(per_set());
-    mu.set_rate(per_particle_set(p));
-    for (PortBase* q : outputs()) q->set_rate(per_particle_set(p));
+    mu.set_rate(per_particle_set(p, b));
+    for (PortBase* q : outputs()) q->set_rate(per_particle_set(p, b));
   }
   std::string kind() const override { return "neighbour_fetch"; }
   Task run() override {
@@ -137,11 +154,11 @@ class NeighbourFetch final : public Process {
         if (!t) co_return;
         nb->push_back(t->message);
       }
-      for (std::size_t i = 0; i < m; ++i) {
+      for (std::size_t i = 0; i < m; i += b_) {
         auto t = co_await mu.read();
         if (!t) co_return;
         for (auto& c : cores) {
-          PairJob job{t->index, t->pose, nb};  // named: GCC 12 mishandles non-trivial temporaries in co_await
+          PairJobs job{*t, nb};  // named: GCC 12 mishandles non-trivial temporaries in co_await
           co_await c->write(std::move(job));
         }
       }
@@ -150,6 +167,7 @@ class NeighbourFetch final : public Process {
 
  private:
   const Problem& p_;
+  std::size_t b_;
 };
 
 // The pairwise core's work as its cost model prices it (the service record's `declared` clock):
@@ -159,79 +177,103 @@ inline std::chrono::nanoseconds pairwise_work(std::size_t pairs) {
   return std::chrono::nanoseconds(2'900 + static_cast<std::int64_t>(114.2 * static_cast<double>(pairs)));
 }
 
+// What pairwise core `core` of `cores` on stream e is expected to do in an iteration: M jobs,
+// each its partition of every neighbour message.
+inline std::chrono::nanoseconds pairwise_core_work(const Problem& p, std::size_t e, int core, int cores) {
+  const int m = static_cast<int>(count(p));
+  const nbp::Partition part = nbp::partition(m, core, cores);
+  const std::size_t pairs = static_cast<std::size_t>(part.end - part.begin) * p.streams[e].neighbours.size();
+  return static_cast<std::int64_t>(m) * pairwise_work(pairs);
+}
+
 // One pairwise-potential core: w_ut^(j) psi(mu_ts, mu_ut^(j)) over its partition of j.
 struct PairwiseCoreKernel {
   const Problem* p;
   std::size_t e;
   int core, cores;
   std::vector<double> slots;  // scratch, kept between jobs
-  PairTerms operator()(const PairJob& job, Firing& at) {
+  PairTerms operator()(const PairJobs& jobs, Firing& at) {
     const Stream& s = p->streams[e];
     const PairwiseParams& pw = p->design.runtime.pairwise;
     PairTerms t;
-    t.index = job.index;
-    std::size_t pairs = 0;
-    for (const auto& m : *job.neighbours) {
-      const int n = static_cast<int>(m->particles.size());
-      const nbp::Partition part = nbp::partition(n, core, cores);
-      slots.assign(m->particles.size(), 0.0);
-      nbp::pairwise_core<nbp::kCpuMaxParticles>(s.joint, s.s_is_parent, job.mu, m->particles.data(), m->weights.data(), part, pw.rotation_weight,
-                                                pw.beta, slots.data());
-      t.terms.insert(t.terms.end(), slots.begin() + part.begin, slots.begin() + part.end);
+    t.size = jobs.mu.size;
+    std::size_t pairs = 0;  // a job's
+    for (const auto& m : *jobs.neighbours) {
+      const nbp::Partition part = nbp::partition(static_cast<int>(m->particles.size()), core, cores);
       pairs += static_cast<std::size_t>(part.end - part.begin);
     }
-    at.declare(pairwise_work(pairs));
-    at.count(static_cast<std::uint32_t>(pairs));  // psi evaluations, for the FPGA's cycle model
+    t.per_job = pairs;
+    t.terms.resize(pairs * t.size);
+    double* out = t.terms.data();
+    for (std::size_t j = 0; j < jobs.mu.size; ++j) {
+      t.index[j] = jobs.mu[j].index;
+      for (const auto& m : *jobs.neighbours) {
+        const nbp::Partition part = nbp::partition(static_cast<int>(m->particles.size()), core, cores);
+        slots.resize(m->particles.size());  // the core writes its partition's slots only
+        nbp::pairwise_core<nbp::kCpuMaxParticles>(s.joint, s.s_is_parent, jobs.mu[j].pose, m->particles.data(), m->weights.data(), part,
+                                                  pw.rotation_weight, pw.beta, slots.data());
+        out = std::copy(slots.begin() + part.begin, slots.begin() + part.end, out);
+      }
+    }
+    at.declare(static_cast<std::int64_t>(t.size) * pairwise_work(pairs));
+    at.count(static_cast<std::uint32_t>(pairs * t.size));  // psi evaluations, for the FPGA's cycle model
     return t;
   }
 };
-using PairwiseCore = Map<PairJob, PairTerms, PairwiseCoreKernel>;
+using PairwiseCore = Map<PairJobs, PairTerms, PairwiseCoreKernel>;
 
 // The adder tree: the cores' terms back into the M slots, summed in the fixed order, the
 // product over the neighbour messages: w_neigh.
 struct AdderTreeKernel {
   std::size_t m, neighbours;
   std::vector<double> slots;  // scratch: the M slots of one neighbour message
-  NeighbourToken operator()(const std::vector<PairTerms>& parts, Firing&) {
+  Neighbours operator()(const std::vector<PairTerms>& parts, Firing&) {
     const std::size_t k = parts.size();
     slots.resize(m);
-    double w = 1.0;
-    for (std::size_t u = 0; u < neighbours; ++u) {
-      for (std::size_t c = 0; c < k; ++c) {
-        const nbp::Partition part = nbp::partition(static_cast<int>(m), static_cast<int>(c), static_cast<int>(k));
-        const int len = part.end - part.begin;
-        std::copy_n(parts[c].terms.begin() + static_cast<std::ptrdiff_t>(u) * len, len, slots.begin() + part.begin);
+    Neighbours out;
+    for (std::size_t j = 0; j < parts[0].size; ++j) {
+      double w = 1.0;
+      for (std::size_t u = 0; u < neighbours; ++u) {
+        for (std::size_t c = 0; c < k; ++c) {
+          const nbp::Partition part = nbp::partition(static_cast<int>(m), static_cast<int>(c), static_cast<int>(k));
+          const auto len = static_cast<std::size_t>(part.end - part.begin);
+          std::copy_n(parts[c].terms.begin() + static_cast<std::ptrdiff_t>(j * parts[c].per_job + u * len), len, slots.begin() + part.begin);
+        }
+        w *= nbp::adder_tree<nbp::kCpuMaxParticles>(slots.data(), static_cast<int>(m));
       }
-      w *= nbp::adder_tree<nbp::kCpuMaxParticles>(slots.data(), static_cast<int>(m));
+      out.push_back(NeighbourToken{parts[0].index[j], w});
     }
-    return NeighbourToken{parts[0].index, w};
+    return out;
   }
 };
-using AdderTree = Gather<PairTerms, NeighbourToken, AdderTreeKernel>;
+using AdderTree = Gather<PairTerms, Neighbours, AdderTreeKernel>;
 
 // w_ts = w_unary * w_neigh, with the belief unary riding along for the belief update. A stream
 // without Datastream1 or Datastream2 has no such input (w_unary, w_neigh = 1).
 struct WeightMergerKernel {
-  WeightToken operator()(std::optional<raster::UnaryToken>&& belief_unary, std::optional<raster::UnaryToken>&& message_unary,
-                         std::optional<NeighbourToken>&& neighbour, Firing&) const {
-    const double w_unary = message_unary ? message_unary->phi : 1.0, w_neigh = neighbour ? neighbour->w_neigh : 1.0;
-    return WeightToken{belief_unary->index, w_unary * w_neigh, belief_unary->phi};
+  Weights operator()(std::optional<Unaries>&& belief_unary, std::optional<Unaries>&& message_unary, std::optional<Neighbours>&& neighbour, Firing&) const {
+    Weights out;
+    for (std::size_t j = 0; j < belief_unary->size; ++j) {
+      const double w_unary = message_unary ? (*message_unary)[j].phi : 1.0, w_neigh = neighbour ? (*neighbour)[j].w_neigh : 1.0;
+      out.push_back(WeightToken{(*belief_unary)[j].index, w_unary * w_neigh, (*belief_unary)[j].phi});
+    }
+    return out;
   }
 };
-using WeightMerger = Zip<WeightToken, WeightMergerKernel, raster::UnaryToken, raster::UnaryToken, NeighbourToken>;
+using WeightMerger = Zip<Weights, WeightMergerKernel, Unaries, Unaries, Neighbours>;
 
 // The message memory of one stream: assembles m_ts^n, normalises it, and serves it to the
 // belief update of s and (one iteration later) to the neighbour fetches that read it.
 class MessageMemory final : public Process {
  public:
-  In<raster::ParticleToken> mu{this, "mu"};
-  In<WeightToken> weight{this, "weight"};
+  In<Particles> mu{this, "mu"};
+  In<Weights> weight{this, "weight"};
   Out<MessageToken> to_belief{this, "to_belief"};
   std::vector<std::unique_ptr<Out<MessageToken>>> to_fetch;
-  MessageMemory(const Problem& p, std::size_t e, std::size_t readers) : p_(p), e_(e) {
+  MessageMemory(const Problem& p, std::size_t e, std::size_t readers, std::size_t b) : p_(p), e_(e), b_(b) {
     for (std::size_t r = 0; r < readers; ++r) to_fetch.push_back(std::make_unique<Out<MessageToken>>(this, "to_fetch" + std::to_string(r)));
-    mu.set_rate(per_particle_set(p));
-    weight.set_rate(per_particle_set(p));
+    mu.set_rate(per_particle_set(p, b));
+    weight.set_rate(per_particle_set(p, b));
     for (PortBase* q : outputs()) q->set_rate(per_set());  // to_fetch: the first ahead of iteration 1, none after the last
   }
   std::string kind() const override { return "message_memory"; }
@@ -249,13 +291,15 @@ class MessageMemory final : public Process {
       msg->particles.resize(m);
       msg->weights.resize(m);
       msg->belief_unary.resize(m);
-      for (std::size_t i = 0; i < m; ++i) {
+      for (std::size_t i = 0; i < m; i += b_) {
         auto x = co_await mu.read();
         auto w = co_await weight.read();
         if (!x || !w) co_return;
-        msg->particles[x->index] = x->pose;
-        msg->weights[w->index] = w->w;
-        msg->belief_unary[w->index] = w->phi_s;
+        for (const raster::ParticleToken& t : *x) msg->particles[t.index] = t.pose;
+        for (const WeightToken& t : *w) {
+          msg->weights[t.index] = t.w;
+          msg->belief_unary[t.index] = t.phi_s;
+        }
       }
       normalise_weights(msg->weights);
       std::shared_ptr<const Message> done = std::move(msg);
@@ -273,7 +317,7 @@ class MessageMemory final : public Process {
 
  private:
   const Problem& p_;
-  std::size_t e_;
+  std::size_t e_, b_;
 };
 
 // The belief update of one node (Algorithm 2): its incoming messages combined and resampled to

@@ -44,6 +44,9 @@ struct RunOptions {
   bool trace = false;
   std::size_t trace_event_cap = 400'000;  // about 40 MB of JSON
   double max_defer_us = 20;  // longest a wake may wait to batch hand-offs (TBB only)
+  // Whether the TBB executor follows the processes' priorities (GraphBuilder::set_priority);
+  // off, every process is served in TBB's own order (to measure what the priorities do).
+  bool priorities = true;
   // Record, per process, the sequence of its channel operations (read, write, read of
   // end-of-stream; blocking or not) with the work time before each: RunResult::service, the
   // input of FIFO sizing (fifo_sizing.hpp). Off by default; when off it costs one null test

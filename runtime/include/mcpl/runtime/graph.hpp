@@ -80,6 +80,13 @@ class GraphBuilder {
   // Declares a replicated stage (replicate() does) and puts processes in a cluster.
   void add_group(ProcessGroup g) { groups_.push_back(std::move(g)); }
   void set_cluster(const Process& p, std::string cluster) { clusters_[p.name()] = std::move(cluster); }
+  // A scheduling hint for the concurrent (TBB) executor: of the processes that are runnable at
+  // once, one of higher priority is started first (0, the default, is the lowest). It changes
+  // no result (a Kahn network's output does not depend on the schedule), only which process a
+  // free thread takes: give the processes on a graph's critical path, the long serial chains of
+  // work, a priority by their expected work, so that they do not end an iteration alone while
+  // the other threads idle. The sequential and virtual-time executors keep their FIFO order.
+  void set_priority(Process& p, unsigned priority) { p.priority_ = priority; }
 
   // Validates (every port connected, a body for every FnProcess) and freezes the graph.
   Graph build() &&;

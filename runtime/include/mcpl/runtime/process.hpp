@@ -121,6 +121,8 @@ class Process {
   // for the same token whichever replica takes it.
   Rng rng_at(std::uint64_t token_index) const noexcept { return Rng(mix_keys(stream_key_, token_index)); }
   const std::string& stream_name() const noexcept { return stream_name_.empty() ? name_ : stream_name_; }
+  // The scheduling hint GraphBuilder::set_priority gave (0: none).
+  unsigned priority() const noexcept { return priority_; }
 
   // Gives the processor to other processes (for bodies that poll with read_nb / write_nb).
   struct YieldAwaiter {
@@ -177,6 +179,7 @@ class Process {
 
   std::string name_;
   std::string stream_name_;  // set for replicas: the name of the replicated stage
+  unsigned priority_ = 0;
   std::vector<PortBase*> inputs_, outputs_;
   int index_ = -1;
 

@@ -49,13 +49,21 @@ EstimateResult estimate_fused(const Problem& p, int threads, const Progress& pro
 
 struct GraphOptions {
   RunOptions run;  // executor, threads, trace
+  // Particles per token on the per-particle streams (runtime/burst.hpp): 1, the FPGA's stream
+  // and the only one a service record (run.record_service) takes; 0 for auto_burst(p); else 2
+  // to kBurstMax, dividing M. The results do not depend on it.
+  std::size_t burst = 1;
 };
 // Throws DeadlockError when the graph deadlocks (a FIFO depth too small for the design).
 EstimateResult estimate_graph(const Problem& p, const GraphOptions& o, const Progress& progress = {});
 
 // The graph estimate_graph runs, built and not run: its sink writes the estimates into `r` and
 // calls (a copy of) `progress`; `r` must outlive a run of it. What `mcpl graph` describes.
-Graph build_graph(const Problem& p, EstimateResult& r, const Progress& progress);
+// `b` particles a token on the per-particle streams (GraphOptions::burst; 1 by default: what the
+// lowering, the hardware model and `mcpl graph` see).
+Graph build_graph(const Problem& p, EstimateResult& r, const Progress& progress, std::size_t b = 1);
+// The burst a CPU run takes: the largest that divides M, up to kBurstMax.
+std::size_t auto_burst(const Problem& p);
 
 // What the first paper says of this design's critical path, for the profile analysis to check
 // (AnalysisOptions::claim): for NBP, Section 5.2's "the raster cores are the critical path";

@@ -12,6 +12,7 @@
 #include "mcpl/raster/raster_core.hpp"
 #include "mcpl/raster/unary.hpp"
 #include "mcpl/runtime/adapters.hpp"
+#include "mcpl/runtime/burst.hpp"
 
 namespace mcpl::raster {
 
@@ -73,12 +74,26 @@ inline std::chrono::nanoseconds raster_work(std::size_t vertices, const RasterCo
   return std::chrono::nanoseconds(static_cast<std::int64_t>(ns));
 }
 
-// One raster core as a process: a map from particles to their unary likelihoods, in order, with
-// its own depth buffer (each replica's copy of the kernel has one).
+// The window memory of the raster cores that run on this thread, one per window size. On the
+// FPGA each core has its own; on a CPU a kernel call never suspends, so the cores a thread runs
+// one after another can share one, and the graph's 8 cores a unary unit times 8 units (5 MB at
+// an 80-pixel window) stay one memory a thread, in its cache, as the fused loop's scratch
+// does (docs/performance.md). The memory is cleared per call (its stamps), so sharing it changes
+// no count.
+inline RasterMemory<double>& thread_raster_memory(int window) {
+  thread_local std::vector<std::unique_ptr<RasterMemory<double>>> pool;
+  for (const auto& m : pool)
+    if (m->size == window) return *m;
+  pool.push_back(std::make_unique<RasterMemory<double>>(window));
+  return *pool.back();
+}
+
+// One raster core as a process: a map from particles to their unary likelihoods, in order (the
+// window memory: its thread's, thread_raster_memory).
 struct RasterCoreKernel {
-  explicit RasterCoreKernel(std::shared_ptr<const UnarySetup> s) : setup(std::move(s)), mem(setup->window) {}
+  explicit RasterCoreKernel(std::shared_ptr<const UnarySetup> s) : setup(std::move(s)) {}
   UnaryToken operator()(const ParticleToken& p, Firing& at) {
-    UnaryToken t = evaluate_unary(*setup, p, mem);
+    UnaryToken t = evaluate_unary(*setup, p, thread_raster_memory(setup->window));
     at.declare(raster_work(setup->vertices.size(), t.counts));
     // For the FPGA's cycle model (graphs/pose hw_pricing): vertices posed, triangles set up (all
     // of them: each is culled or rasterised), fragments shaded, and the cells of the W x W
@@ -88,8 +103,9 @@ struct RasterCoreKernel {
     return t;
   }
   std::shared_ptr<const UnarySetup> setup;
-  RasterMemory<double> mem;
 };
 using RasterCoreProcess = Map<ParticleToken, UnaryToken, RasterCoreKernel>;
+// The same core on bursts of particles (runtime/burst.hpp), as the pose graph streams them.
+using RasterBurstProcess = Map<Burst<ParticleToken>, Burst<UnaryToken>, Each<RasterCoreKernel>>;
 
 }  // namespace mcpl::raster
