@@ -54,10 +54,11 @@ Problem problem(const Design& d, const std::string& tool, int frame = 0) {
   return make_problem(d, urdf_of(tool).parent_path(), scene::read_toolparts(frame_of(tool, frame)));
 }
 
-EstimateResult on_graph(const Problem& p, ExecutorKind k, int threads) {
+EstimateResult on_graph(const Problem& p, ExecutorKind k, int threads, std::size_t burst = 1) {
   GraphOptions o;
   o.run.executor = k;
   o.run.threads = threads;
+  o.burst = burst;
   return estimate_graph(p, o);
 }
 
@@ -110,6 +111,53 @@ TEST(Estimator, GraphMatchesTheFusedLoopOnEveryExecutorAndCoreCount) {
         }
       }
     }
+  }
+}
+
+// The per-particle streams in bursts (GraphOptions::burst): the same beliefs bit for bit, for
+// every burst that divides M, with replicated raster and pairwise cores, on every executor;
+// fewer tokens on the particle channels by the burst's factor; a burst that does not divide M,
+// or a service record in bursts, refused with a message that says why.
+TEST(Estimator, GraphInBurstsMatchesTheFusedLoop) {
+  const Problem p = problem(small_design("clamp", Algorithm::nbp, 12, 3, 3, 2), "clamp");
+  const EstimateResult fused = estimate_fused(p, 2);
+  EXPECT_EQ(auto_burst(p), 6u);
+  std::uint64_t one_token = 0;
+  for (std::size_t b : {1u, 2u, 3u, 4u, 6u, 0u}) {
+    for (auto [k, threads] : {std::pair{ExecutorKind::sequential, 1}, std::pair{ExecutorKind::tbb, 1}, std::pair{ExecutorKind::tbb, 2}}) {
+      const EstimateResult g = on_graph(p, k, threads, b);
+      EXPECT_EQ(g.output_hash, fused.output_hash) << "burst " << b << " " << to_string(k) << " x" << threads;
+      EXPECT_EQ(g.renders, fused.renders);
+      std::uint64_t tokens = 0;  // on the channels of particles, weights and pairwise terms
+      for (const ChannelProfile& c : g.run->profile.channels)
+        if (c.type.find("Burst") != std::string::npos || c.type.find("PairJobs") != std::string::npos || c.type.find("PairTerms") != std::string::npos)
+          tokens += c.tokens;
+      if (b == 1) one_token = tokens;
+      ASSERT_GT(one_token, 0u);
+      const std::size_t eff = b == 0 ? 6 : b;
+      EXPECT_EQ(tokens * eff, one_token) << "burst " << b;
+    }
+  }
+  for (Algorithm a : {Algorithm::rigid_pf, Algorithm::parts_pf}) {
+    const Problem f = problem(small_design("grey_pliers", a, 10, 2, 2), "grey_pliers");
+    EXPECT_EQ(on_graph(f, ExecutorKind::tbb, 2, 5).output_hash, estimate_fused(f, 1).output_hash) << to_string(a);
+  }
+  for (std::size_t bad : {5u, 9u}) {
+    try {
+      (void)on_graph(p, ExecutorKind::sequential, 1, bad);
+      ADD_FAILURE() << "burst " << bad << " accepted";
+    } catch (const GraphError& e) {
+      EXPECT_NE(std::string(e.what()).find("divide the 12 particles"), std::string::npos) << e.what();
+    }
+  }
+  GraphOptions o;
+  o.burst = 2;
+  o.run.record_service = true;
+  try {
+    (void)estimate_graph(p, o);
+    ADD_FAILURE() << "a service record in bursts accepted";
+  } catch (const GraphError& e) {
+    EXPECT_NE(std::string(e.what()).find("a particle a token"), std::string::npos) << e.what();
   }
 }
 
