@@ -32,6 +32,15 @@ h1=$("$mcpl" run --json --quiet --synth "$out/nbp/synth.yaml" --runtime "$out/nb
 h2=$("$mcpl" run --json --quiet --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene" --threads 2 | hash)
 h3=$("$mcpl" run --json --quiet --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene" --fused | hash)
 if [ -n "$h1" ] && [ "$h1" = "$h2" ] && [ "$h1" = "$h3" ]; then ok "same output_hash: sequential, tbb x2, fused"; else bad "hashes differ: '$h1' '$h2' '$h3'"; fi
+# Particles a token: the default burst (the largest dividing the 24 particles: 8), the FPGA's
+# stream (1) and 3 give the same beliefs; the progress line names the burst; a bad one refused.
+h4=$("$mcpl" run --json --quiet --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene" --threads 2 --burst 1 | hash)
+h5=$("$mcpl" run --json --quiet --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene" --burst 3 | hash)
+if [ -n "$h4" ] && [ "$h1" = "$h4" ] && [ "$h1" = "$h5" ]; then ok "same output_hash: burst 1, 3 and the default"; else bad "hashes differ across bursts: '$h1' '$h4' '$h5'"; fi
+check run_burst_line 0 "8 particles a token" -- "$mcpl" run --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene"
+check run_bad_burst 1 "burst of 5 particles: it must be 1 to 8 and divide the 24" -- "$mcpl" run --synth "$out/nbp/synth.yaml" \
+  --runtime "$out/nbp/runtime.yaml" --scene "$scene" --burst 5
+check run_burst_range 2 "burst" -- "$mcpl" run --synth "$out/nbp/synth.yaml" --runtime "$out/nbp/runtime.yaml" --scene "$scene" --burst 9
 check run_parts_pf 0 "parts-pf on clamp_0000000000" -- "$mcpl" run --synth "$out/ppf/synth.yaml" --runtime "$out/ppf/runtime.yaml" --scene "$scene"
 
 # Bad input: one clear message, a non-zero exit.
