@@ -1,6 +1,10 @@
 // nbp_bench: how fast PMPNBP runs, per tool, on the first frame of data/scenes with the design
 // `mcpl configure` makes (256 particles per directed edge unless --particles):
-//   ms_per_iter_1t         the streamed graph on the TBB executor, 1 thread (median iteration),
+// Each time is an iteration's in steady state (pose::steady_ms): the mean of the iterations but
+// the first and the last. Not the median iteration: the graph overlaps consecutive iterations (a
+// node's next one starts when its own messages are in), so its iterations end at uneven
+// intervals, and the median of uneven intervals can read well below their mean.
+//   ms_per_iter_1t         the streamed graph on the TBB executor, 1 thread,
 //                          its per-particle streams in bursts (GraphOptions::burst: auto_burst)
 //   ms_per_iter_2t         ... 2 threads
 //   fused_ms_per_iter_1t   the fused-loop baseline (same kernels, no runtime), 1 thread
@@ -15,9 +19,9 @@
 // tolerance (0 = the meshes as they are .. 2 px) and against the window (half to 1.5 times its
 // own), and the resident memory after each iteration of a long run
 // (it must not grow with iterations). Graph and fused runs alternate and each figure is the best
-// of --repeat medians, so a busy machine shifts both alike: compare ratios within one run.
+// of --repeat runs, so a busy machine shifts both alike: compare ratios within one run.
 //
-//   ./bench/nbp_bench [--json] [--quick] [--iterations N] [--repeat K] [--particles M] [--mesh-tolerance-px X] [--objects a,b]
+//   ./bench/nbp_bench [--json] [--quick] [--iterations N] [--repeat K] [--particles M] [--mesh-tolerance-px X] [--pixel-step N] [--objects a,b]
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -39,7 +43,7 @@ const fs::path kSource = MCPL_SOURCE_DIR;
 
 struct Args {
   bool json = false, quick = false;
-  int iterations = 8, repeat = 2, particles = 256;
+  int iterations = 10, repeat = 2, particles = 256;
   double mesh_tolerance_px = pose::ConfigureOptions{}.mesh_tolerance_px;
   int pixel_step = pose::ConfigureOptions{}.pixel_step;
   std::vector<std::string> objects{"clamp", "grey_pliers", "red_pliers", "longnose_pliers", "screwdriver", "flashlight"};
@@ -73,10 +77,10 @@ double graph_ms(const pose::Problem& p, int threads, std::uint64_t* renders = nu
   o.burst = burst;
   const pose::EstimateResult r = pose::estimate_graph(p, o);
   if (renders) *renders = r.renders / static_cast<std::uint64_t>(p.iterations());
-  return pose::median(r.iteration_ms);
+  return pose::steady_ms(r.iteration_ms);
 }
 
-double fused_ms(const pose::Problem& p, int threads) { return pose::median(pose::estimate_fused(p, threads).iteration_ms); }
+double fused_ms(const pose::Problem& p, int threads) { return pose::steady_ms(pose::estimate_fused(p, threads).iteration_ms); }
 
 template <class F>
 double best_of(int k, F f) {

@@ -95,7 +95,7 @@ int run_eval(const EvalCli& c) {
 
   nlohmann::json objects = nlohmann::json::array();
   std::ostringstream t;
-  t << "| object | scenes | median trans err (cm) | median rot err (deg) | median ADD-S (cm) | success rate | ms per iteration (median) |\n"
+  t << "| object | scenes | median trans err (cm) | median rot err (deg) | median ADD-S (cm) | success rate | ms per iteration (steady state) |\n"
     << "|---|---|---|---|---|---|---|\n";
   t << std::fixed;
   for (const auto& [name, s] : stats) {

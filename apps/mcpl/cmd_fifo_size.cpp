@@ -84,8 +84,8 @@ int run_fifo_size(const FifoSizeCli& c) {
     for (const auto& cp : at.run->profile.channels)
       if (cp.initial_depth != s.channel(cp.name).depth_needed) ++off;
     if (off > 0) throw std::logic_error(std::to_string(off) + " channels of the check run were not built at their sized depth");
-    text << "check: a real run at the sized depths completed: time per iteration (median) " << pose::median(at.iteration_ms)
-         << " ms, as built " << pose::median(rec.iteration_ms) << " ms\n";
+    text << "check: a real run at the sized depths completed: time per iteration (steady state) " << pose::steady_ms(at.iteration_ms)
+         << " ms, as built " << pose::steady_ms(rec.iteration_ms) << " ms\n";
   } else {
     text << "check: the real run at the sized depths DEADLOCKED:\n" << deadlock_message << "\n";
   }

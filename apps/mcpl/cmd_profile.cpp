@@ -49,7 +49,7 @@ int run_profile(const ProfileCli& c) {
   std::ostringstream text;
   text << "design: " << algo << " on '" << p.frame.id << "' (" << p.model.name() << "), " << p.particles() << " particles, "
        << p.iterations() << " iterations; " << c.synth << ", " << c.runtime << "\n";
-  text << "time per iteration (median): " << pose::median(r.iteration_ms) << " ms\n\n" << rep.to_text();
+  text << "time per iteration (steady state): " << pose::steady_ms(r.iteration_ms) << " ms\n\n" << rep.to_text();
   if (c.model == "fpga") {
     // The same design as the lowered accelerator would run it: a second, recorded run priced in
     // the FPGA's cycles (docs/hardware-model.md).

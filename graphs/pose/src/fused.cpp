@@ -19,6 +19,14 @@ std::vector<Eigen::Isometry3d> part_poses(const Problem& p, const std::vector<Pa
   return out;
 }
 
+double steady_ms(const std::vector<double>& ms) {
+  if (ms.empty()) return 0.0;
+  const std::size_t from = ms.size() < 4 ? 0 : 1, to = ms.size() < 4 ? ms.size() : ms.size() - 1;
+  double s = 0;
+  for (std::size_t i = from; i < to; ++i) s += ms[i];
+  return s / static_cast<double>(to - from);
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());

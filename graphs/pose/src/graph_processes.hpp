@@ -58,6 +58,9 @@ struct EstimateToken {
   int iteration = 0;
   Particle estimate;
   std::shared_ptr<const std::vector<Particle>> belief;
+  // When the resampler began its body and when it finished this iteration's belief: the sink
+  // times iterations by these, not by when it got to run (it may run late, several at once).
+  std::chrono::steady_clock::time_point started, done;
 };
 
 using Particles = Burst<raster::ParticleToken>;
@@ -347,6 +350,7 @@ class Resampler final : public Process {
   }
   std::string kind() const override { return "resampler"; }
   Task run() override {
+    const auto started = std::chrono::steady_clock::now();
     auto belief = std::make_shared<std::vector<Particle>>(initial_belief(p_, node_));
     Particle est = belief->front();
     double est_w = 0;
@@ -372,6 +376,7 @@ class Resampler final : public Process {
       }
       auto next = std::make_shared<std::vector<Particle>>(*belief);
       update_belief(p_, node_, it, in, *next, est, est_w);
+      const auto done = std::chrono::steady_clock::now();
       belief = next;
       std::shared_ptr<const std::vector<Particle>> out = belief;
       if (it < p_.iterations()) {
@@ -384,7 +389,7 @@ class Resampler final : public Process {
           co_await o->write(std::move(tok));
         }
       }
-      EstimateToken tok{it, est, out};
+      EstimateToken tok{it, est, out, started, done};
       co_await estimate.write(std::move(tok));
     }
   }
@@ -394,7 +399,9 @@ class Resampler final : public Process {
   std::size_t node_;
 };
 
-// Collects every node's estimate per iteration: the iteration's wall time and the progress.
+// Collects every node's estimate per iteration: the iteration's wall time (from the last node's
+// belief of the iteration before, or the first resampler's start, to the last node's belief of
+// this one) and the progress.
 class Estimates final : public Process {
  public:
   std::vector<std::unique_ptr<In<EstimateToken>>> nodes;
@@ -404,20 +411,22 @@ class Estimates final : public Process {
   }
   std::string kind() const override { return "estimates"; }
   Task run() override {
-    auto last = std::chrono::steady_clock::now();
+    std::chrono::steady_clock::time_point last = std::chrono::steady_clock::time_point::max();
     std::vector<Particle> est(nodes.size());
     r_.beliefs.assign(nodes.size(), {});
     r_.iteration_ms.clear();  // a graph may run again
     for (int it = 1; it <= p_.iterations(); ++it) {
+      std::chrono::steady_clock::time_point end = std::chrono::steady_clock::time_point::min();
       for (std::size_t n = 0; n < nodes.size(); ++n) {
         auto t = co_await nodes[n]->read();
         if (!t) co_return;
         est[n] = t->estimate;
         if (it == p_.iterations()) r_.beliefs[n] = *t->belief;
+        if (it == 1) last = std::min(last, t->started);
+        end = std::max(end, t->done);
       }
-      const auto now = std::chrono::steady_clock::now();
-      const double ms = std::chrono::duration<double, std::milli>(now - last).count();
-      last = now;
+      const double ms = std::chrono::duration<double, std::milli>(end - last).count();
+      last = end;
       r_.iteration_ms.push_back(ms);
       if (progress_) progress_(it, ms, est);
     }

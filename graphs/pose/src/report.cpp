@@ -19,7 +19,7 @@ Report make_report(const Problem& p, const EstimateResult& r) {
 
 Report make_report(const Problem& p, const EstimateResult& r, const std::vector<metrics::PartModelInfo>& info) {
   Report rep;
-  rep.per_iteration_ms = median(r.iteration_ms);
+  rep.per_iteration_ms = steady_ms(r.iteration_ms);
   const auto poses = part_poses(p, r.estimates);
   rep.has_truth = true;
   bool all_found = true;
@@ -63,7 +63,7 @@ std::string report_text(const Problem& p, const EstimateResult& r, const Report&
   std::ostringstream s;
   s << std::fixed;
   s << to_string(p.design.synth.algorithm) << " on " << p.frame.id << ": " << p.iterations() << " iterations, " << p.particles()
-    << " particles, " << std::setprecision(1) << rep.per_iteration_ms << " ms per iteration (median), " << r.renders << " renders\n";
+    << " particles, " << std::setprecision(1) << rep.per_iteration_ms << " ms per iteration (steady state), " << r.renders << " renders\n";
   s << std::left << std::setw(30) << "part" << std::right << std::setw(44) << "pose [x y z qw qx qy qz]";
   if (rep.has_truth) s << std::setw(11) << "trans cm" << std::setw(11) << "rot deg" << std::setw(11) << "ADD-S cm" << std::setw(11) << "phi est" << std::setw(11) << "phi truth";
   s << "\n";

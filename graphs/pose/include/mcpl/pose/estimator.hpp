@@ -75,5 +75,11 @@ std::vector<Eigen::Isometry3d> part_poses(const Problem& p, const std::vector<Pa
 
 // Median of a list (0 for none).
 double median(std::vector<double> v);
+// An iteration's time in steady state: the mean of the iterations but the first (the warm-up)
+// and the last (in the graph, which overlaps consecutive iterations, nothing of a next one is
+// done during it); of all of them when there are fewer than 4. The graph's iterations end at
+// uneven intervals, and their median can read well below their mean: this is what a run of many
+// iterations takes per iteration.
+double steady_ms(const std::vector<double>& iteration_ms);
 
 }  // namespace mcpl::pose
