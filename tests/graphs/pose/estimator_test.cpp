@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -159,6 +160,31 @@ TEST(Estimator, GraphInBurstsMatchesTheFusedLoop) {
   } catch (const GraphError& e) {
     EXPECT_NE(std::string(e.what()).find("a particle a token"), std::string::npos) << e.what();
   }
+}
+
+TEST(Estimator, AnIterationsTimeInSteadyStateLeavesOutTheFirstAndTheLast) {
+  EXPECT_DOUBLE_EQ(steady_ms({30, 10, 20, 5}), 15.0);
+  EXPECT_DOUBLE_EQ(steady_ms({44, 12, 20, 13, 19, 6}), 16.0);  // uneven intervals: the median (16) by chance
+  EXPECT_DOUBLE_EQ(steady_ms({44, 5, 5, 5, 30, 30, 6}), 15.0);  // their median would say 6
+  EXPECT_DOUBLE_EQ(steady_ms({3, 5}), 4.0);
+  EXPECT_DOUBLE_EQ(steady_ms({}), 0.0);
+  // A run's iterations are timed by when its resamplers finish them: none is empty, and they
+  // add up to no more than the run.
+  const Problem p = problem(small_design("clamp", Algorithm::nbp, 16, 5, 2), "clamp");
+  GraphOptions o;
+  o.run.executor = ExecutorKind::tbb;
+  o.run.threads = 2;
+  o.burst = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  const EstimateResult r = estimate_graph(p, o);
+  const double run_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(r.iteration_ms.size(), 5u);
+  double sum = 0;
+  for (double ms : r.iteration_ms) {
+    EXPECT_GT(ms, 0.01);  // a node's next belief needs a round of renders; a sink that ran late saw 0.001
+    sum += ms;
+  }
+  EXPECT_LE(sum, run_ms);
 }
 
 TEST(Estimator, FiltersMatchTooAndSeedsMatter) {
