@@ -57,8 +57,11 @@ TEST(Profile, FastProducerWaitsOnAFullChannelSlowConsumerDoesNot) {
   EXPECT_DOUBLE_EQ(p.wait_in_ns, 0);
   EXPECT_DOUBLE_EQ(c.work_ns, 60 * 400 * 1e3);
   EXPECT_DOUBLE_EQ(c.wait_in_ns, 20e3);
-  EXPECT_DOUBLE_EQ(ch.full_share, p.wait_out_share);  // the same waits, seen from both sides
-  EXPECT_DOUBLE_EQ(ch.empty_share, c.wait_in_share);
+  // The channel's own counters, against the same arithmetic (the channel keeps them apart from
+  // the processes' waits): FULL for as long as the producer waited, EMPTY for the first token.
+  EXPECT_DOUBLE_EQ(ch.full_wait_ns, (20 + 60 * 395 - 20 * 400) * 1e3);
+  EXPECT_DOUBLE_EQ(ch.full_share, (20 + 60 * 395 - 20 * 400) / (20.0 + 60 * 400));
+  EXPECT_DOUBLE_EQ(ch.empty_wait_ns, 20e3);
   EXPECT_GT(ch.mean_occupancy, 3.9);  // full but for the instants a slot is freed and refilled
 }
 
@@ -73,7 +76,8 @@ TEST(Profile, FastConsumerWaitsOnAnEmptyChannelSlowProducerDoesNot) {
   SCOPED_TRACE(describe(prof));
   EXPECT_DOUBLE_EQ(prof.wall_ns, (60 * 400 + 20) * 1e3);
   EXPECT_DOUBLE_EQ(c.wait_in_ns, (60 + 40 * 399) * 1e3);
-  EXPECT_DOUBLE_EQ(ch.empty_share, c.wait_in_share);
+  EXPECT_DOUBLE_EQ(ch.empty_wait_ns, (60 + 40 * 399) * 1e3);
+  EXPECT_DOUBLE_EQ(ch.empty_share, (60 + 40 * 399) / (60.0 * 400 + 20));
   EXPECT_DOUBLE_EQ(p.wait_out_ns, 0);
   EXPECT_DOUBLE_EQ(p.work_ns, 60 * 400 * 1e3);
   EXPECT_DOUBLE_EQ(ch.full_share, 0);
@@ -81,16 +85,41 @@ TEST(Profile, FastConsumerWaitsOnAnEmptyChannelSlowProducerDoesNot) {
   EXPECT_DOUBLE_EQ(ch.mean_occupancy, 0);  // every token is read the instant it is written
 }
 
-// The same mismatch on two threads and the wall clock: what no load can change. Every token
-// arrives, the waits seen from the two ends are the same, and the shares are shares.
-TEST(Profile, OnTheWallClockBothEndsSeeTheSameWaits) {
-  const auto r = pair_run(microseconds(20), microseconds(60), 200, 4, tbb2());
+// The same mismatch on two threads and the wall clock, against what the producer itself saw: it
+// times each of its writes with its own clock, and the channel's FULL time cannot exceed the time
+// the producer spent in them, nor fall far below it once the time it then sat woken but waiting
+// for a thread is added; the shares are shares.
+TEST(Profile, OnTheWallClockTheFullTimeIsWhatTheProducerSpentWriting) {
+  using clock = std::chrono::steady_clock;
+  constexpr int kTokens = 200;
+  GraphBuilder b("pair");
+  std::vector<std::int64_t> got;
+  auto& src = b.add<FnProcess>("producer");
+  auto& out = src.output<std::int64_t>("out");
+  double writing_ns = 0;  // the producer's own count
+  src.body([&src, &out, &writing_ns]() -> Task {
+    for (std::int64_t i = 0; i < kTokens; ++i) {
+      co_await src.work_for(microseconds(20));
+      const auto t0 = clock::now();
+      co_await out.write(i);
+      writing_ns += std::chrono::duration<double, std::nano>(clock::now() - t0).count();
+    }
+  });
+  auto& dst = b.add<Collector<>>("consumer", &got, microseconds(60));
+  b.connect(out, dst.in, 4);
+  Graph g = std::move(b).build();
+  const RunResult r = run(g, tbb2());
+  ASSERT_TRUE(r.ok());
   const Profile& prof = r.profile;
   const auto& ch = prof.channels.at(0);
-  EXPECT_EQ(ch.tokens, 200u);
+  EXPECT_EQ(got.size(), static_cast<std::size_t>(kTokens));
+  EXPECT_EQ(ch.tokens, static_cast<std::uint64_t>(kTokens));
   EXPECT_LE(ch.high_water, 4u);
-  EXPECT_DOUBLE_EQ(ch.full_share, prof.process("producer").wait_out_share);
-  EXPECT_DOUBLE_EQ(ch.empty_share, prof.process("consumer").wait_in_share);
+  EXPECT_LE(ch.full_wait_ns, writing_ns + 1e3);
+  // The consumer takes 60 us a token against the producer's 20: the producer writes into a full
+  // channel nearly every time, and most of its writing is waiting.
+  EXPECT_GE(ch.full_wait_ns + prof.process("producer").ready_ns, 0.5 * writing_ns);
+  EXPECT_GT(writing_ns, 100 * 40e3 * 0.5);  // about 40 us a token, 196 times
   for (const auto& p : prof.processes) {
     EXPECT_GE(p.work_share, 0);
     EXPECT_LE(p.work_share + p.wait_in_share + p.wait_out_share, 1.0 + 1e-9) << p.name;
