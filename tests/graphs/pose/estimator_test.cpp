@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "mcpl/geometry/eigen.hpp"
@@ -185,6 +186,24 @@ TEST(Estimator, AnIterationsTimeInSteadyStateLeavesOutTheFirstAndTheLast) {
     sum += ms;
   }
   EXPECT_LE(sum, run_ms);
+}
+
+// The estimators' numbers, pinned: each algorithm's output_hash on the first committed clamp
+// frame with a small design (the default seed). Any change to what they compute (a kernel, a
+// draw, a default) changes these; the commit that changes one says why it should. They hold for
+// this toolchain (GCC 12, glibc 2.36 on x86-64, no -march): another compiler or libm may round
+// differently and would need its own. Printed on failure, to update them.
+TEST(Estimator, OutputHashesArePinned) {
+  const std::map<Algorithm, std::string> golden{
+      {Algorithm::nbp, "cd0233a47f1b5070"}, {Algorithm::rigid_pf, "4ff520eb7a26d9ed"}, {Algorithm::parts_pf, "3511a25abeb56935"}};
+  for (const auto& [a, want] : golden) {
+    const Problem p = problem(small_design("clamp", a, 16, 3, 2), "clamp");
+    char got[17];
+    std::snprintf(got, sizeof got, "%016llx", static_cast<unsigned long long>(estimate_fused(p, 2).output_hash));
+    EXPECT_EQ(got, want) << to_string(a) << ": the estimator's output changed";
+    std::snprintf(got, sizeof got, "%016llx", static_cast<unsigned long long>(on_graph(p, ExecutorKind::tbb, 2, 0).output_hash));
+    EXPECT_EQ(got, want) << to_string(a) << " (graph)";
+  }
 }
 
 TEST(Estimator, FiltersMatchTooAndSeedsMatter) {
