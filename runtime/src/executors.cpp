@@ -3,9 +3,10 @@
 #include <tbb/info.h>
 #include <tbb/task_arena.h>
 
+#include <array>
 #include <deque>
 #include <mutex>
-#include <tuple>
+#include <utility>
 
 #include "engine.hpp"
 
@@ -53,7 +54,11 @@ class TbbEngine final : public detail::Engine {
  public:
   TbbEngine(Graph& g, const RunOptions& o, int threads)
       // With one thread in the arena nothing runs concurrently: plain stores, immediate wakes.
-      : Engine(g, o, /*concurrent=*/threads > 1, "tbb", threads), graph_(g), arena_(threads), priorities_(o.priorities) {}
+      : Engine(g, o, /*concurrent=*/threads > 1, "tbb", threads), graph_(g), arena_(threads), priorities_(o.priorities), slot_(take_slot(this)) {}
+  ~TbbEngine() override {
+    std::lock_guard lock(yield_mutex());
+    yield_slots()[slot_] = YieldSlot{};
+  }
 
  private:
   using Node = tbb::flow::function_node<WakeMsg, tbb::flow::continue_msg>;
@@ -81,36 +86,66 @@ class TbbEngine final : public detail::Engine {
   void enqueue(Process& p) override { nodes_[static_cast<std::size_t>(p.index())]->try_put(WakeMsg(&p)); }
   // A yielding process goes behind everything runnable: through the arena's FIFO queue, which
   // TBB serves after the spawned tasks (a put to its own node would run it again at once).
-  // The task captures nothing; the hand-over is a mutex-guarded queue, visible to TSan.
+  // The task captures nothing (what a task captures is written and read on two threads through
+  // libtbb, where ThreadSanitizer cannot see the hand-over): it is the one for this engine's
+  // yield slot, and takes the process from that slot's mutex-guarded queue.
   void enqueue_yield(Process& p) override {
     {
       std::lock_guard lock(yield_mutex());
-      yield_queue().emplace_back(this, &p);
+      yield_slots()[slot_].push_back(&p);
     }
     flow_->reserve_wait();
-    arena_.enqueue([] {
-      TbbEngine* e;
-      Process* q;
-      {
-        std::lock_guard lock(yield_mutex());
-        std::tie(e, q) = yield_queue().front();
-        yield_queue().pop_front();
-      }
-      e->enqueue(*q);
-      e->flow_->release_wait();
-    });
-  }
-  static std::mutex& yield_mutex() {
-    static std::mutex m;
-    return m;
-  }
-  static std::deque<std::pair<TbbEngine*, Process*>>& yield_queue() {
-    static std::deque<std::pair<TbbEngine*, Process*>> q;
-    return q;
+    static const std::array<void (*)(tbb::task_arena&), kYieldSlots> enqueue_for_slot = enqueuers(std::make_index_sequence<kYieldSlots>{});
+    enqueue_for_slot[slot_](arena_);
   }
   void drive() override {
     flow_->wait_for_all();
     quiesced();
+  }
+
+  // Yield slots: one per TBB engine running at once, so that two graphs running at once never
+  // take each other's yielded processes (each slot's owner is the engine that holds it, for its
+  // whole life; its reserve_wait keeps it alive until its last yield task has run).
+  static constexpr std::size_t kYieldSlots = 64;
+  struct YieldSlot {
+    TbbEngine* owner = nullptr;
+    std::deque<Process*> queue;
+    void push_back(Process* p) { queue.push_back(p); }
+  };
+  static std::mutex& yield_mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static std::array<YieldSlot, kYieldSlots>& yield_slots() {
+    static std::array<YieldSlot, kYieldSlots> s;
+    return s;
+  }
+  static std::size_t take_slot(TbbEngine* e) {
+    std::lock_guard lock(yield_mutex());
+    for (std::size_t i = 0; i < kYieldSlots; ++i)
+      if (!yield_slots()[i].owner) {
+        yield_slots()[i].owner = e;
+        return i;
+      }
+    throw GraphError("more than " + std::to_string(kYieldSlots) + " graphs running at once on the TBB executor");
+  }
+  template <std::size_t I>
+  static void run_yield_task() {
+    TbbEngine* e;
+    Process* q;
+    {
+      std::lock_guard lock(yield_mutex());
+      YieldSlot& s = yield_slots()[I];
+      e = s.owner;
+      q = s.queue.front();
+      s.queue.pop_front();
+    }
+    e->enqueue(*q);
+    e->flow_->release_wait();
+  }
+  template <std::size_t... I>
+  static constexpr std::array<void (*)(tbb::task_arena&), sizeof...(I)> enqueuers(std::index_sequence<I...>) {
+    return {{+[](tbb::task_arena& a) { a.enqueue([] { run_yield_task<I>(); }); }...}};
   }
 
   Graph& graph_;
@@ -118,6 +153,7 @@ class TbbEngine final : public detail::Engine {
   std::unique_ptr<tbb::flow::graph> flow_;
   std::vector<std::unique_ptr<Node>> nodes_;
   bool priorities_;
+  std::size_t slot_;
 };
 
 }  // namespace
