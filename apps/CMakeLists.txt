@@ -22,6 +22,6 @@ add_executable(mcpl
   mcpl/design_args.cpp
   mcpl/output.cpp)
 target_include_directories(mcpl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mcpl PRIVATE mcpl::runtime mcpl::graph_example mcpl::datagen_tools mcpl::datagen_scenes mcpl::datagen_gaze mcpl::gaze mcpl::hpe mcpl::viz mcpl::pose opencv_imgcodecs CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(mcpl PRIVATE mcpl::io mcpl::runtime mcpl::graph_example mcpl::datagen_tools mcpl::datagen_scenes mcpl::datagen_gaze mcpl::gaze mcpl::hpe mcpl::viz mcpl::pose opencv_imgcodecs CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(mcpl PRIVATE MCPL_VERSION="${PROJECT_VERSION}" MCPL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 mcpl_warnings(mcpl)

@@ -123,9 +123,7 @@ int run_show(const ShowOptions& o) {
   const auto* t = f.target();
   const std::string title = f.id + (t ? "  target: " + t->name : "");
   const cv::Mat pic = viz::draw_overlay(base, f.camera, parts, o.style == "wireframe" ? viz::OverlayStyle::wireframe : viz::OverlayStyle::shaded, title);
-  const fs::path out(o.out);
-  if (out.has_parent_path()) fs::create_directories(out.parent_path());
-  if (!cv::imwrite(out.string(), pic)) throw std::runtime_error("cannot write '" + o.out + "'");
+  write_image(o.out, pic);
   std::cout << "drew " << parts.size() << " parts of " << f.id << " to " << o.out << "\n";
   return kOk;
 }

@@ -20,6 +20,7 @@
 #include "mcpl/gaze/train.hpp"
 #include "mcpl/gaze_args.hpp"
 #include "mcpl/gazegen/sequence.hpp"
+#include "mcpl/io/atomic_file.hpp"
 #include "mcpl/output.hpp"
 #include "mcpl/viz/scatter.hpp"
 
@@ -158,11 +159,11 @@ int run_gaze(const RunCli& c) {
   Graph g = gaze::build_gaze_graph(o, r);  // the video and the gaze file are checked here
   const RunResult rr = run(g, c.in.run_options());
   if (!rr.ok()) throw DeadlockError(*rr.deadlock);
-  std::ofstream f(c.out + ".part");
-  for (const gaze::FrameResult& fr : r.frames) f << gaze::frame_json(fr, r.classes) << "\n";
-  f.close();
-  if (!f) throw std::runtime_error(c.out + ": cannot write the results");
-  std::filesystem::rename(c.out + ".part", c.out);
+  {
+    io::AtomicFile f(c.out);
+    for (const gaze::FrameResult& fr : r.frames) f.stream() << gaze::frame_json(fr, r.classes) << "\n";
+    f.commit();
+  }
   if (!c.picture.empty()) {
     // The frame asked for, else the last one the recognition named an object in (else the last).
     long at = c.picture_frame;
@@ -173,9 +174,7 @@ int run_gaze(const RunCli& c) {
     }
     if (at >= static_cast<long>(r.frames.size())) throw std::runtime_error("--picture-frame " + std::to_string(at) + ": the run has " + std::to_string(r.frames.size()) + " frames");
     const cv::Mat pic = gaze::draw_frame(gaze::read_frame(o.video, at), r.frames[static_cast<std::size_t>(at)], r.classes);
-    const std::string tmp = c.picture + ".part.png";
-    if (!cv::imwrite(tmp, pic)) throw std::runtime_error(c.picture + ": cannot write the picture");
-    std::filesystem::rename(tmp, c.picture);
+    write_image(c.picture, pic);
   }
   int with = 0, restarts = 0, recognised = 0;
   for (const gaze::FrameResult& fr : r.frames) {

@@ -1,5 +1,7 @@
 #include "mcpl/output.hpp"
 
+#include "mcpl/io/atomic_file.hpp"
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <sys/resource.h>
@@ -32,37 +34,11 @@ pose::Progress iteration_progress(const pose::Problem& p, bool quiet) {
   };
 }
 
-void write_image(const std::string& path, const cv::Mat& image) {
-  const fs::path p(path);
-  std::error_code ec;
-  if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
-  const std::string tmp = p.parent_path().empty() ? ".part_" + p.filename().string() : (p.parent_path() / (".part_" + p.filename().string())).string();
-  if (image.empty() || !cv::imwrite(tmp, image)) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("cannot write the picture '" + path + "'");
-  }
-  fs::rename(tmp, p);
-}
+// Both through a temporary renamed when complete (mcpl/io/atomic_file.hpp): a failed or
+// interrupted write never leaves a truncated file that looks whole.
+void write_image(const std::string& path, const cv::Mat& image) { io::write_image(path, image); }
 
-void write_file(const std::string& path, const std::string& text) {
-  const fs::path p(path);
-  std::error_code ec;
-  if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
-  // A temporary name, renamed when complete: a failed or interrupted write never leaves a
-  // truncated file that looks whole.
-  const fs::path tmp = p.string() + ".part";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw std::runtime_error("cannot write '" + path + "'");
-    f << text;
-    if (!f.flush()) {
-      f.close();
-      fs::remove(tmp, ec);
-      throw std::runtime_error("error while writing '" + path + "'");
-    }
-  }
-  fs::rename(tmp, p);
-}
+void write_file(const std::string& path, const std::string& text) { io::write_file(path, text); }
 
 namespace {
 std::string shell_quote(const std::string& s) {
@@ -77,8 +53,17 @@ bool render_svg(const std::string& dot_path, const std::string& svg_path) {
     std::cerr << "mcpl: note: Graphviz 'dot' is not installed; wrote " << dot_path << " but no SVG\n";
     return false;
   }
-  const std::string cmd = "dot -Tsvg " + shell_quote(dot_path) + " -o " + shell_quote(svg_path);
-  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("Graphviz failed to render '" + dot_path + "'");
+  // Graphviz writes a temporary, renamed when it has finished (as io::write_file does).
+  const fs::path tmp = io::temporary_for(svg_path);
+  if (fs::path(svg_path).has_parent_path()) fs::create_directories(fs::path(svg_path).parent_path());
+  const std::string cmd = "dot -Tsvg " + shell_quote(dot_path) + " -o " + shell_quote(tmp.string());
+  std::error_code ec;
+  if (std::system(cmd.c_str()) != 0) {
+    fs::remove(tmp, ec);
+    throw std::runtime_error("Graphviz failed to render '" + dot_path + "'");
+  }
+  fs::rename(tmp, svg_path, ec);
+  if (ec) throw std::runtime_error(svg_path + ": cannot write it: " + ec.message());
   return true;
 }
 

@@ -5,6 +5,7 @@ add_library(mcpl_pose src/config.cpp src/problem.cpp src/draws.cpp src/messages.
             src/dse.cpp src/dse_pick.cpp src/dse_output.cpp)
 add_library(mcpl::pose ALIAS mcpl_pose)
 target_include_directories(mcpl_pose PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/kernels ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mcpl_pose PRIVATE mcpl::io)
 target_link_libraries(mcpl_pose PUBLIC mcpl::hw_lower mcpl::hw_model mcpl::runtime mcpl::model mcpl::nbp mcpl::raster mcpl::scene mcpl::metrics mcpl::viz nlohmann_json::nlohmann_json TBB::tbb
                       PRIVATE yaml-cpp opencv_imgcodecs)
 mcpl_warnings(mcpl_pose)

@@ -1,5 +1,6 @@
 add_library(mcpl_scene src/frame.cpp src/toolparts.cpp src/bop.cpp)
 add_library(mcpl::scene ALIAS mcpl_scene)
 target_include_directories(mcpl_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mcpl_scene PRIVATE mcpl::io)
 target_link_libraries(mcpl_scene PUBLIC Eigen3::Eigen opencv_core PRIVATE opencv_imgcodecs yaml-cpp nlohmann_json::nlohmann_json)
 mcpl_warnings(mcpl_scene)

@@ -1,5 +1,6 @@
 add_library(mcpl_viz src/overlay.cpp src/scatter.cpp)
 add_library(mcpl::viz ALIAS mcpl_viz)
 target_include_directories(mcpl_viz PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mcpl_viz PRIVATE mcpl::io)
 target_link_libraries(mcpl_viz PUBLIC mcpl::raster mcpl::scene opencv_core PRIVATE opencv_imgproc opencv_imgcodecs)
 mcpl_warnings(mcpl_viz)

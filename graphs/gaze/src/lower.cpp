@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mcpl/hw/project.hpp"
+#include "mcpl/io/atomic_file.hpp"
 
 namespace fs = std::filesystem;
 
@@ -332,10 +333,7 @@ RecordSummary record_run(PipelineOptions run, const fs::path& file, KernelNumeri
   nlohmann::json manifest = {{"schema", "mcpl.record/1"}, {"graph", "gaze"}, {"numeric", to_string(numeric)}, {"format", numeric == KernelNumeric::fixed ? kde_fixed_format() : to_string(numeric)},
                              {"video", run.video.string()}, {"gaze", run.gaze.string()}, {"calls", n}, {"estimates", s.estimates},
                              {"entries", w.entries()}};
-  std::ofstream mf(file.string() + ".json");
-  mf << manifest.dump(1) << "\n";
-  mf.close();
-  if (!mf) throw std::runtime_error(file.string() + ".json: cannot write the recording's manifest");
+  io::write_file(file.string() + ".json", manifest.dump(1) + "\n");
   return s;
 }
 

@@ -2,6 +2,8 @@
 // PL-capable ones evaluated against the targets, the text, the JSON and the picture.
 #include "mcpl/gaze/partition.hpp"
 
+#include "mcpl/io/atomic_file.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -353,9 +355,7 @@ void write_partition_picture(const PartitionResult& r, const fs::path& png) {
     cv::line(img, {x_of(ms), bottom + 24}, {x_of(ms), bottom + 28}, ink, 1);
     cv::putText(img, fmt(ms, 0), {x_of(ms) - 8, bottom + 38}, cv::FONT_HERSHEY_SIMPLEX, 0.35, ink, 1, cv::LINE_AA);
   }
-  const fs::path tmp = png.parent_path() / (png.stem().string() + ".part" + png.extension().string());
-  if (!cv::imwrite(tmp.string(), img)) throw std::runtime_error(png.string() + ": cannot write the picture");
-  fs::rename(tmp, png);
+  io::write_image(png, img);
 }
 
 }  // namespace mcpl::gaze

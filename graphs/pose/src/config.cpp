@@ -1,5 +1,7 @@
 #include "mcpl/pose/config.hpp"
 
+#include "mcpl/io/atomic_file.hpp"
+
 #include "mcpl/numeric/format_name.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -78,10 +80,11 @@ Design configure(const model::ArticulatedModel& m, const fs::path& urdf, const C
 namespace {
 
 void write_file(const fs::path& file, const std::string& header, const YAML::Emitter& e) {
-  if (file.has_parent_path()) fs::create_directories(file.parent_path());
-  std::ofstream f(file);
-  f << header << e.c_str() << "\n";
-  if (!f) throw ConfigError("cannot write '" + file.string() + "'");
+  try {
+    io::write_file(file, header + e.c_str() + "\n");
+  } catch (const std::runtime_error& x) {
+    throw ConfigError(x.what());
+  }
 }
 
 }  // namespace

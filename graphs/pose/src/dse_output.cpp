@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "mcpl/io/atomic_file.hpp"
 #include "mcpl/pose/dse.hpp"
 #include "mcpl/viz/scatter.hpp"
 
@@ -164,9 +165,7 @@ void write_dse_plots(const DseResult& r, const std::filesystem::path& svg, const
   }
   plot.log_x = lo > 0 && hi / lo > 20;
   if (plot.log_x) plot.x_label += ", log scale";
-  std::ofstream out(svg);
-  out << viz::scatter_svg(plot);
-  if (!out) throw std::runtime_error("cannot write '" + svg.string() + "'");
+  io::write_file(svg, viz::scatter_svg(plot));
   viz::write_scatter_png(plot, png.string());
 }
 

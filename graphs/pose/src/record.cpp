@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mcpl/io/atomic_file.hpp"
 #include "mcpl/geometry/eigen.hpp"
 #include "mcpl/hw/project.hpp"
 #include "mcpl/pose/lower.hpp"
@@ -82,11 +83,7 @@ EstimateResult record_run(const Problem& p, const std::filesystem::path& file, i
                              {"particles", p.particles()},
                              {"output_hash", result.output_hash},
                              {"entries", w.entries()}};
-  {
-    std::ofstream j(file.string() + ".json");
-    j << manifest.dump(1) << "\n";
-    if (!j) throw std::runtime_error(file.string() + ".json: cannot write the manifest");
-  }
+  io::write_file(file.string() + ".json", manifest.dump(1) + "\n");
   std::filesystem::rename(partial, file);
   return result;
 }

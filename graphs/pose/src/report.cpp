@@ -1,5 +1,7 @@
 #include "mcpl/pose/report.hpp"
 
+#include "mcpl/io/atomic_file.hpp"
+
 #include <opencv2/imgcodecs.hpp>
 #include <sys/resource.h>
 
@@ -149,9 +151,7 @@ void write_overlay(const Problem& p, const Report& rep, const std::string& png) 
     title << std::fixed << std::setprecision(2) << "  worst ADD-S " << worst << " cm";
   }
   const cv::Mat pic = viz::draw_overlay(p.picture, p.picture_camera, drawn, viz::OverlayStyle::wireframe, title.str());
-  const std::filesystem::path out(png);
-  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
-  if (!cv::imwrite(out.string(), pic)) throw std::runtime_error("cannot write the overlay '" + png + "'");
+  io::write_image(png, pic);
 }
 
 }  // namespace mcpl::pose

@@ -242,9 +242,30 @@ std::string vitis_tcl(const VitisScript& s) {
   return os.str();
 }
 
-RecordWriter::RecordWriter(const fs::path& file) : file_(file), out_(file, std::ios::binary) {
+namespace {
+// ".<name>.part-<pid>" beside the file (appended piece by piece: GCC 12 warns falsely,
+// -Wrestrict, on a chain of operator+ here).
+fs::path temporary_beside(const fs::path& file) {
+  std::string name = ".";
+  name += file.filename().string();
+  name += ".part-";
+  name += std::to_string(::getpid());
+  return file.parent_path() / name;
+}
+}  // namespace
+
+// Written under a temporary beside the file and renamed by close(): an interrupted or failed
+// recording never leaves a truncated one that looks whole.
+RecordWriter::RecordWriter(const fs::path& file) : file_(file), tmp_(temporary_beside(file)), out_(tmp_, std::ios::binary) {
   if (!out_) throw std::runtime_error(file.string() + ": cannot write the recording");
   out_.write("MCPLREC1", 8);
+}
+
+RecordWriter::~RecordWriter() {
+  if (closed_) return;
+  out_.close();
+  std::error_code ec;
+  fs::remove(tmp_, ec);
 }
 
 void RecordWriter::put_bytes(const std::string& name, const char* data, std::uint64_t bytes) {
@@ -259,6 +280,10 @@ void RecordWriter::put_bytes(const std::string& name, const char* data, std::uin
 void RecordWriter::close() {
   out_.close();
   if (!out_) throw std::runtime_error(file_.string() + ": writing the recording failed");
+  std::error_code ec;
+  fs::rename(tmp_, file_, ec);
+  if (ec) throw std::runtime_error(file_.string() + ": cannot write the recording: " + ec.message());
+  closed_ = true;
 }
 
 }  // namespace mcpl::hw

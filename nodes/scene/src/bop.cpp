@@ -1,5 +1,7 @@
 #include "mcpl/scene/bop.hpp"
 
+#include "mcpl/io/atomic_file.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -18,8 +20,11 @@ std::string six(int n) {
   return b;
 }
 void write_png(const fs::path& file, const cv::Mat& m) {
-  fs::create_directories(file.parent_path());
-  if (!cv::imwrite(file.string(), m, {cv::IMWRITE_PNG_COMPRESSION, 6})) throw SceneError(file.string() + ": cannot write the image");
+  try {
+    io::write_image(file, m, {cv::IMWRITE_PNG_COMPRESSION, 6});
+  } catch (const std::runtime_error& e) {
+    throw SceneError(e.what());
+  }
 }
 json read_json(const fs::path& file) {
   std::ifstream in(file);
@@ -72,8 +77,12 @@ void BopWriter::add(const Frame& f, int image_id) {
 void BopWriter::finish() {
   if (finished_ || camera_->empty()) return;
   fs::create_directories(dir_);
-  std::ofstream(dir_ / "scene_camera.json") << camera_->dump(1) << "\n";
-  std::ofstream(dir_ / "scene_gt.json") << gt_->dump(1) << "\n";
+  try {
+    io::write_file(dir_ / "scene_camera.json", camera_->dump(1) + "\n");
+    io::write_file(dir_ / "scene_gt.json", gt_->dump(1) + "\n");
+  } catch (const std::runtime_error& e) {
+    throw SceneError(e.what());
+  }
   finished_ = true;
 }
 

@@ -1,5 +1,7 @@
 #include "mcpl/scene/toolparts.hpp"
 
+#include "mcpl/io/atomic_file.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -76,10 +78,12 @@ cv::Mat read_image(const fs::path& file, int flags, bool required) {
 }
 
 void write_image(const fs::path& file, const cv::Mat& m) {
-  fs::create_directories(file.parent_path());
   // Fixed PNG settings: the same frame gives the same bytes.
-  if (!cv::imwrite(file.string(), m, {cv::IMWRITE_PNG_COMPRESSION, 6}))
-    throw SceneError(file.string() + ": cannot write the image");
+  try {
+    io::write_image(file, m, {cv::IMWRITE_PNG_COMPRESSION, 6});
+  } catch (const std::runtime_error& e) {
+    throw SceneError(e.what());
+  }
 }
 
 YAML::Node pose_node(const Eigen::Isometry3d& p) {
@@ -132,10 +136,11 @@ void write_toolparts(const fs::path& root, const std::string& split, const Frame
     out << YAML::EndSeq;
   }
   out << YAML::EndMap << YAML::EndMap;
-  fs::create_directories(p.poses().parent_path());
-  std::ofstream y(p.poses());
-  y << out.c_str() << "\n";
-  if (!y) throw SceneError(p.poses().string() + ": cannot write");
+  try {
+    io::write_file(p.poses(), std::string(out.c_str()) + "\n");
+  } catch (const std::runtime_error& e) {
+    throw SceneError(e.what());
+  }
 }
 
 Frame read_toolparts(const fs::path& path) {

@@ -1,6 +1,8 @@
 // The scatter plot (mcpl/viz/scatter.hpp): one layout, drawn twice (SVG text, OpenCV picture).
 #include "mcpl/viz/scatter.hpp"
 
+#include "mcpl/io/atomic_file.hpp"
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -277,7 +279,7 @@ void write_scatter_png(const ScatterPlot& p, const std::string& png) {
   }
   cv::circle(m, {ax1 + 20, ly}, 7, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   text(p.marked_name, {ax1 + 32, ly + 4}, 0.42);
-  if (!cv::imwrite(png, m)) throw std::runtime_error("cannot write the picture '" + png + "'");
+  io::write_image(png, m);
 }
 
 }  // namespace mcpl::viz

@@ -69,6 +69,9 @@ std::string vitis_tcl(const VitisScript& s);
 class RecordWriter {
  public:
   explicit RecordWriter(const std::filesystem::path& file);
+  ~RecordWriter();  // without close(): the temporary removed, the file as it was
+  RecordWriter(const RecordWriter&) = delete;
+  RecordWriter& operator=(const RecordWriter&) = delete;
   template <class T>
   void put(const std::string& name, const T* data, std::size_t n) {
     static_assert(std::is_trivially_copyable_v<T>);
@@ -88,9 +91,10 @@ class RecordWriter {
 
  private:
   void put_bytes(const std::string& name, const char* data, std::uint64_t bytes);
-  std::filesystem::path file_;
+  std::filesystem::path file_, tmp_;
   std::ofstream out_;
   nlohmann::json entries_ = nlohmann::json::array();
+  bool closed_ = false;
 };
 
 }  // namespace mcpl::hw
