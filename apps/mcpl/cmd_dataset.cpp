@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "mcpl/commands.hpp"
+#include "mcpl/runtime/interrupt.hpp"
 #include "mcpl/datagen/scenes.hpp"
 #include "mcpl/datagen/tools.hpp"
 #include "mcpl/model/model.hpp"
@@ -80,6 +81,7 @@ int run_dataset(const DatasetOptions& o) {
   const fs::path out(o.out);
   datagen::write_dataset(gen, spec, out, [](int i, int n, const std::string& id) {
     std::cerr << "[" << i << "/" << n << "] " << id << "\n";
+    throw_if_stopped();  // Ctrl-C: after a whole frame
   });
   std::cout << "wrote " << spec.scenes * static_cast<int>(targets.size()) << " frames to " << out.string()
             << " (ToolParts layout: images/test/, annotations/; BOP: bop/test/000000/; labels.txt names the labels)\n";

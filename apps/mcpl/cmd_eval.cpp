@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "mcpl/commands.hpp"
+#include "mcpl/runtime/interrupt.hpp"
 #include "mcpl/output.hpp"
 #include "mcpl/pose/numeric.hpp"
 #include "mcpl/pose/report.hpp"
@@ -48,6 +49,7 @@ int run_eval(const EvalCli& c) {
   nlohmann::json runs = nlohmann::json::array();
   int done = 0;
   for (const fs::path& path : frames) {
+    throw_if_stopped();  // Ctrl-C: between frames (and within a frame's graph run)
     scene::Frame f = scene::read_toolparts(path);
     const scene::ObjectInstance* target = f.target();
     if (!target) throw scene::SceneError(path.string() + ": the frame does not say which object is its target (no mcpl: objects)");

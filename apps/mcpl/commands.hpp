@@ -38,5 +38,6 @@ inline constexpr int kOk = 0;
 inline constexpr int kError = 1;     // bad input, failed run
 inline constexpr int kUsage = 2;     // command line not understood
 inline constexpr int kDeadlock = 3;  // the graph deadlocked
+inline constexpr int kInterrupted = 130;  // stopped by Ctrl-C (128 + SIGINT, as a shell reports it)
 
 }  // namespace mcpl::cli

@@ -114,6 +114,8 @@ RunResult Engine::run() {
     std::string what = "unknown exception";
     try {
       std::rethrow_exception(first_error_);
+    } catch (const Interrupted&) {
+      throw;  // a stop was requested: not a failure of the process that saw it
     } catch (const std::exception& e) {
       what = e.what();
     } catch (...) {

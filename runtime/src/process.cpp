@@ -13,6 +13,7 @@ std::string Process::kind() const { return demangle(typeid(*this).name()); }
 
 void Process::check_cancelled() const {
   if (ctx_ != nullptr && ctx_->cancelled.load(std::memory_order_relaxed)) throw GraphCancelled{};
+  if (stop_requested()) throw Interrupted{};
 }
 
 bool Process::WorkAwaiter::await_ready() {

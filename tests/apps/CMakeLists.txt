@@ -17,3 +17,5 @@ add_test(NAME cli_hpe_end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_hp
 set_tests_properties(cli_hpe_end_to_end PROPERTIES TIMEOUT 300)
 add_test(NAME cli_hpe_dds COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_hpe_dds_test.sh $<TARGET_FILE:mcpl> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_hpe_dds_out)
 set_tests_properties(cli_hpe_dds PROPERTIES TIMEOUT 120)
+add_test(NAME cli_interrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_interrupt_test.sh $<TARGET_FILE:mcpl> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_interrupt_out)
+set_tests_properties(cli_interrupt PROPERTIES TIMEOUT 300)

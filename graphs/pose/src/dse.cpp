@@ -12,6 +12,7 @@
 
 #include "mcpl/hw/power.hpp"
 #include "mcpl/pose/numeric.hpp"
+#include "mcpl/runtime/interrupt.hpp"
 #include "mcpl/pose/report.hpp"
 
 namespace mcpl::pose {
@@ -165,6 +166,7 @@ DseResult explore(const fs::path& urdf, const scene::Frame& frame, const DseSpac
   for (const Group& g : groups) {
     const auto tell = [&](const std::string& what) {
       if (progress) progress(done, total, seconds_left(), what);
+      throw_if_stopped();  // Ctrl-C: between the sweep's groups
     };
     const auto g0 = std::chrono::steady_clock::now();
     group_at = static_cast<std::size_t>(&g - groups.data());

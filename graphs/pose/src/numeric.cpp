@@ -17,6 +17,7 @@
 #include "mcpl/nbp/neighbour.hpp"
 #include "mcpl/pose/numeric.hpp"
 #include "mcpl/pose/steps.hpp"
+#include "mcpl/runtime/interrupt.hpp"
 
 namespace mcpl::pose {
 
@@ -134,6 +135,7 @@ struct Loop {
     for (const Stream& s : p.streams) renders_per_iteration += m * (s.pairwise ? 2 : 1);
     EstimateResult r;
     for (int it = 1; it <= p.iterations(); ++it) {
+      throw_if_stopped();  // Ctrl-C: between iterations (runtime/interrupt.hpp)
       const auto t0 = std::chrono::steady_clock::now();
       std::vector<Particle> estimates_in_d;
       std::vector<std::vector<Particle>> belief_in_d;

@@ -9,6 +9,7 @@
 #include "mcpl/runtime/executor.hpp"
 #include "mcpl/runtime/fifo_sizing.hpp"
 #include "mcpl/runtime/graph.hpp"
+#include "mcpl/runtime/interrupt.hpp"
 #include "mcpl/runtime/process.hpp"
 #include "mcpl/runtime/record_replicas.hpp"
 #include "mcpl/runtime/profile.hpp"

@@ -34,6 +34,7 @@
 
 #include "mcpl/runtime/clock.hpp"
 #include "mcpl/runtime/errors.hpp"
+#include "mcpl/runtime/interrupt.hpp"
 
 namespace mcpl {
 
@@ -173,8 +174,11 @@ class ChannelBase {
     if (writer_waiting_.load(std::memory_order_relaxed) & kRecords) [[unlikely]] record_end_of_stream();
   }
 
+  // Another process failed (the run unwinds), or a stop was requested (interrupt.hpp): the
+  // process that sees it first ends the run with Interrupted.
   void check_cancelled() const {
     if (ctx_->cancelled.load(std::memory_order_relaxed)) throw GraphCancelled{};
+    if (stop_requested()) [[unlikely]] throw Interrupted{};
   }
 
   // --- profile (read after the run) ----------------------------------------------------------
