@@ -56,7 +56,7 @@ TEST_P(Interrupt, EndsTheRunUnwindsEveryBodyAndTheGraphRunsAgain) {
   EXPECT_EQ(alive, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Executors, Interrupt, ::testing::ValuesIn(all_executors()), [](const auto& i) { return i.param.label(); });
+INSTANTIATE_TEST_SUITE_P(Executors, Interrupt, ::testing::ValuesIn(all_executors_and_virtual()), exec_name);
 
 TEST(Interrupt, ALongLoopStopsBetweenItsSteps) {
   clear_stop();
