@@ -2,6 +2,7 @@
 // for the same seed, the target visible, and the committed default set consistent.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -77,6 +78,88 @@ TEST(SceneGenerator, EveryToolGivesAFrameThatRendersAgainFromItsAnnotations) {
   }
   EXPECT_TRUE(fs::exists(out / "bop/test/000000/scene_gt.json"));
   EXPECT_TRUE(fs::exists(out / "labels.txt"));
+  fs::remove_all(out);
+}
+
+// An object of any size: a 1.1 m arm (URDF of boxes) is seen from as far as it needs to fit the
+// view, every vertex of it inside the image; one too large for the depth images' range is refused
+// with a message that says why.
+const char* const kArm = R"(<robot name="arm">
+  <link name="arm_base"><visual><geometry><box size="0.35 0.35 0.2"/></geometry></visual></link>
+  <link name="arm_upper"><visual><origin xyz="0 0 0.25"/><geometry><box size="0.14 0.14 0.5"/></geometry></visual></link>
+  <link name="arm_fore"><visual><origin xyz="0 0 0.2"/><geometry><box size="0.1 0.1 0.4"/></geometry></visual></link>
+  <joint name="shoulder" type="revolute"><parent link="arm_base"/><child link="arm_upper"/><origin xyz="0 0 0.1"/><axis xyz="0 1 0"/>
+    <limit lower="-0.3" upper="0.3" effort="1" velocity="1"/></joint>
+  <joint name="elbow" type="revolute"><parent link="arm_upper"/><child link="arm_fore"/><origin xyz="0 0 0.5"/><axis xyz="0 1 0"/>
+    <limit lower="-0.3" upper="0.3" effort="1" velocity="1"/></joint>
+</robot>
+)";
+
+LibraryObject arm(const fs::path& dir, const std::string& name, double scale) {
+  fs::create_directories(dir);
+  std::string text = kArm;
+  if (scale != 1.0) {  // every length times scale
+    std::string out;
+    for (std::size_t i = 0; i < text.size();) {
+      if ((std::isdigit(static_cast<unsigned char>(text[i])) || text[i] == '.') && i > 0 && (text[i - 1] == '"' || text[i - 1] == ' ')) {
+        std::size_t j = i;
+        while (j < text.size() && (std::isdigit(static_cast<unsigned char>(text[j])) || text[j] == '.')) ++j;
+        out += std::to_string(std::stod(text.substr(i, j - i)) * scale);
+        i = j;
+      } else {
+        out += text[i++];
+      }
+    }
+    text = out;
+  }
+  LibraryObject o;
+  o.name = name;
+  o.urdf = dir / (name + ".urdf");
+  std::ofstream(o.urdf) << text;
+  o.model = model::load_urdf(o.urdf);
+  return o;
+}
+
+TEST(SceneGenerator, ALargeObjectIsSeenFromAsFarAsItNeedsToFitTheView) {
+  const fs::path out = fresh("large");
+  std::vector<LibraryObject> lib = library();
+  lib.push_back(arm(out / "objects", "arm", 1.0));
+  SceneGenerator gen(lib, SceneOptions{});
+  DatasetSpec spec;
+  spec.targets = {"arm"};
+  spec.scenes = 4;
+  spec.seed = 5;
+  write_dataset(gen, spec, out / "set");
+  const auto frames = scene::list_toolparts(out / "set");
+  ASSERT_EQ(frames.size(), 4u);
+  for (const auto& path : frames) {
+    SCOPED_TRACE(path.string());
+    const scene::Frame f = scene::read_toolparts(path);
+    ASSERT_NE(f.target(), nullptr);
+    EXPECT_EQ(f.target()->name, "arm");
+    const auto m = model::load_urdf(f.annotation_dir / f.target()->urdf);
+    for (const auto& part : m.parts()) {
+      const auto* a = f.part(part.name);
+      ASSERT_NE(a, nullptr) << part.name;
+      for (const auto& v : part.mesh.vertices) {
+        const Eigen::Vector3d c = a->camera_T_part * v.cast<double>();
+        ASSERT_GT(c.z(), 0.5) << part.name;  // in front, and farther than a hand tool's 0.55 m at most
+        const double u = f.camera.fx * c.x() / c.z() + f.camera.cx, w = f.camera.fy * c.y() / c.z() + f.camera.cy;
+        EXPECT_TRUE(u >= 0 && u < f.camera.width && w >= 0 && w < f.camera.height) << part.name << " projects to (" << u << ", " << w << ")";
+      }
+      EXPECT_GT(cv::countNonZero(f.labels == a->label), 20) << part.name;
+    }
+  }
+  // Two hundred times as large: it would have to be seen from farther than depth images reach.
+  std::vector<LibraryObject> huge = library();
+  huge.push_back(arm(out / "objects", "tower", 200.0));
+  SceneGenerator big(huge, SceneOptions{});
+  try {
+    (void)big.generate("tower", 0, 1, out / "tower");
+    ADD_FAILURE() << "a 220 m object accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'tower' is too large"), std::string::npos) << e.what();
+  }
   fs::remove_all(out);
 }
 

@@ -140,6 +140,40 @@ Placed lay_on_table(const LibraryObject& obj, const model::JointConfiguration& q
   return p;
 }
 
+// Depth images hold millimetres in 16 bits: nothing beyond 65 m.
+constexpr double kFarthest = 60.0;
+
+// The nearest distance from which the camera sees all of a placed object: the sphere about the
+// aim point (the footprint's centre on the table, give or take the aim's 2 cm of noise) through
+// the object's farthest vertex, inside the narrower half-angle of the view with a 15 % margin.
+double fitting_distance(const Placed& p, const Eigen::Vector2d& centre, const scene::Camera& cam) {
+  const Vector3d aim(centre.x(), centre.y(), 0.01);
+  double r = 0;
+  for (std::size_t i = 0; i < p.object->model.parts().size(); ++i)
+    for (const auto& v : p.object->model.parts()[i].mesh.vertices) r = std::max(r, (p.world_T_object * p.object_T_part[i] * v.cast<double>() - aim).norm());
+  r += 0.06;  // the aim's noise, three sigmas
+  const double half = std::min(std::atan(0.5 * cam.width / cam.fx), std::atan(0.5 * cam.height / cam.fy));
+  return 1.15 * r / std::sin(half);
+}
+
+[[noreturn]] void too_large(const std::string& name, double metres) {
+  throw std::runtime_error("scene generator: '" + name + "' is too large for its frames: to fit the camera's view it must be seen from " +
+                           std::to_string(static_cast<int>(metres)) + " m or more, beyond the " + std::to_string(static_cast<int>(kFarthest)) +
+                           " m a depth image in millimetres holds");
+}
+
+// Before laying it on the table (which covers it in 1 cm cells): an object whose largest extent
+// alone needs the camera beyond the depth images' range.
+void refuse_if_too_large(const LibraryObject& obj, const scene::Camera& cam, const SceneOptions& o) {
+  Eigen::AlignedBox3d box;
+  const auto at_rest = obj.model.forward_kinematics(model::JointConfiguration{});
+  for (std::size_t i = 0; i < obj.model.parts().size(); ++i)
+    for (const auto& v : obj.model.parts()[i].mesh.vertices) box.extend(at_rest[i] * v.cast<double>());
+  const double half = std::min(std::atan(0.5 * cam.width / cam.fx), std::atan(0.5 * cam.height / cam.fy));
+  const double nearest = 1.15 * 0.5 * box.sizes().maxCoeff() / std::sin(half);
+  if (nearest * o.camera_distance_max / o.camera_distance_min > kFarthest) too_large(obj.name, nearest);
+}
+
 // Camera looking at `at` from `distance`, `elevation` above the table, `azimuth` around it.
 Isometry3d look_at(const Vector3d& at, double distance, double elevation, double azimuth, double roll) {
   const Vector3d eye = at + distance * Vector3d(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
@@ -222,6 +256,7 @@ scene::Frame SceneGenerator::generate(const std::string& target, int index, std:
   Rng rng(mix_keys(mix_keys(seed, hash_name(target)), static_cast<std::uint64_t>(index)));
   const scene::Camera& cam = options_.camera;
   const int w = cam.width, h = cam.height;
+  refuse_if_too_large(*tgt, cam, options_);
 
   for (int attempt = 0;; ++attempt) {
     if (attempt == 60)
@@ -232,9 +267,13 @@ scene::Frame SceneGenerator::generate(const std::string& target, int index, std:
     placed.push_back(lay_on_table(*tgt, random_configuration(tgt->model, rng), Eigen::Vector2d(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)), rng));
     placed[0].target = true;
     const Eigen::Vector2d centre = placed[0].footprint.center();
+    const double distance_scale = std::max(1.0, fitting_distance(placed[0], centre, cam) / options_.camera_distance_min);
+    if (options_.camera_distance_max * distance_scale > kFarthest) too_large(target, options_.camera_distance_min * distance_scale);
     const double azimuth = rng.uniform(-kPi, kPi);
     const double elevation = rng.uniform(options_.elevation_min_deg, options_.elevation_max_deg) * kPi / 180.0;
-    const double distance = rng.uniform(options_.camera_distance_min, options_.camera_distance_max);
+    // The distances are for hand tools; an object too large to fit the view from them is seen
+    // from as much farther as it needs (the range scaled, so a tool's scenes are as they were).
+    const double distance = rng.uniform(options_.camera_distance_min, options_.camera_distance_max) * distance_scale;
     const Vector3d aim(centre.x() + rng.normal(0, 0.02), centre.y() + rng.normal(0, 0.02), 0.01);
     const Isometry3d camera_T_world = look_at(aim, distance, elevation, azimuth, rng.normal(0, 0.1));
 
