@@ -3,14 +3,16 @@
 // the same graph runs to completion again once the request is cleared.
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include "test_processes.hpp"
 
 namespace mcpl::test {
 namespace {
 
-struct Alive {  // counts the bodies not yet unwound
-  int* n;
-  explicit Alive(int* c) : n(c) { ++*n; }
+struct Alive {  // counts the bodies not yet unwound (bodies run on several threads)
+  std::atomic<int>* n;
+  explicit Alive(std::atomic<int>* c) : n(c) { ++*n; }
   ~Alive() { --*n; }
   Alive(const Alive&) = delete;
   Alive& operator=(const Alive&) = delete;
@@ -19,7 +21,7 @@ struct Alive {  // counts the bodies not yet unwound
 class Interrupt : public ::testing::TestWithParam<ExecCase> {};
 
 TEST_P(Interrupt, EndsTheRunUnwindsEveryBodyAndTheGraphRunsAgain) {
-  int alive = 0;
+  std::atomic<int> alive{0};
   bool stop_at_50 = true;
   std::vector<std::int64_t> got;
   GraphBuilder b("interrupted");
