@@ -64,3 +64,12 @@ if(NOT MCPL_RUNTIME_ONLY)
   target_compile_definitions(hpe_bench PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   mcpl_warnings(hpe_bench)
 endif()
+
+# soak_bench: NBP on the clamp for 1000 iterations: resident memory flat, no drift in time.
+#   ./bench/soak_bench [--json] [--iterations N] [--object NAME] [--particles M]
+if(NOT MCPL_RUNTIME_ONLY)
+  add_executable(soak_bench soak_bench.cpp)
+  target_link_libraries(soak_bench PRIVATE mcpl::pose nlohmann_json::nlohmann_json)
+  target_compile_definitions(soak_bench PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  mcpl_warnings(soak_bench)
+endif()
