@@ -53,7 +53,16 @@ int run_run(const RunCli& c) {
     go.run.trace = !c.trace.empty();
     go.run.trace_event_cap = c.trace_cap;
     go.burst = c.burst;
-    r = pose::estimate_graph(p, go, progress);
+    try {
+      r = pose::estimate_graph(p, go, progress);
+    } catch (const ProcessFailure& f) {
+      // The profile and trace up to the failure, for looking at what went wrong.
+      if (f.partial() && (!c.profile.empty() || !c.trace.empty() || !c.dot.empty() || !c.svg.empty())) {
+        std::cerr << "mcpl: the run failed; writing what it did until then\n";
+        write_artefacts(*f.partial(), c.profile, c.trace, c.dot, c.svg, c.full);
+      }
+      throw;
+    }
     write_artefacts(*r.run, c.profile, c.trace, c.dot, c.svg, c.full);
   }
   const pose::Report rep = pose::make_report(p, r);

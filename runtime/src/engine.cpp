@@ -120,7 +120,13 @@ RunResult Engine::run() {
       what = e.what();
     } catch (...) {
     }
-    throw ProcessFailure(first_error_process_, first_error_, what);
+    ProcessFailure failure(first_error_process_, first_error_, what);
+    auto partial = std::make_shared<RunResult>();
+    partial->status = RunStatus::failed;
+    partial->profile = make_profile(end);
+    if (options_.trace) partial->trace = make_trace();
+    failure.set_partial(std::move(partial));
+    throw failure;
   }
 
   RunResult r;

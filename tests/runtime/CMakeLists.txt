@@ -9,7 +9,8 @@ mcpl_test(runtime_tests
   adapters_test.cpp
   burst_priority_test.cpp
   concurrent_graphs_test.cpp
-  interrupt_test.cpp)
+  interrupt_test.cpp
+  fault_injection_test.cpp)
 target_link_libraries(runtime_tests PRIVATE mcpl::runtime nlohmann_json::nlohmann_json)
 
 # The profile tests: stall shares on known rate mismatches, in virtual time (exact), and one

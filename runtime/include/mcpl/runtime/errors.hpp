@@ -3,11 +3,14 @@
 // ProcessFailure: a process body threw; carries the process name and the original exception.
 // ChannelError: misuse of a channel at run time (a write after close).
 #include <exception>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <typeinfo>
 
 namespace mcpl {
+
+struct RunResult;
 
 class GraphError : public std::runtime_error {
  public:
@@ -28,10 +31,16 @@ class ProcessFailure : public std::runtime_error {
   const std::string& process() const noexcept { return process_; }
   const std::exception_ptr& cause() const noexcept { return cause_; }
   [[noreturn]] void rethrow_cause() const { std::rethrow_exception(cause_); }
+  // What the run had done until it failed (RunStatus::failed): the profile up to the failure,
+  // and the trace when one was asked for, to write out and look at. Null when the failure came
+  // before the run started (a body that threw before its first statement).
+  const std::shared_ptr<const RunResult>& partial() const noexcept { return partial_; }
+  void set_partial(std::shared_ptr<const RunResult> r) { partial_ = std::move(r); }
 
  private:
   std::string process_;
   std::exception_ptr cause_;
+  std::shared_ptr<const RunResult> partial_;
 };
 
 // Thrown inside the other processes' channel operations once one process has failed, so that

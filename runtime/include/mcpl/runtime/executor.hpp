@@ -88,7 +88,7 @@ struct GrownChannel {
   std::size_t needed_depth = 0;
 };
 
-enum class RunStatus { completed, deadlocked };
+enum class RunStatus { completed, deadlocked, failed };  // failed: only in ProcessFailure::partial()
 
 struct [[nodiscard]] RunResult {
   RunStatus status = RunStatus::completed;
