@@ -1,6 +1,7 @@
 // mcpl dataset: table-top scenes of the tools (or any URDF), in the ToolParts layout and in BOP.
 // mcpl show: the ground-truth parts of a frame drawn over its image.
 // mcpl model: a URDF's graph, parts and triangles.
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
@@ -60,7 +61,7 @@ int run_dataset(const DatasetOptions& o) {
     obj.name = obj.model.name().empty() ? obj.urdf.stem().string() : obj.model.name();
     for (const auto& other : lib)
       if (other.name == obj.name) throw std::runtime_error(u + ": an object named '" + obj.name + "' is already in the library");
-    targets.push_back(obj.name);
+    if (std::find(targets.begin(), targets.end(), obj.name) == targets.end()) targets.push_back(obj.name);  // named by --objects too: once
     lib.push_back(std::move(obj));
   }
   if (o.objects.empty() && o.urdfs.empty()) targets = datagen::tool_names();
