@@ -16,6 +16,7 @@ option(MCPL_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MCPL_BUILD_BENCH "Build the benchmarks" ON)
 option(MCPL_BUILD_APPS "Build the mcpl command-line program" ON)
 option(MCPL_RUNTIME_ONLY "Build only the runtime and its tests (the TSan job)" OFF)
+option(MCPL_FUZZ "Build the fuzz targets (clang's libFuzzer; scripts/fuzz.sh)" OFF)
 # Unity builds compile a target's sources a few at a time in one translation unit: the headers
 # (Eigen, OpenCV, nlohmann/json, CLI11) are parsed and their templates instantiated once per
 # batch instead of once per file, which more than halves a fresh build (docs/testing.md). Off
@@ -58,6 +59,9 @@ if(NOT MCPL_RUNTIME_ONLY)
   endif()
   if(MCPL_BUILD_BENCH)
     add_subdirectory(bench)
+  endif()
+  if(MCPL_FUZZ)
+    add_subdirectory(fuzz)
   endif()
 endif()
 

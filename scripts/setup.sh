@@ -13,6 +13,7 @@ MCPL_PACKAGES=(
   opencv-doc
   python3-onnx python3-numpy
   cyclonedds-dev cyclonedds-tools
+  clang libclang-rt-14-dev   # scripts/fuzz.sh: libFuzzer
 )
 
 mcpl_missing_packages() {

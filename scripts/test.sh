@@ -2,7 +2,8 @@
 # Installs what is missing, builds, and runs the whole test suite three times over:
 #   build/       Release, every test;
 #   build-asan/  AddressSanitizer + UndefinedBehaviorSanitizer, every unit test;
-#   build-tsan/  ThreadSanitizer, the runtime tests (the executors' concurrency).
+#   build-tsan/  ThreadSanitizer, the runtime tests (the executors' concurrency);
+# then a short fuzzing run of every reader (build-fuzz/, scripts/fuzz.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
@@ -26,7 +27,7 @@ step "ASan + UBSan build and tests"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMCPL_SANITIZE=ON -DMCPL_RUNTIME_ONLY=OFF \
   -DMCPL_BUILD_BENCH=OFF >/dev/null
 cmake --build build-asan -j "$jobs"
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions="$root/fuzz/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan -j "$jobs" --output-on-failure || status=1
 
 step "TSan build and runtime tests"
@@ -34,6 +35,9 @@ cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMCPL_TSAN=
 cmake --build build-tsan -j "$jobs"
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$root/tests/tsan.supp" \
   ctest --test-dir build-tsan -j "$jobs" --output-on-failure || status=1
+
+step "Fuzz smoke run: every reader's target for 15 s (clang's libFuzzer; the long runs are scripts/fuzz.sh's)"
+scripts/fuzz.sh --seconds 15 --seed 1 || status=1
 
 echo
 if [ "$status" -eq 0 ]; then echo "test.sh: every suite passed"; else echo "test.sh: FAILURES above"; fi

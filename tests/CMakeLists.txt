@@ -14,7 +14,7 @@ function(mcpl_test name)
 endfunction()
 
 add_subdirectory(runtime)
-foreach(dir nodes data graphs hw apps)
+foreach(dir nodes data graphs hw apps fuzz)
   if(NOT MCPL_RUNTIME_ONLY AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

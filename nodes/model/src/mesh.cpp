@@ -1,6 +1,8 @@
 // Mesh loading with assimp: every triangle of the file, the file's node transforms applied,
 // welded by position with meshoptimizer.
 #include <assimp/Importer.hpp>
+
+#include <cctype>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -70,26 +72,53 @@ void collect(const aiScene& scene, const aiNode& node, const Eigen::Matrix4d& pa
     const unsigned mi = node.mMeshes[i];
     if (mi >= scene.mNumMeshes) continue;
     const aiMesh& mesh = *scene.mMeshes[mi];
-    if ((mesh.mPrimitiveTypes & aiPrimitiveType_TRIANGLE) == 0) continue;
+    const auto corner = [&](unsigned index) {
+      const aiVector3D& v = mesh.mVertices[index];
+      const Eigen::Vector4d p = full * Eigen::Vector4d(v.x, v.y, v.z, 1.0);
+      // + 0.0f turns -0 into +0 so that welding by bits does not keep both.
+      return Eigen::Vector3f(static_cast<float>(p.x()) + 0.0f, static_cast<float>(p.y()) + 0.0f, static_cast<float>(p.z()) + 0.0f);
+    };
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
       const aiFace& face = mesh.mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      Eigen::Vector3f corner[3];
-      for (int k = 0; k < 3; ++k) {
-        const aiVector3D& v = mesh.mVertices[face.mIndices[k]];
-        const Eigen::Vector4d p = full * Eigen::Vector4d(v.x, v.y, v.z, 1.0);
-        // + 0.0f turns -0 into +0 so that welding by bits does not keep both.
-        corner[k] = Eigen::Vector3f(static_cast<float>(p.x()) + 0.0f,
-                                    static_cast<float>(p.y()) + 0.0f,
-                                    static_cast<float>(p.z()) + 0.0f);
+      if (face.mNumIndices < 3) continue;  // points and lines
+      bool in_range = true;
+      for (unsigned k = 0; k < face.mNumIndices; ++k) in_range = in_range && face.mIndices[k] < mesh.mNumVertices;
+      if (!in_range) continue;  // ValidateDataStructure refuses these; never read past the vertices
+      // A polygon as a fan of triangles (a triangle as itself): our triangulation, not assimp's,
+      // whose post-process aborts the program on some malformed faces (found by fuzzing).
+      for (unsigned k = 1; k + 1 < face.mNumIndices; ++k) {
+        const Eigen::Vector3f a = corner(face.mIndices[0]), b = corner(face.mIndices[k]), c = corner(face.mIndices[k + 1]);
+        soup.push_back(a);
+        soup.push_back(mirrored ? c : b);
+        soup.push_back(mirrored ? b : c);
       }
-      soup.push_back(corner[0]);
-      soup.push_back(mirrored ? corner[2] : corner[1]);
-      soup.push_back(mirrored ? corner[1] : corner[2]);
     }
   }
   for (unsigned c = 0; c < node.mNumChildren; ++c)
     collect(scene, *node.mChildren[c], local, outer, soup);
+}
+
+// assimp's PLY reader never returns on a header without its end_header line (found by fuzzing:
+// `mcpl model` hung on one): a PLY file must have it within its first 64 KB.
+void check_ply_header(const fs::path& file, const std::string& name) {
+  std::ifstream in(file, std::ios::binary);
+  std::string head(64 * 1024, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  const bool looks_ply = head.rfind("ply", 0) == 0 && head.size() > 3 && (head[3] == '\n' || head[3] == '\r');
+  std::string ext = file.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (!looks_ply && ext != ".ply") return;
+  std::size_t at = 0;
+  while (at < head.size()) {
+    const std::size_t end = head.find('\n', at);
+    std::string line = head.substr(at, end == std::string::npos ? std::string::npos : end - at);
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
+    if (line == "end_header") return;
+    if (end == std::string::npos) break;
+    at = end + 1;
+  }
+  throw ModelError(name, "", "not a readable PLY file: its header has no end_header line (in its first 64 KB)");
 }
 
 }  // namespace
@@ -105,14 +134,15 @@ Mesh load_mesh(const fs::path& file, const Eigen::Vector3d& scale, const Eigen::
   if (fs::file_size(file, ec) == 0 && !ec) throw ModelError(name, "", "mesh file is empty");
   if (!scale.allFinite() || !origin.matrix().allFinite())
     throw ModelError(name, "", "non-finite scale or origin for the mesh");
+  check_ply_header(file, name);
 
   Assimp::Importer importer;
   // The COLLADA <unit> is applied (assimp puts it in the root node); its <up_axis> is not: URDF
   // tools (rviz, Gazebo) use the vertices as written, in the link frame.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(
-      name, aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure);
+  // No assimp post-process but the validation: collect() triangulates (assimp's triangulation
+  // asserts, and Debian's assimp aborts on a failed assert, on some malformed faces).
+  const aiScene* scene = importer.ReadFile(name, aiProcess_ValidateDataStructure);
   if (scene == nullptr || scene->mRootNode == nullptr) {
     std::string why = importer.GetErrorString();
     if (why.empty()) why = "unknown assimp error";

@@ -21,6 +21,24 @@ namespace mcpl::model {
 namespace fs = std::filesystem;
 namespace {
 
+// XML is text: a NUL byte or a malformed UTF-8 sequence is refused before the XML parser sees it,
+// naming the line. TinyXML (under urdfdom and our pre-pass) steps over a UTF-8 sequence by its
+// lead byte's length, so a lead byte at the end of the text walks it past the terminator
+// (found by fuzzing: a heap read past the buffer).
+void check_utf8(const std::string& text, const std::string& file) {
+  int line = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') ++line;
+    if (c == 0) throw ModelError(file, "", "not XML text: a NUL byte", line);
+    const std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    if (n == 0 || i + n > text.size()) throw ModelError(file, "", "not UTF-8 text: a malformed byte sequence", line);
+    for (std::size_t k = 1; k < n; ++k)
+      if ((static_cast<unsigned char>(text[i + k]) >> 6) != 0x2) throw ModelError(file, "", "not UTF-8 text: a malformed byte sequence", line);
+    i += n;
+  }
+}
+
 std::string named(std::string_view kind, std::string_view name) {
   return std::string(kind) + " '" + std::string(name) + "'";
 }
@@ -296,6 +314,7 @@ class UrdfLoader {
   ArticulatedModel load() {
     if (options_.primitive_segments < 4)
       throw ModelError(file_, "", "LoadOptions::primitive_segments must be at least 4");
+    check_utf8(xml_text_, file_);
     xml_ = prescan(xml_text_, file_);
     parse();
     out_.name_ = urdf_->getName();

@@ -1,0 +1,3 @@
+<robot name="a">
+  <link name="bÃ"/>
+</robot>

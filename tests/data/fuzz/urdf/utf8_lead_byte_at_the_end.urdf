@@ -1,0 +1,4 @@
+<robot name="a">
+  <link name="b"/>
+</robot>
+Ú
