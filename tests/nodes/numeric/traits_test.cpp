@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "mcpl/numeric/format_name.hpp"
 #include "mcpl/numeric/traits.hpp"
 
 namespace mcpl::numeric_test {
@@ -41,3 +42,25 @@ TEST(NumericTraits, IntegersAndRounding) {
 
 }  // namespace
 }  // namespace mcpl::numeric_test
+
+// Format names as synth.yaml writes them, and what is not one: every refusal says why (fuzzing
+// found "--2" for the integer bits making std::stoi throw instead).
+namespace mcpl::numeric {
+namespace {
+TEST(FormatName, ParsesTheFixedPointNamesAndRefusesNonNumbersWithAReason) {
+  std::string why;
+  const auto f = parse_format_name("ap_fixed<16,4>", why);
+  ASSERT_TRUE(f.has_value()) << why;
+  EXPECT_EQ(f->width, 16);
+  EXPECT_EQ(f->integer, 4);
+  const auto neg = parse_format_name("ap_ufixed<12,-2>", why);
+  ASSERT_TRUE(neg.has_value()) << why;
+  EXPECT_EQ(neg->integer, -2);
+  for (const char* bad : {"ap_ufixed<12,--2>", "ap_fixed<1-6,4>", "ap_fixed<-,4>", "ap_fixed<16,4-4>", "ap_fixed<16,>"}) {
+    why.clear();
+    EXPECT_FALSE(parse_format_name(bad, why).has_value()) << bad;
+    EXPECT_FALSE(why.empty()) << bad;
+  }
+}
+}  // namespace
+}  // namespace mcpl::numeric

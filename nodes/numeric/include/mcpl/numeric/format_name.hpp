@@ -2,6 +2,7 @@
 // A number format as synth.yaml names it ("float", "double", "ap_fixed<16,4>",
 // "ap_ufixed<12,2,AP_RND,AP_SAT>"), read and checked on the host: the widths and the modes that
 // our ap_fixed.h (and Vitis) accept.
+#include <charconv>
 #include <cctype>
 #include <optional>
 #include <string>
@@ -52,10 +53,13 @@ inline std::optional<FormatName> parse_format_name(const std::string& text, std:
     why = "takes 2 to 5 arguments <W, I, Q, O, N>";
     return std::nullopt;
   }
+  // A whole number and nothing else ("-", "5-3" and "--5" are not: found by fuzzing, where
+  // std::stoi threw its own unhelpful error on them).
   auto integer = [&](const std::string& a, int& out) {
-    if (a.empty() || a.find_first_not_of("-0123456789") != std::string::npos || a.size() > 6) return false;
-    out = std::stoi(a);
-    return true;
+    if (a.empty() || a.size() > 6) return false;
+    const char* end = a.data() + a.size();
+    const auto [at, ec] = std::from_chars(a.data(), end, out);
+    return ec == std::errc() && at == end;
   };
   if (!integer(args[0], f.width) || f.width < 1 || f.width > 1024) {
     why = "the width W must be a whole number from 1 to 1024 (got '" + args[0] + "')";
