@@ -173,7 +173,10 @@ TEST_P(Faults, AWriteAfterCloseFailsNamingTheChannel) {
     ASSERT_NE(f.partial(), nullptr);
     expect_whole_artefacts(*f.partial());
   }
-  EXPECT_EQ(b.got.size(), 4u);
+  // At most the 4 tokens before it, in order: on several threads the failure may cancel the sink
+  // before it has read them all (a TSan run saw 0).
+  EXPECT_LE(b.got.size(), 4u);
+  for (std::size_t i = 0; i < b.got.size(); ++i) EXPECT_EQ(b.got[i], static_cast<int>(i));
   EXPECT_EQ(alive.load(), 0);
 }
 
