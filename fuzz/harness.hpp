@@ -20,14 +20,21 @@
 
 namespace mcpl::fuzz {
 
-// A folder of this process's own for the files a reader needs (under TMPDIR, or /tmp).
+// A folder of this process's own for the files a reader needs (under TMPDIR, or /tmp), removed
+// when the process exits.
 inline const std::filesystem::path& scratch() {
-  static const std::filesystem::path dir = [] {
-    const auto d = std::filesystem::temp_directory_path() / ("mcpl_fuzz_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
+  struct Folder {
+    std::filesystem::path path;
+    Folder() : path(std::filesystem::temp_directory_path() / ("mcpl_fuzz_" + std::to_string(::getpid()))) {
+      std::filesystem::create_directories(path);
+    }
+    ~Folder() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Folder dir;
+  return dir.path;
 }
 
 inline std::filesystem::path write_input(const std::string& name, const std::uint8_t* data, std::size_t size) {
