@@ -37,8 +37,10 @@ inline const std::filesystem::path& scratch() {
   return dir.path;
 }
 
+// Writes the bytes to NAME under the scratch folder (its folders made), replacing what was there.
 inline std::filesystem::path write_input(const std::string& name, const std::uint8_t* data, std::size_t size) {
   const auto f = scratch() / name;
+  std::filesystem::create_directories(f.parent_path());
   std::ofstream(f, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return f;
 }

@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Fuzzes mcpl's readers with clang's libFuzzer, ASan and UBSan (docs/reliability.md).
 #   scripts/fuzz.sh [TARGET...] [--seconds N] [--seed S]
-# TARGET: urdf, mesh, design_yaml (default: every one); N seconds each (default 60). Builds
-# build-fuzz/ (clang, -DMCPL_FUZZ=ON), keeps each target's working corpus in build-fuzz/corpus/,
-# seeded from the committed data and tests/data/fuzz/<target>/, and writes what it finds
-# (crash-, timeout- over 1 s, leak-, oom-) to build-fuzz/findings/<target>/. Prints a line per
-# target (executions, coverage, findings); exits non-zero when anything was found: fix it, then
-# keep the input under tests/data/fuzz/<target>/, where the ordinary suite replays it.
+# TARGET: urdf, mesh, design_yaml, toolparts, bop, depth_png, gaze_csv, calibration, detections,
+# panoptic_bodies, head (default: every one; fuzz/<target>.cpp says what each reads); N seconds
+# each (default 60). Builds build-fuzz/ (clang, -DMCPL_FUZZ=ON), keeps each target's working
+# corpus in build-fuzz/corpus/, seeded from the committed data and tests/data/fuzz/<target>/,
+# and writes what it finds (crash-, timeout- over 1 s, leak-, oom-) to build-fuzz/findings/
+# <target>/. Prints a line per target (executions, coverage, findings); exits non-zero when
+# anything was found: fix it, then keep the input under tests/data/fuzz/<target>/, where the
+# ordinary suite replays it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
@@ -19,12 +21,12 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --seconds) seconds=${2:?--seconds needs a value}; shift 2 ;;
     --seed) seed_opt=(-seed="${2:?--seed needs a value}"); shift 2 ;;
-    --help|-h) sed -n 2,10p "$0"; exit 0 ;;
+    --help|-h) sed -n 2,11p "$0"; exit 0 ;;
     -*) echo "fuzz.sh: unknown option '$1' (options: --seconds N --seed S)" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
 done
-all=(urdf mesh design_yaml)
+all=(urdf mesh design_yaml toolparts bop depth_png gaze_csv calibration detections panoptic_bodies head)
 [ ${#targets[@]} -eq 0 ] && targets=("${all[@]}")
 for t in "${targets[@]}"; do
   case " ${all[*]} " in *" $t "*) ;; *) echo "fuzz.sh: no target '$t' (targets: ${all[*]})" >&2; exit 2 ;; esac
@@ -56,6 +58,19 @@ seed() {
       fi
       printf '\x00algorithm: nbp\n' > "$dir/minimal_synth.yaml"
       printf '\x01particles: 8\n' > "$dir/minimal_runtime.yaml"
+      ;;
+    toolparts)  # the committed annotations, their cameras made the harness's 64 x 48
+      for f in data/scenes/annotations/*_poses.yaml; do
+        sed 's/width: [0-9]*, height: [0-9]*/width: 64, height: 48/' "$f" > "$dir/$(basename "$f")"
+      done
+      ;;
+    bop)  # the committed scene's files, cut to images 0 and 1
+      python3 - data/scenes/bop/test/000000 "$dir/scene_images_0_1" <<'PY'
+import json, sys
+d, out = sys.argv[1], sys.argv[2]
+cut = lambda f: {k: v for k, v in json.load(open(f"{d}/{f}")).items() if k in ("0", "1")}
+open(out, "wb").write(json.dumps(cut("scene_camera.json")).encode() + b"\0" + json.dumps(cut("scene_gt.json")).encode())
+PY
       ;;
   esac
 }

@@ -19,6 +19,7 @@
 #include "mcpl/hpe/master.hpp"
 #include "mcpl/multiview/calibration.hpp"
 #include "mcpl/hpe_args.hpp"
+#include "mcpl/io/image_file.hpp"
 #include "mcpl/output.hpp"
 #include "mcpl/vision/frame_reader.hpp"
 
@@ -175,8 +176,7 @@ int run_detect(const DetectCli& c) {
       if (!fresh) throw std::invalid_argument(images[i].string() + ": frame " + std::to_string(frame) + " again (also " + it->second.string() + ")");
     }
     for (std::size_t i = 0; i < images.size(); ++i) {
-      const cv::Mat img = cv::imread(images[i].string(), cv::IMREAD_COLOR);
-      if (img.empty()) throw std::runtime_error(images[i].string() + ": not an image OpenCV reads");
+      const cv::Mat img = io::read_image(images[i], cv::IMREAD_COLOR);
       const multiview::Camera& cam = *multiview::find_camera(cams, d.filename().string());
       if (cam.width > 0 && (img.cols != cam.width || img.rows != cam.height))
         throw std::invalid_argument(images[i].string() + ": " + std::to_string(img.cols) + " x " + std::to_string(img.rows) + ", but camera " + cam.name +

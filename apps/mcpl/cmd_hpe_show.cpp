@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -12,6 +13,8 @@
 #include "mcpl/hpe/detections.hpp"
 #include "mcpl/hpe/picture.hpp"
 #include "mcpl/hpe_args.hpp"
+#include "mcpl/io/image_file.hpp"
+#include "mcpl/io/json_whole.hpp"
 #include "mcpl/output.hpp"
 #include "mcpl/vision/frame_reader.hpp"
 
@@ -70,7 +73,9 @@ int run_show(ShowCli c) {
     std::vector<int> ids;
     try {
       const nlohmann::json j = nlohmann::json::parse(line);
-      frame = j.at("frame").get<long>();
+      const auto f = io::json_whole<long>(j.at("frame"));
+      if (!f || *f < 0) throw std::runtime_error(c.people + ":" + std::to_string(line_no) + ": frame " + j.at("frame").dump() + " is not a whole number >= 0");
+      frame = *f;
       for (const auto& p : j.at("people")) {
         multiview::Person3d person;
         const auto& joints = p.at("joints");
@@ -78,7 +83,9 @@ int run_show(ShowCli c) {
           if (joints[k].is_array() && joints[k].size() == 3)
             person.joints[k] = Eigen::Vector3d(joints[k][0].get<double>(), joints[k][1].get<double>(), joints[k][2].get<double>());
         people.push_back(person);
-        ids.push_back(p.value("id", static_cast<int>(ids.size())));
+        const auto id = p.contains("id") ? io::json_whole<int>(p.at("id")) : std::optional<int>(static_cast<int>(ids.size()));
+        if (!id) throw std::runtime_error(c.people + ":" + std::to_string(line_no) + ": person id " + p.at("id").dump() + " is not a whole number");
+        ids.push_back(*id);
       }
     } catch (const nlohmann::json::exception& e) {
       throw std::runtime_error(c.people + ":" + std::to_string(line_no) + ": not a frame set of the master's ({\"frame\", \"people\": [{\"joints\"}]}): " + e.what());
@@ -89,8 +96,7 @@ int run_show(ShowCli c) {
       if (it == frames_of[i].end()) continue;
       hpe::PicturePanel p;
       p.camera = cams[i];
-      p.image = cv::imread(it->second.string(), cv::IMREAD_COLOR);
-      if (p.image.empty()) throw std::runtime_error(it->second.string() + ": not readable");
+      p.image = io::read_image(it->second, cv::IMREAD_COLOR);
       // The calibration's pixels are the image's: another size would draw everything elsewhere.
       if (cams[i]->width > 0 && (p.image.cols != cams[i]->width || p.image.rows != cams[i]->height))
         throw std::runtime_error(it->second.string() + ": " + std::to_string(p.image.cols) + " x " + std::to_string(p.image.rows) + ", but camera " +

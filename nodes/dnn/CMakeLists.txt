@@ -5,6 +5,6 @@
 add_library(mcpl_dnn src/backbone.cpp src/recognition_head.cpp src/head_training.cpp src/movenet.cpp src/person_detector.cpp)
 add_library(mcpl::dnn ALIAS mcpl_dnn)
 target_include_directories(mcpl_dnn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mcpl_dnn PUBLIC opencv_core Eigen3::Eigen PRIVATE opencv_dnn opencv_imgproc opencv_objdetect nlohmann_json::nlohmann_json)
+target_link_libraries(mcpl_dnn PUBLIC opencv_core Eigen3::Eigen PRIVATE mcpl::io opencv_dnn opencv_imgproc opencv_objdetect nlohmann_json::nlohmann_json)
 target_compile_definitions(mcpl_dnn PRIVATE MCPL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 mcpl_warnings(mcpl_dnn)

@@ -1,4 +1,4 @@
-add_library(mcpl_io src/atomic_file.cpp)
+add_library(mcpl_io src/atomic_file.cpp src/image_file.cpp)
 add_library(mcpl::io ALIAS mcpl_io)
 target_include_directories(mcpl_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mcpl_io PUBLIC opencv_core PRIVATE opencv_imgcodecs)

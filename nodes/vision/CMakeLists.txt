@@ -5,5 +5,5 @@
 add_library(mcpl_vision src/gaze_alignment.cpp src/frame_reader.cpp)
 add_library(mcpl::vision ALIAS mcpl_vision)
 target_include_directories(mcpl_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/kernels ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mcpl_vision PUBLIC mcpl::numeric opencv_core opencv_features2d PRIVATE opencv_calib3d opencv_imgproc opencv_flann opencv_imgcodecs opencv_videoio)
+target_link_libraries(mcpl_vision PUBLIC mcpl::numeric opencv_core opencv_features2d PRIVATE mcpl::io opencv_calib3d opencv_imgproc opencv_flann opencv_imgcodecs opencv_videoio)
 mcpl_warnings(mcpl_vision)

@@ -10,6 +10,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "mcpl/io/image_file.hpp"
+
 namespace mcpl::gazegen {
 
 namespace fs = std::filesystem;
@@ -39,9 +41,7 @@ const char* const kScenes[] = {"leuvenA.jpg", "building.jpg", "home.jpg", "aero1
 cv::Mat read_media(const fs::path& dir, const std::string& file) {
   const fs::path p = dir / file;
   if (!fs::exists(p)) throw std::runtime_error(p.string() + ": no such file (the gaze sequences use Debian's opencv-doc: apt-get install opencv-doc)");
-  cv::Mat m = cv::imread(p.string(), cv::IMREAD_COLOR);
-  if (m.empty()) throw std::runtime_error(p.string() + ": not a readable image");
-  return m;
+  return io::read_image(p, cv::IMREAD_COLOR);
 }
 
 }  // namespace

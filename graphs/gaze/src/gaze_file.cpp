@@ -1,4 +1,4 @@
-// The gaze CSV reader (mcpl/gaze/gaze_file.hpp).
+// A recording's CSV files: the gaze track and the truth (mcpl/gaze/gaze_file.hpp).
 #include "mcpl/gaze/gaze_file.hpp"
 
 #include <cerrno>
@@ -75,6 +75,43 @@ GazeTrack read_gaze_csv(const std::filesystem::path& file) {
     }
   }
   if (!header) throw GazeFileError(file.string() + ": empty: a gaze file starts with the header 'frame,x,y'");
+  return t;
+}
+
+std::map<long, TruthRow> read_truth_csv(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw GazeFileError(file.string() + ": cannot open the truth file");
+  std::string line;
+  std::size_t n = 0;
+  std::map<long, TruthRow> t;
+  const auto where = [&] { return file.string() + ":" + std::to_string(n) + ": "; };
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    if (n == 1) {
+      if (line != "frame,x,y,class,x0,y0,x1,y1") throw GazeFileError(where() + "the header must be 'frame,x,y,class,x0,y0,x1,y1'");
+      continue;
+    }
+    std::vector<std::string> f;
+    std::stringstream s(line);
+    std::string v;
+    while (std::getline(s, v, ',')) f.push_back(v);
+    if (f.size() != 8) throw GazeFileError(where() + "expected 8 fields, found " + std::to_string(f.size()));
+    char* end = nullptr;
+    errno = 0;
+    const long frame = std::strtol(f[0].c_str(), &end, 10);
+    if (f[0].empty() || *end || frame < 0 || errno == ERANGE) throw GazeFileError(where() + "frame '" + f[0] + "' is not a whole number >= 0");
+    double num[6];
+    const int at[6] = {1, 2, 4, 5, 6, 7};
+    for (int k = 0; k < 6; ++k) {
+      const std::string& x = f[static_cast<std::size_t>(at[k])];
+      num[k] = std::strtod(x.c_str(), &end);
+      if (x.empty() || *end || !std::isfinite(num[k])) throw GazeFileError(where() + "'" + x + "' is not a finite number");
+    }
+    t[frame] = TruthRow{num[0], num[1], f[3], num[2], num[3], num[4], num[5]};
+  }
+  if (n == 0) throw GazeFileError(file.string() + ": empty: a truth file starts with its header");
   return t;
 }
 

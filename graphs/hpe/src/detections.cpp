@@ -4,9 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+
+#include "mcpl/io/json_whole.hpp"
 
 namespace mcpl::hpe {
 
@@ -17,7 +20,7 @@ Detection parse_detection(const std::string& text, const std::string& file, cons
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number beyond a double's range (1e999)
     throw fail("not JSON (" + std::string(e.what()) + ")");
   }
   if (!j.is_object()) throw fail("not a detection object ({\"camera\", \"frame\", \"stamp\", \"people\"})");
@@ -28,8 +31,9 @@ Detection parse_detection(const std::string& text, const std::string& file, cons
   for (std::size_t c = 0; c < cameras.size(); ++c)
     if (cameras[c].name == d.camera) d.camera_index = static_cast<int>(c);
   if (d.camera_index < 0) throw fail("camera '" + d.camera + "' is not in the calibration");
-  if (!j.contains("frame") || !j.at("frame").is_number_integer() || j.at("frame").get<long>() < 0) throw fail("no 'frame' (a whole number >= 0)");
-  d.frame = j.at("frame").get<long>();
+  const std::optional<long> frame = j.contains("frame") ? io::json_whole<long>(j.at("frame")) : std::nullopt;
+  if (!frame || *frame < 0) throw fail("no 'frame' (a whole number >= 0)");
+  d.frame = *frame;
   if (!j.contains("stamp") || !j.at("stamp").is_number() || !std::isfinite(j.at("stamp").get<double>())) throw fail("no 'stamp' (seconds, a finite number)");
   d.stamp = j.at("stamp").get<double>();
   if (!j.contains("people") || !j.at("people").is_array()) throw fail("no 'people' array");

@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mcpl/io/json_whole.hpp"
+
 namespace mcpl::hpe {
 
 using multiview::kJoints;
@@ -18,7 +20,7 @@ std::vector<TruePerson> read_panoptic_bodies(const std::filesystem::path& file) 
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for a number beyond a double's range (1e999)
     throw TruthError(file.string() + ": not JSON (" + std::string(e.what()) + ")");
   }
   if (!j.is_object() || !j.contains("bodies") || !j.at("bodies").is_array()) throw TruthError(file.string() + ": no 'bodies' array (a Panoptic body3DScene file)");
@@ -27,7 +29,12 @@ std::vector<TruePerson> read_panoptic_bodies(const std::filesystem::path& file) 
     if (!b.is_object() || !b.contains("joints19") || !b.at("joints19").is_array() || b.at("joints19").size() != 19 * 4)
       throw TruthError(file.string() + ": a body without 'joints19' of 76 numbers");
     TruePerson p;
-    p.id = b.value("id", static_cast<int>(out.size()));
+    p.id = static_cast<int>(out.size());
+    if (b.contains("id")) {
+      const auto id = io::json_whole<int>(b.at("id"));
+      if (!id) throw TruthError(file.string() + ": a body whose id " + b.at("id").dump() + " is not a whole number");
+      p.id = *id;
+    }
     const auto& v = b.at("joints19");
     for (int k = 0; k < kJoints; ++k) {
       const std::size_t i = static_cast<std::size_t>(multiview::kPanoptic19OfCoco17[static_cast<std::size_t>(k)]) * 4;

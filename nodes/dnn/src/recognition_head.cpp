@@ -3,11 +3,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+
+#include "mcpl/io/json_whole.hpp"
 
 namespace mcpl::dnn {
 
@@ -88,15 +92,21 @@ HeadWeights load_head(const fs::path& file) {
   HeadWeights w;
   try {
     const nlohmann::json h = nlohmann::json::parse(header);
-    w.in_channels = h.at("in_channels").get<int>();
-    w.channels = h.at("channels").get<int>();
-    w.bins = h.at("bins").get<int>();
-    w.sampling = h.at("sampling").get<int>();
-    w.hidden = h.at("hidden").get<int>();
+    const auto whole = [&](const char* key, std::optional<int> fallback = std::nullopt) {
+      if (fallback && !h.contains(key)) return *fallback;
+      const auto v = io::json_whole<int>(h.at(key));
+      if (!v) throw HeadFileError(file.string() + ": its header's " + key + " is " + h.at(key).dump() + ", not a whole number");
+      return *v;
+    };
+    w.in_channels = whole("in_channels");
+    w.channels = whole("channels");
+    w.bins = whole("bins");
+    w.sampling = whole("sampling");
+    w.hidden = whole("hidden");
     w.gamma = h.at("gamma").get<float>();
     w.classes = h.at("classes").get<std::vector<std::string>>();
     w.backbone = h.value("backbone", "");
-    w.input_side = h.value("input_side", 224);
+    w.input_side = whole("input_side", 224);
     // The first files were trained before the scale was recorded, on inputs in [0, 1].
     w.input_scale = h.value("input_scale", 1.0 / 255);
     const std::vector<double> mean = h.value("input_mean", std::vector<double>{0, 0, 0});
@@ -111,6 +121,19 @@ HeadWeights load_head(const fs::path& file) {
       w.classes.empty() || w.classes.size() > 1000 || !(w.gamma > 0) || !in(w.input_side, 32, 2048) ||
       !(w.input_scale > 0) || !std::isfinite(w.input_scale) || !std::isfinite(w.input_mean[0] + w.input_mean[1] + w.input_mean[2]))
     throw HeadFileError(file.string() + ": its header gives sizes out of range");
+  // The arrays' size from the header, checked against the file before anything is allocated (a
+  // corrupt header within the ranges above could otherwise ask for 64 GB).
+  {
+    using U = std::uint64_t;
+    const U c = static_cast<U>(w.channels), h = static_cast<U>(w.hidden), o = static_cast<U>(w.outputs()), b = static_cast<U>(w.bins);
+    const U floats = c * static_cast<U>(w.in_channels) + c + h * b * b * c + h + o * h + o;
+    std::error_code ec;
+    const std::streamoff at = f.tellg();
+    const U size = std::filesystem::file_size(file, ec);
+    if (!ec && at >= 0 && size - static_cast<U>(at) != floats * sizeof(float))
+      throw HeadFileError(file.string() + ": holds " + std::to_string(size - static_cast<U>(at)) + " bytes of weights, but its header's sizes need " +
+                          std::to_string(floats * sizeof(float)) + " (truncated, or not the header's file)");
+  }
   w.reduce_w.resize(w.channels, w.in_channels);
   w.reduce_b.resize(w.channels);
   w.fc1_w.resize(w.hidden, w.bins * w.bins * w.channels);

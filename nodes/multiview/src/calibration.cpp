@@ -69,7 +69,7 @@ json parse(const std::filesystem::path& file) {
   if (!in) throw CalibrationError(file.string() + ": cannot be opened");
   try {
     return json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number beyond a double's range (1e999)
     throw CalibrationError(file.string() + ": not JSON (" + std::string(e.what()) + ")");
   }
 }

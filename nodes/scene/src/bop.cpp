@@ -1,6 +1,8 @@
 #include "mcpl/scene/bop.hpp"
 
 #include "mcpl/io/atomic_file.hpp"
+#include "mcpl/io/image_file.hpp"
+#include "mcpl/io/json_whole.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -23,6 +25,13 @@ void write_png(const fs::path& file, const cv::Mat& m) {
   try {
     io::write_image(file, m, {cv::IMWRITE_PNG_COMPRESSION, 6});
   } catch (const std::runtime_error& e) {
+    throw SceneError(e.what());
+  }
+}
+cv::Mat image(const fs::path& file, int flags) {
+  try {
+    return io::read_image(file, flags);
+  } catch (const io::ImageFileError& e) {
     throw SceneError(e.what());
   }
 }
@@ -93,8 +102,7 @@ Frame read_bop(const fs::path& scene_dir, int image_id) {
   Frame f;
   f.id = scene_dir.filename().string() + "_" + im;
   const fs::path depth_file = scene_dir / "depth" / (im + ".png");
-  f.depth = cv::imread(depth_file.string(), cv::IMREAD_UNCHANGED);
-  if (f.depth.empty()) throw SceneError(depth_file.string() + ": missing or not a readable image");
+  f.depth = image(depth_file, cv::IMREAD_UNCHANGED);
   try {
     const auto& k = cams.at(key).at("cam_K");
     f.camera.fx = k.at(0);
@@ -102,6 +110,7 @@ Frame read_bop(const fs::path& scene_dir, int image_id) {
     f.camera.fy = k.at(4);
     f.camera.cy = k.at(5);
     const double scale = cams.at(key).value("depth_scale", 1.0);
+    if (!(scale > 0)) throw SceneError((scene_dir / "scene_camera.json").string() + ": image " + key + ": depth_scale " + std::to_string(scale) + " is not positive");
     if (scale != 1.0) f.depth.convertTo(f.depth, CV_16U, scale);
   } catch (const json::exception& e) {
     throw SceneError((scene_dir / "scene_camera.json").string() + ": image " + key + ": " + e.what());
@@ -109,7 +118,7 @@ Frame read_bop(const fs::path& scene_dir, int image_id) {
   f.camera.width = f.depth.cols;
   f.camera.height = f.depth.rows;
   const fs::path rgb_file = scene_dir / "rgb" / (im + ".png");
-  if (fs::exists(rgb_file)) f.rgb = cv::imread(rgb_file.string(), cv::IMREAD_COLOR);
+  if (fs::exists(rgb_file)) f.rgb = image(rgb_file, cv::IMREAD_COLOR);
   const fs::path gt_file = scene_dir / "scene_gt.json";
   if (fs::exists(gt_file)) {
     const json gts = read_json(gt_file);
@@ -119,7 +128,11 @@ Frame read_bop(const fs::path& scene_dir, int image_id) {
       for (const auto& g : gts.at(key)) {
         PartAnnotation a;
         try {
-          a.label = g.at("obj_id");
+          // A label of the 16-bit label image (0 is no part).
+          const auto id = io::json_whole<int>(g.at("obj_id"));
+          if (!id || *id < 1 || *id > 65535)
+            throw SceneError(gt_file.string() + ": image " + key + ": obj_id " + g.at("obj_id").dump() + " is not a whole number from 1 to 65535");
+          a.label = *id;
           a.name = "obj_" + std::to_string(a.label);
           const auto& r = g.at("cam_R_m2c");
           const auto& t = g.at("cam_t_m2c");
@@ -133,7 +146,7 @@ Frame read_bop(const fs::path& scene_dir, int image_id) {
         }
         const fs::path mask_file = scene_dir / "mask_visib" / (im + "_" + six(k) + ".png");
         if (fs::exists(mask_file)) {
-          cv::Mat mask = cv::imread(mask_file.string(), cv::IMREAD_GRAYSCALE);
+          const cv::Mat mask = image(mask_file, cv::IMREAD_GRAYSCALE);
           if (mask.size() == f.labels.size()) f.labels.setTo(a.label, mask);
         }
         f.parts.push_back(std::move(a));

@@ -1,6 +1,7 @@
 #include "mcpl/scene/toolparts.hpp"
 
 #include "mcpl/io/atomic_file.hpp"
+#include "mcpl/io/image_file.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -72,9 +73,11 @@ cv::Mat read_image(const fs::path& file, int flags, bool required) {
     if (required) throw SceneError(file.string() + ": no such file");
     return {};
   }
-  cv::Mat m = cv::imread(file.string(), flags);
-  if (m.empty()) throw SceneError(file.string() + ": not a readable image (corrupt or not a PNG)");
-  return m;
+  try {
+    return io::read_image(file, flags);
+  } catch (const io::ImageFileError& e) {
+    throw SceneError(e.what());
+  }
 }
 
 void write_image(const fs::path& file, const cv::Mat& m) {

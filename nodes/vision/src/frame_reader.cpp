@@ -11,6 +11,8 @@
 #include <opencv2/videoio.hpp>
 #include <opencv2/videoio/registry.hpp>
 
+#include "mcpl/io/image_file.hpp"
+
 namespace mcpl::vision {
 
 namespace fs = std::filesystem;
@@ -54,9 +56,7 @@ cv::Mat FrameReader::next() {
   }
   if (i_ >= files_.size()) return m;
   const fs::path& f = files_[i_++];
-  m = cv::imread(f.string(), cv::IMREAD_COLOR);
-  if (m.empty()) throw std::runtime_error(f.string() + ": not a readable image");
-  return m;
+  return io::read_image(f, cv::IMREAD_COLOR);
 }
 
 std::optional<long> frame_number(const fs::path& image) {

@@ -188,17 +188,29 @@ TEST(HeadFile, BadFilesAreNamed) {
   const fs::path cut = temp("cut.bin");
   fs::copy_file(good, cut, fs::copy_options::overwrite_existing);
   fs::resize_file(cut, size - 10);
-  expect_bad(cut, "ends inside");
+  expect_bad(cut, "but its header's sizes need");
   const fs::path longer = temp("long.bin");
   fs::copy_file(good, longer, fs::copy_options::overwrite_existing);
   std::ofstream(longer, std::ios::app) << "xx";
-  expect_bad(longer, "bytes after");
+  expect_bad(longer, "but its header's sizes need");
   const fs::path text = temp("text.bin");
   std::ofstream(text) << "hello\n";
   expect_bad(text, "not a recognition weights file");
   const fs::path header = temp("header.bin");
   std::ofstream(header) << "mcpl-recognition-head 1\n{\"channels\": 3}\n";
   expect_bad(header, "header");
+  // Found by fuzzing: sizes within the ranges whose arrays would need 64 GB, refused from the
+  // file's size before anything is allocated; a size that is not a whole int (1e300 made
+  // nlohmann's get<int> convert out of range).
+  const fs::path huge = temp("huge.bin");
+  std::ofstream(huge) << "mcpl-recognition-head 1\n"
+                      << R"({"in_channels": 8192, "channels": 8192, "bins": 16, "sampling": 1, "hidden": 8192, "gamma": 2, "classes": ["a"]})"
+                      << "\n" << std::string(64, '\0');
+  expect_bad(huge, "holds 64 bytes of weights, but its header's sizes need 68988043272");
+  const fs::path big = temp("big.bin");
+  std::ofstream(big) << "mcpl-recognition-head 1\n"
+                     << R"({"in_channels": 3, "channels": 2, "bins": 1e300, "sampling": 1, "hidden": 3, "gamma": 2, "classes": ["a"]})" << "\n";
+  expect_bad(big, "bins is 1e+300, not a whole number");
 }
 
 }  // namespace

@@ -8,18 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "mcpl/gaze/gaze_file.hpp"
 #include "mcpl/gaze/pipeline.hpp"
 
 namespace mcpl::gaze {
-
-struct TruthRow {
-  double x = 0, y = 0;  // the true gaze target
-  std::string cls;
-  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // the target's box
-};
-
-// truth.csv: `frame,x,y,class,x0,y0,x1,y1`. Throws GazeFileError naming the file and line.
-std::map<long, TruthRow> read_truth_csv(const std::filesystem::path& file);
 
 struct GazeErrors {
   std::size_t frames = 0;       // with a truth row and an estimate

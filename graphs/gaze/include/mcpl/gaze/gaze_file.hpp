@@ -1,8 +1,9 @@
 #pragma once
-// The wearer's gaze, as a recording gives it: a CSV file with the header `frame,x,y` (the video
-// frame's index from 0, and the fixation in that frame's pixels). A frame with no row has no
-// fixation; a frame with several rows (an eye tracker faster than the camera) gets their mean.
-// A fixation outside the frame is no fixation, and is counted (GazeTrack::outside).
+// A recording's CSV files: the gaze and the truth. The wearer's gaze is a CSV file with the
+// header `frame,x,y` (the video frame's index from 0, and the fixation in that frame's pixels).
+// A frame with no row has no fixation; a frame with several rows (an eye tracker faster than
+// the camera) gets their mean. A fixation outside the frame is no fixation, and is counted
+// (GazeTrack::outside).
 #include <cstddef>
 #include <filesystem>
 #include <map>
@@ -38,5 +39,15 @@ GazeTrack read_gaze_csv(const std::filesystem::path& file);
 // The fixation of frame `frame` of a width x height video, or none (no row, or outside the
 // frame: counted in track.outside once per frame).
 std::optional<Fixation> fixation_at(GazeTrack& track, long frame, int width, int height);
+
+// A recording's truth (for `mcpl gaze eval`): the gaze target and its object, per frame.
+struct TruthRow {
+  double x = 0, y = 0;  // the true gaze target
+  std::string cls;
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // the target's box
+};
+
+// truth.csv: `frame,x,y,class,x0,y0,x1,y1`. Throws GazeFileError naming the file and line.
+std::map<long, TruthRow> read_truth_csv(const std::filesystem::path& file);
 
 }  // namespace mcpl::gaze
