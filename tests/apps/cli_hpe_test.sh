@@ -68,7 +68,7 @@ check detect_wrong_size 1 "c0_000012.jpg: 548 x 342, but camera c0 is 1920 x 108
 import json, sys
 d = json.load(open(sys.argv[1])); d['c0']['resolution'] = [548, 342]; json.dump(d, open(sys.argv[2], 'w'))" "$out/calibration.json" "$out/photo_calibration.json"
 echo "not an image" > "$out/images/c0/c0_000013.jpg"
-check detect_not_an_image 1 "c0_000013.jpg: not a readable image" -- "$mcpl" hpe detect --calibration "$out/photo_calibration.json" --images "$out/images" --out "$out/dets"
+check detect_not_an_image 1 "c0_000013.jpg: not a PNG, JPEG" -- "$mcpl" hpe detect --calibration "$out/photo_calibration.json" --images "$out/images" --out "$out/dets"
 rm "$out/images/c0/c0_000013.jpg"
 check detect 0 "1 images of 1 cameras, [1-9] people" -- "$mcpl" hpe detect --calibration "$out/photo_calibration.json" --images "$out/images" --out "$out/dets" --quiet
 if /usr/bin/python3 -c "

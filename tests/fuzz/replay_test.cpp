@@ -119,6 +119,8 @@ TEST(FuzzReplay, TheFindingsAreRefusedWithTheirReason) {
                                       "no 'frame' (a whole number >= 0)");
   expect_refused<io::ImageFileError>([&] { (void)io::read_image(dir / "depth_png/header_claims_40000x40000.png", -1); },
                                      "its header claims 40000 x 40000 pixels, more than mcpl reads");
+  expect_refused<io::ImageFileError>([&] { (void)io::read_image(dir / "depth_png/gdal_grid_table_over_a_second", -1); },
+                                     "not a PNG, JPEG, BMP, TIFF, PNM or WebP image");
   expect_refused<dnn::HeadFileError>([&] { (void)dnn::load_head(dir / "head/sizes_needing_64_gb.bin"); }, "bytes of weights, but its header's sizes need");
   // BOP: obj_id 1e300, then 0 (not a label), then a depth_scale of 0.
   const fs::path scene = scratch() / "replay_bop/000000";

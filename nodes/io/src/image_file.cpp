@@ -3,30 +3,33 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include <array>
+#include <cstring>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
 namespace mcpl::io {
 
 namespace {
 
-// A PNG's size from its header (the signature, then IHDR: width and height, big-endian), or
-// false when the file does not start as a PNG does (OpenCV then decides what it is).
-bool png_size(const std::filesystem::path& file, std::uint64_t& width, std::uint64_t& height) {
-  std::array<unsigned char, 24> h{};
-  std::ifstream in(file, std::ios::binary);
-  if (!in.read(reinterpret_cast<char*>(h.data()), static_cast<std::streamsize>(h.size()))) return false;
-  static const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  for (int i = 0; i < 8; ++i)
-    if (h[static_cast<std::size_t>(i)] != signature[i]) return false;
-  if (h[12] != 'I' || h[13] != 'H' || h[14] != 'D' || h[15] != 'R') return false;
-  const auto be32 = [&](std::size_t at) {
-    return (std::uint64_t{h[at]} << 24) | (std::uint64_t{h[at + 1]} << 16) | (std::uint64_t{h[at + 2]} << 8) | std::uint64_t{h[at + 3]};
-  };
-  width = be32(16);
-  height = be32(20);
-  return true;
+bool starts(const std::vector<unsigned char>& b, std::size_t at, const char* s) {
+  const std::size_t n = std::strlen(s);
+  return b.size() >= at + n && std::memcmp(b.data() + at, s, n) == 0;
+}
+
+// The formats mcpl reads images in, by their first bytes; nullptr for any other. OpenCV would
+// otherwise try every decoder it was built with (JPEG 2000, OpenEXR, GDAL's hundred raster
+// formats on Debian) on whatever a file holds: fuzzing found a 521-byte file that GDAL took for
+// a grid table and worked on for over a second.
+const char* format_of(const std::vector<unsigned char>& b) {
+  if (starts(b, 0, "\x89PNG\r\n\x1a\n")) return "PNG";
+  if (starts(b, 0, "\xff\xd8\xff")) return "JPEG";
+  if (starts(b, 0, "BM")) return "BMP";
+  if (starts(b, 0, "II*") || starts(b, 0, "MM")) return b.size() >= 4 && (b[2] == 42 || b[3] == 42) ? "TIFF" : nullptr;
+  if (b.size() >= 2 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6') return "PNM";
+  if (starts(b, 0, "RIFF") && starts(b, 8, "WEBP")) return "WebP";
+  return nullptr;
 }
 
 }  // namespace
@@ -34,17 +37,29 @@ bool png_size(const std::filesystem::path& file, std::uint64_t& width, std::uint
 cv::Mat read_image(const std::filesystem::path& file, int flags) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) throw ImageFileError(file.string() + ": no such image file");
-  std::uint64_t w = 0, h = 0;
-  if (png_size(file, w, h) && w * h > kMaxImagePixels)
-    throw ImageFileError(file.string() + ": its header claims " + std::to_string(w) + " x " + std::to_string(h) +
-                         " pixels, more than mcpl reads (" + std::to_string(kMaxImagePixels) + "): corrupt, or not a camera's image");
+  std::ifstream in(file, std::ios::binary);
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.eof() && in.fail()) throw ImageFileError(file.string() + ": cannot be read");
+  const char* format = format_of(bytes);
+  if (!format) throw ImageFileError(file.string() + ": not a PNG, JPEG, BMP, TIFF, PNM or WebP image (its first bytes are none of theirs)");
+  if (std::strcmp(format, "PNG") == 0 && bytes.size() >= 24 && starts(bytes, 12, "IHDR")) {
+    // The size IHDR claims, checked before OpenCV allocates it.
+    const auto be32 = [&](std::size_t at) {
+      return (std::uint64_t{bytes[at]} << 24) | (std::uint64_t{bytes[at + 1]} << 16) | (std::uint64_t{bytes[at + 2]} << 8) | std::uint64_t{bytes[at + 3]};
+    };
+    const std::uint64_t w = be32(16), h = be32(20);
+    if (w * h > kMaxImagePixels)
+      throw ImageFileError(file.string() + ": its header claims " + std::to_string(w) + " x " + std::to_string(h) +
+                           " pixels, more than mcpl reads (" + std::to_string(kMaxImagePixels) + "): corrupt, or not a camera's image");
+  }
   cv::Mat m;
   try {
-    m = cv::imread(file.string(), flags);
+    // imdecode, not imread: the bytes are read already, and it never hands a file to GDAL.
+    m = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<unsigned char*>(bytes.data())), flags);
   } catch (const cv::Exception& e) {
-    throw ImageFileError(file.string() + ": not an image OpenCV reads (" + e.err + ")");
+    throw ImageFileError(file.string() + ": not a " + format + " image OpenCV reads (" + e.err + ")");
   }
-  if (m.empty()) throw ImageFileError(file.string() + ": not a readable image (corrupt, cut short, or not a format OpenCV reads)");
+  if (m.empty()) throw ImageFileError(file.string() + ": not a readable " + format + " image (corrupt or cut short)");
   return m;
 }
 

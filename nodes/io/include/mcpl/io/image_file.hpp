@@ -1,9 +1,10 @@
 #pragma once
-// Images read whole or refused with one message. cv::imread returns an empty matrix for a file
-// it cannot decode, but throws cv::Exception (not a std::runtime_error) for a header claiming
-// more than 2^30 pixels, and allocates whatever a header claims below that before it finds the
-// data missing: a corrupt 40 000 x 40 000 PNG header made a reader throw OpenCV's assertion text
-// (fuzzing found it), a 30 000 x 30 000 one allocates 1.8 GB. Every image mcpl reads goes here.
+// Images read whole or refused with one message; every image mcpl reads goes here. cv::imread
+// alone returns an empty matrix for a file it cannot decode, but throws cv::Exception (not a
+// std::runtime_error) for a header claiming more than 2^30 pixels and allocates whatever a header
+// claims below that before it finds the data missing (a corrupt 40 000 x 40 000 PNG header made a
+// reader throw OpenCV's assertion text: fuzzing found it; 30 000 x 30 000 allocates 1.8 GB), and
+// it tries every decoder it has on any file, GDAL's too (image_file.cpp).
 #include <opencv2/core/mat.hpp>
 
 #include <cstdint>
@@ -21,8 +22,9 @@ class ImageFileError : public std::runtime_error {
 // from its header, before anything is allocated.
 constexpr std::uint64_t kMaxImagePixels = std::uint64_t{1} << 28;
 
-// The image, read with cv::imread's flags. Throws ImageFileError naming the file when it is
-// missing, too large, or not an image OpenCV decodes (corrupt, cut short, another format).
+// The image (PNG, JPEG, BMP, TIFF, PNM or WebP, told by its first bytes), decoded with
+// cv::imread's flags. Throws ImageFileError naming the file when it is missing, another format,
+// too large, or not decodable (corrupt, cut short).
 cv::Mat read_image(const std::filesystem::path& file, int flags);
 
 }  // namespace mcpl::io
