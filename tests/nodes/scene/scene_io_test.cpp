@@ -120,7 +120,7 @@ TEST(ToolParts, BadFramesAreRejectedNamingTheFileAndTheProblem) {
   EXPECT_THROW_HAS(read_toolparts(depth), "expected 16-bit unsigned");
   // A corrupt depth file.
   std::ofstream(depth, std::ios::binary) << "not a png";
-  EXPECT_THROW_HAS(read_toolparts(depth), "not a readable image");
+  EXPECT_THROW_HAS(read_toolparts(depth), "not a PNG, JPEG, BMP, TIFF, PNM or WebP image");
   // A missing depth file.
   fs::remove(depth);
   EXPECT_THROW_HAS(read_toolparts(poses), "scene0007_0000000003_depth.png is missing");
