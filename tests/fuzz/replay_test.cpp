@@ -122,6 +122,9 @@ TEST(FuzzReplay, TheFindingsAreRefusedWithTheirReason) {
   expect_refused<io::ImageFileError>([&] { (void)io::read_image(dir / "depth_png/gdal_grid_table_over_a_second", -1); },
                                      "not a PNG, JPEG, BMP, TIFF, PNM or WebP image");
   expect_refused<dnn::HeadFileError>([&] { (void)dnn::load_head(dir / "head/sizes_needing_64_gb.bin"); }, "bytes of weights, but its header's sizes need");
+  // The same header with nothing after it, not even its newline (the check was skipped).
+  expect_refused<dnn::HeadFileError>([&] { (void)dnn::load_head(dir / "head/sizes_needing_64_gb_no_newline.bin"); },
+                                     "holds 0 bytes of weights, but its header's sizes need");
   // BOP: obj_id 1e300, then 0 (not a label), then a depth_scale of 0.
   const fs::path scene = scratch() / "replay_bop/000000";
   write_depth_png(scene / "depth/000000.png");

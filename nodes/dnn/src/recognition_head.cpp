@@ -127,11 +127,18 @@ HeadWeights load_head(const fs::path& file) {
     using U = std::uint64_t;
     const U c = static_cast<U>(w.channels), h = static_cast<U>(w.hidden), o = static_cast<U>(w.outputs()), b = static_cast<U>(w.bins);
     const U floats = c * static_cast<U>(w.in_channels) + c + h * b * b * c + h + o * h + o;
-    std::error_code ec;
-    const std::streamoff at = f.tellg();
-    const U size = std::filesystem::file_size(file, ec);
-    if (!ec && at >= 0 && size - static_cast<U>(at) != floats * sizeof(float))
-      throw HeadFileError(file.string() + ": holds " + std::to_string(size - static_cast<U>(at)) + " bytes of weights, but its header's sizes need " +
+    // A header that ends the file (no newline after it) leaves the stream at its end, where
+    // tellg() says -1: no bytes of weights (fuzzing found that this skipped the check).
+    U rest = 0;
+    if (!f.eof()) {
+      std::error_code ec;
+      const std::streamoff at = f.tellg();
+      const U size = std::filesystem::file_size(file, ec);
+      if (ec || at < 0 || static_cast<U>(at) > size) throw HeadFileError(file.string() + ": cannot be read to its end");
+      rest = size - static_cast<U>(at);
+    }
+    if (rest != floats * sizeof(float))
+      throw HeadFileError(file.string() + ": holds " + std::to_string(rest) + " bytes of weights, but its header's sizes need " +
                           std::to_string(floats * sizeof(float)) + " (truncated, or not the header's file)");
   }
   w.reduce_w.resize(w.channels, w.in_channels);
