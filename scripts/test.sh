@@ -14,7 +14,8 @@ jobs=$(nproc 2>/dev/null || echo 2)
 root=$(pwd)
 status=0
 
-step() { echo; echo "== $* =="; }
+# Each step says how long the run has taken so far (the CI's time budget, docs/testing.md).
+step() { echo; echo "== $* == (at $((SECONDS / 60)) min $((SECONDS % 60)) s)"; }
 
 step "Release build and tests"
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DMCPL_RUNTIME_ONLY=OFF -DMCPL_BUILD_BENCH=ON >/dev/null
@@ -40,5 +41,6 @@ step "Fuzz smoke run: every reader's target for 10 s (clang's libFuzzer; the lon
 scripts/fuzz.sh --seconds 10 --seed 1 || status=1
 
 echo
+echo "== done in $((SECONDS / 60)) min $((SECONDS % 60)) s =="
 if [ "$status" -eq 0 ]; then echo "test.sh: every suite passed"; else echo "test.sh: FAILURES above"; fi
 exit "$status"

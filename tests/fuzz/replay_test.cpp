@@ -121,6 +121,12 @@ TEST(FuzzReplay, TheFindingsAreRefusedWithTheirReason) {
                                      "its header claims 40000 x 40000 pixels, more than mcpl reads");
   expect_refused<io::ImageFileError>([&] { (void)io::read_image(dir / "depth_png/gdal_grid_table_over_a_second", -1); },
                                      "not a PNG, JPEG, BMP, TIFF, PNM or WebP image");
+  // Almost TIFF's first bytes, and DICOM's "DICM" at byte 128: GDCM asserted, aborting the program.
+  expect_refused<io::ImageFileError>([&] { (void)io::read_image(dir / "depth_png/dicom_at_128_aborts_in_gdcm", -1); },
+                                     "not a PNG, JPEG, BMP, TIFF, PNM or WebP image");
+  expect_refused<io::ImageFileError>([&] { (void)io::read_image(dir / "depth_png/png_with_dicm_at_128", -1); },
+                                     "not a PNG, JPEG, BMP, TIFF, PNM or WebP image");
+  EXPECT_EQ(io::read_image(dir / "depth_png/seed_depth_16bit.png", -1).type(), CV_16UC1);
   expect_refused<dnn::HeadFileError>([&] { (void)dnn::load_head(dir / "head/sizes_needing_64_gb.bin"); }, "bytes of weights, but its header's sizes need");
   // The same header with nothing after it, not even its newline (the check was skipped).
   expect_refused<dnn::HeadFileError>([&] { (void)dnn::load_head(dir / "head/sizes_needing_64_gb_no_newline.bin"); },

@@ -3,6 +3,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <cctype>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -18,16 +19,21 @@ bool starts(const std::vector<unsigned char>& b, std::size_t at, const char* s) 
   return b.size() >= at + n && std::memcmp(b.data() + at, s, n) == 0;
 }
 
-// The formats mcpl reads images in, by their first bytes; nullptr for any other. OpenCV would
-// otherwise try every decoder it was built with (JPEG 2000, OpenEXR, GDAL's hundred raster
-// formats on Debian) on whatever a file holds: fuzzing found a 521-byte file that GDAL took for
-// a grid table and worked on for over a second.
+// The formats mcpl reads images in, by their first bytes, exactly as OpenCV's decoders tell
+// them; nullptr for any other. OpenCV would otherwise try every decoder it was built with on
+// whatever a file holds (JPEG 2000, OpenEXR, GDCM's DICOM, GDAL's hundred raster formats on
+// Debian), and fuzzing found two that fail badly: a 521-byte file GDAL took for a grid table and
+// worked on for over a second, and a file with "DICM" at byte 128 that GDCM asserted on, which
+// aborts the program. A file one of ours and DICOM at once is refused too: OpenCV would pick
+// DICOM's decoder before some of ours.
 const char* format_of(const std::vector<unsigned char>& b) {
+  if (starts(b, 128, "DICM")) return nullptr;
   if (starts(b, 0, "\x89PNG\r\n\x1a\n")) return "PNG";
   if (starts(b, 0, "\xff\xd8\xff")) return "JPEG";
   if (starts(b, 0, "BM")) return "BMP";
-  if (starts(b, 0, "II*") || starts(b, 0, "MM")) return b.size() >= 4 && (b[2] == 42 || b[3] == 42) ? "TIFF" : nullptr;
-  if (b.size() >= 2 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6') return "PNM";
+  if ((b.size() >= 4 && b[0] == 'I' && b[1] == 'I' && b[2] == 42 && b[3] == 0) || (b.size() >= 4 && b[0] == 'M' && b[1] == 'M' && b[2] == 0 && b[3] == 42))
+    return "TIFF";
+  if (b.size() >= 3 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6' && std::isspace(b[2])) return "PNM";
   if (starts(b, 0, "RIFF") && starts(b, 8, "WEBP")) return "WebP";
   return nullptr;
 }
