@@ -96,5 +96,10 @@ cp /usr/share/doc/opencv-doc/examples/data/box_in_scene.png "$out/frames/c3/c3_2
 check show_wrong_size 1 "c3_2.png: 512 x 384, but camera c3 is 1920 x 1080" -- "$mcpl" hpe show --calibration "$out/calibration.json" --people "$out/people.jsonl" --images "$out/frames" --out "$out/pictures2"
 echo '{"frame": 1, "people": [{"id": 0}]}' > "$out/bad_people.jsonl"
 check show_bad_line 1 "bad_people.jsonl:1: not a frame set" -- "$mcpl" hpe show --calibration "$out/calibration.json" --people "$out/bad_people.jsonl" --images "$out/frames" --out "$out/pictures2"
+# A frame or an id that no int holds (nlohmann's get<> of 1e300 is undefined behaviour).
+echo '{"frame": 1e300, "people": []}' > "$out/big_frame.jsonl"
+check show_frame_not_whole 1 "big_frame.jsonl:1: frame 1e\+300 is not a whole number >= 0" -- "$mcpl" hpe show --calibration "$out/calibration.json" --people "$out/big_frame.jsonl" --images "$out/frames" --out "$out/pictures2"
+echo '{"frame": 1, "people": [{"id": 2.5, "joints": []}]}' > "$out/half_id.jsonl"
+check show_id_not_whole 1 "half_id.jsonl:1: person id 2.5 is not a whole number" -- "$mcpl" hpe show --calibration "$out/calibration.json" --people "$out/half_id.jsonl" --images "$out/frames" --out "$out/pictures2"
 check show_no_camera_folder 1 "no folder named after a camera" -- "$mcpl" hpe show --calibration "$out/calibration.json" --people "$out/people.jsonl" --images "$out/images/c0" --out "$out/pictures2"
 finish
