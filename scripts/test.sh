@@ -37,8 +37,8 @@ cmake --build build-tsan -j "$jobs"
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$root/tests/tsan.supp" \
   ctest --test-dir build-tsan -j "$jobs" --output-on-failure || status=1
 
-step "Fuzz smoke run: every reader's target for 10 s (clang's libFuzzer; the long runs are scripts/fuzz.sh's)"
-scripts/fuzz.sh --seconds 10 --seed 1 || status=1
+step "Fuzz smoke run: every reader's target for 15 s (clang's libFuzzer; the long runs are scripts/fuzz.sh's)"
+scripts/fuzz.sh --seconds 15 --seed 1 || status=1
 
 echo
 echo "== done in $((SECONDS / 60)) min $((SECONDS % 60)) s =="
