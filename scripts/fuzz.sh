@@ -80,6 +80,9 @@ for t in "${targets[@]}"; do
   seed "$t"
   findings=build-fuzz/findings/$t
   mkdir -p "$findings"
+  # What this run finds: files newer than this mark (an earlier run's findings stay, uncounted).
+  mark=build-fuzz/.run_mark_$t
+  touch "$mark"
   dict=()
   [ -f "fuzz/$t.dict" ] && dict=(-dict="fuzz/$t.dict")
   log=build-fuzz/fuzz_$t.log
@@ -93,12 +96,12 @@ for t in "${targets[@]}"; do
   set -e
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
   cov=$(grep -E '^#[0-9]+.*(DONE|cov:)' "$log" | tail -1 | grep -o 'cov: [0-9]*' | grep -o '[0-9]*' || echo 0)
-  n=$(find "$findings" -type f | wc -l)
+  n=$(find "$findings" -type f -newer "$mark" | wc -l)
   echo "fuzz $t: ${runs:-0} executions in ${seconds} s, coverage ${cov:-0} edges, corpus $(ls "build-fuzz/corpus/$t" | wc -l) inputs, findings $n (exit $rc; log $log)"
   if [ "$n" -gt 0 ] || [ "$rc" -ne 0 ]; then
     found=1
     grep -m3 -E 'ERROR|SUMMARY|internal error' "$log" | sed 's/^/    /' || true
-    find "$findings" -type f | sed 's/^/    kept: /'
+    find "$findings" -type f -newer "$mark" | sed 's/^/    kept: /'
   fi
 done
 exit "$found"
