@@ -47,7 +47,10 @@ check show_own 0 "drew" -- "$mcpl" show --scene "$out/own/images/test/hinge_0000
 check show_missing 1 "no such file" -- "$mcpl" show --scene "$out/set/images/test/nothing_0000000000" --out "$out/n.png"
 cp "$out/set/images/test/clamp_0000000000_depth.png" "$out/keep.png"
 head -c 100 "$out/keep.png" >"$out/set/images/test/clamp_0000000000_depth.png"
-check show_corrupt 1 "clamp_0000000000_depth.png: not a readable PNG image" -- "$mcpl" show --scene "$out/set/images/test/clamp_0000000000" --out "$out/c.png"
+check show_corrupt 1 "clamp_0000000000_depth.png: a PNG cut short \\(100 bytes and no IEND chunk at its end\\)" -- "$mcpl" show --scene "$out/set/images/test/clamp_0000000000" --out "$out/c.png"
+# Whole, but its image data overwritten: libpng's own line, then ours.
+{ head -c 100 "$out/keep.png"; head -c 4000 /dev/zero; tail -c 12 "$out/keep.png"; } >"$out/set/images/test/clamp_0000000000_depth.png"
+check show_corrupt_inside 1 "clamp_0000000000_depth.png: not a readable PNG image" -- "$mcpl" show --scene "$out/set/images/test/clamp_0000000000" --out "$out/c.png"
 check show_bad_style 2 "style" -- "$mcpl" show --scene "$out/set/images/test/screwdriver_0000000000" --style sketch --out "$out/s.png"
 
 finish

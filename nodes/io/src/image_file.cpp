@@ -48,6 +48,14 @@ cv::Mat read_image(const std::filesystem::path& file, int flags) {
   if (!in.eof() && in.fail()) throw ImageFileError(file.string() + ": cannot be read");
   const char* format = format_of(bytes);
   if (!format) throw ImageFileError(file.string() + ": not a PNG, JPEG, BMP, TIFF, PNM or WebP image (its first bytes are none of theirs)");
+  if (std::strcmp(format, "PNG") == 0) {
+    // A PNG cut short (a copy or a write that stopped) has no IEND chunk at its end: said here in
+    // one message, before libpng prints its own error and OpenCV returns nothing.
+    const std::size_t tail = bytes.size() < 1024 ? bytes.size() : 1024;
+    const std::string end(reinterpret_cast<const char*>(bytes.data() + bytes.size() - tail), tail);
+    if (end.find("IEND") == std::string::npos)
+      throw ImageFileError(file.string() + ": a PNG cut short (" + std::to_string(bytes.size()) + " bytes and no IEND chunk at its end)");
+  }
   if (std::strcmp(format, "PNG") == 0 && bytes.size() >= 24 && starts(bytes, 12, "IHDR")) {
     // The size IHDR claims, checked before OpenCV allocates it.
     const auto be32 = [&](std::size_t at) {
